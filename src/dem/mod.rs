@@ -1,0 +1,16 @@
+//! The solver core: elements, beams, the beam law, time integration and energies. No bevy, no
+//! file I/O.
+
+pub mod beam_law;
+pub mod beams;
+pub mod elements;
+pub mod energy;
+pub mod integrator;
+pub mod timestep;
+pub mod world;
+
+pub use beam_law::{BeamLoad, BeamStiffness, StrainEnergy, beam_load};
+pub use beams::{BeamId, BeamMaterial, BeamSet};
+pub use elements::{ElementId, ElementSet, Motion};
+pub use energy::{BalanceTracker, Energies, Flows};
+pub use world::{Blowup, Status, ViscousDamping, World};

@@ -1,0 +1,466 @@
+//! `World`: owns the elements, beams and energy flows, and runs one time step in a fixed order
+//! of stages: half kick + drift, beam forces, gather + half kick + health check.
+//!
+//! Parallel and deterministic: beam loads are computed per beam into their own slots, then
+//! each element sums its beams in a fixed order (its adjacency row). No stage depends on the
+//! number of threads, so the state after N steps is bit-identical for any thread count.
+//! Energy sums use fixed-size chunks for the same reason.
+
+use super::beam_law::{BeamLoad, StrainEnergy, beam_load};
+use super::beams::{Adjacency, BeamSet};
+use super::elements::{ElementSet, Motion};
+use super::energy::{Energies, Flows};
+use super::integrator::{drift, half_kick, rotate};
+use super::timestep::critical_dt;
+use glam::{DQuat, DVec3};
+use rayon::prelude::*;
+
+/// Work items per rayon task: small systems run on one thread without overhead.
+const MIN_LEN: usize = 2048;
+/// Chunk size of the deterministic energy sums.
+const SUM_CHUNK: usize = 4096;
+/// A good state is kept every this many steps, for recovery after a blow-up.
+const SNAPSHOT_EVERY: u64 = 64;
+
+/// Global viscous damping, applied as an exact decay `v ← v e^{−α h/2}` in each half kick;
+/// the kinetic energy it removes is recorded.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ViscousDamping {
+    /// decay rate α [1/s]
+    pub rate: f64,
+}
+
+/// Why a run stopped early.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Blowup {
+    /// step at which the problem was detected
+    pub step: u64,
+    /// simulated time of that step [s]
+    pub time: f64,
+    /// first offending element
+    pub element: usize,
+    /// which quantity ("position", "velocity", "angular velocity", "force", "torque")
+    pub quantity: &'static str,
+    /// its magnitude (NaN or infinite, or too large)
+    pub value: f64,
+    /// the step of the restored last good state
+    pub restored_step: u64,
+}
+
+impl std::fmt::Display for Blowup {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let what = if self.value.is_finite() { format!("= {:.3e} (explosion: moves more than its radius per step)", self.value) } else { format!("is {}", self.value) };
+        write!(
+            f,
+            "simulation blew up at step {} (t = {:.6e} s): element {} {} {}; state restored to step {}, the last good state",
+            self.step, self.time, self.element, self.quantity, what, self.restored_step
+        )
+    }
+}
+
+/// Outcome of a step.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Status {
+    /// the state is healthy
+    Running,
+    /// the run stopped; the world holds the last good state and refuses to step
+    BlownUp(Blowup),
+}
+
+#[derive(Clone, Copy, Debug, Default)]
+struct Load3 {
+    f: DVec3,
+    ti: DVec3,
+    tj: DVec3,
+}
+
+#[derive(Clone, Debug)]
+struct Snapshot {
+    step: u64,
+    time: f64,
+    flows: Flows,
+    position: Vec<DVec3>,
+    velocity: Vec<DVec3>,
+    orientation: Vec<DQuat>,
+    angular_velocity: Vec<DVec3>,
+    force: Vec<DVec3>,
+    torque: Vec<DVec3>,
+}
+
+/// The simulated system and its time stepping.
+#[derive(Clone, Debug)]
+pub struct World {
+    /// the elements
+    pub elements: ElementSet,
+    /// the beams
+    pub beams: BeamSet,
+    adjacency: Adjacency,
+    loads: Vec<Load3>,
+    /// time step [s]
+    pub dt: f64,
+    /// critical time step estimate [s]
+    pub dt_critical: f64,
+    /// steps done
+    pub step: u64,
+    /// simulated time [s]
+    pub time: f64,
+    /// optional viscous damping
+    pub damping: Option<ViscousDamping>,
+    /// cumulative energy flows
+    pub flows: Flows,
+    /// elements that move at a prescribed non-zero velocity
+    driven: Vec<u32>,
+    status: Status,
+    snapshot: Option<Snapshot>,
+}
+
+impl World {
+    /// Assembles a world and sets `dt = safety · Δt_c` (safety in (0, 1)).
+    pub fn new(elements: ElementSet, beams: BeamSet, safety: f64) -> Self {
+        let dt_critical = critical_dt(&elements, &beams);
+        let adjacency = beams.adjacency(elements.len());
+        let loads = vec![Load3::default(); beams.len()];
+        let mut w = Self {
+            elements,
+            beams,
+            adjacency,
+            loads,
+            dt: safety * dt_critical,
+            dt_critical,
+            step: 0,
+            time: 0.0,
+            damping: None,
+            flows: Flows::default(),
+            driven: Vec::new(),
+            status: Status::Running,
+            snapshot: None,
+        };
+        w.refresh_motions();
+        w.compute_forces();
+        w.take_snapshot();
+        w
+    }
+
+    /// Call after changing `elements.motion`: applies prescribed velocities and rebuilds the
+    /// list of driven elements.
+    pub fn refresh_motions(&mut self) {
+        self.driven.clear();
+        let e = &mut self.elements;
+        for k in 0..e.len() {
+            match e.motion[k] {
+                Motion::Free => {}
+                Motion::Fixed => {
+                    e.velocity[k] = DVec3::ZERO;
+                    e.angular_velocity[k] = DVec3::ZERO;
+                }
+                Motion::Prescribed(v) => {
+                    e.velocity[k] = v;
+                    e.angular_velocity[k] = DVec3::ZERO;
+                    if v != DVec3::ZERO {
+                        self.driven.push(k as u32);
+                    }
+                }
+            }
+        }
+    }
+
+    /// Health of the run.
+    pub fn status(&self) -> &Status {
+        &self.status
+    }
+
+    /// Advances `n` steps (fewer if the run blows up). Returns the status.
+    pub fn run(&mut self, n: u64) -> &Status {
+        for _ in 0..n {
+            if !self.step_once() {
+                break;
+            }
+        }
+        &self.status
+    }
+
+    /// One velocity-Verlet step. Returns false (and does nothing) once the run has blown up.
+    pub fn step_once(&mut self) -> bool {
+        if self.status != Status::Running {
+            return false;
+        }
+        let dt = self.dt;
+        let decay = self.damping.map(|d| (-0.5 * d.rate * dt).exp());
+        let mut damped = self.kick_drift(dt, decay);
+        let old_driven: Vec<DVec3> = self.driven.iter().map(|&k| self.elements.force[k as usize]).collect();
+        self.compute_forces();
+        // External work of prescribed motions: the agent supplies −F_internal (trapezoid rule).
+        for (n, &k) in self.driven.iter().enumerate() {
+            let k = k as usize;
+            let f_avg = 0.5 * (old_driven[n] + self.elements.force[k]);
+            self.flows.external_work -= f_avg.dot(self.elements.velocity[k]) * dt;
+        }
+        let (d2, bad) = self.kick_and_check(dt, decay);
+        damped += d2;
+        self.flows.damping += damped;
+        self.step += 1;
+        self.time += dt;
+        if let Some((element, quantity, value)) = bad {
+            let snap = self.snapshot.clone().expect("snapshot taken at creation");
+            let blow = Blowup { step: self.step, time: self.time, element, quantity, value, restored_step: snap.step };
+            self.restore(snap);
+            self.status = Status::BlownUp(blow);
+            return false;
+        }
+        if self.step % SNAPSHOT_EVERY == 0 {
+            self.take_snapshot();
+        }
+        true
+    }
+
+    /// First half kick (with damping decay first) and drift. Returns the damping dissipation [J].
+    fn kick_drift(&mut self, dt: f64, decay: Option<f64>) -> f64 {
+        let e = &mut self.elements;
+        let dissipated: Vec<f64> = (
+            e.position.par_iter_mut(),
+            e.velocity.par_iter_mut(),
+            e.orientation.par_iter_mut(),
+            e.angular_velocity.par_iter_mut(),
+            (e.force.par_iter(), e.torque.par_iter()),
+            (e.mass.par_iter(), e.inertia.par_iter(), e.motion.par_iter()),
+        )
+            .into_par_iter()
+            .with_min_len(SUM_CHUNK)
+            .chunks(SUM_CHUNK)
+            .map(|chunk| {
+                let mut lost = 0.0;
+                for (x, v, q, w, (f, t), (m, i, motion)) in chunk {
+                    match motion {
+                        Motion::Free => {
+                            if let Some(c) = decay {
+                                lost += decay_energy(v, w, *m, *i, c);
+                            }
+                            *v = half_kick(*v, *f, 1.0 / m, dt);
+                            *w = half_kick(*w, *t, 1.0 / i, dt);
+                            *x = drift(*x, *v, dt);
+                            *q = rotate(*q, *w, dt);
+                        }
+                        Motion::Fixed => {}
+                        Motion::Prescribed(vp) => *x = drift(*x, *vp, dt),
+                    }
+                }
+                lost
+            })
+            .collect();
+        dissipated.iter().sum()
+    }
+
+    /// Computes every beam's load and gathers the element forces and torques.
+    pub fn compute_forces(&mut self) {
+        let e = &self.elements;
+        let b = &self.beams;
+        self.loads.par_iter_mut().with_min_len(MIN_LEN).enumerate().for_each(|(k, out)| {
+            let (i, j) = (b.i[k] as usize, b.j[k] as usize);
+            let l = beam_load(
+                e.position[i],
+                e.position[j],
+                e.orientation[i] * b.rest_i[k],
+                e.orientation[j] * b.rest_j[k],
+                &b.stiffness[k],
+            );
+            *out = Load3 { f: l.force_i, ti: l.torque_i, tj: l.torque_j };
+        });
+        let loads = &self.loads;
+        let adj = &self.adjacency;
+        let e = &mut self.elements;
+        (e.force.par_iter_mut(), e.torque.par_iter_mut()).into_par_iter().with_min_len(MIN_LEN).enumerate().for_each(
+            |(k, (f, t))| {
+                let (mut fs, mut ts) = (DVec3::ZERO, DVec3::ZERO);
+                for inc in adj.of(k) {
+                    let l = &loads[inc.beam as usize];
+                    if inc.is_i {
+                        fs += l.f;
+                        ts += l.ti;
+                    } else {
+                        fs -= l.f;
+                        ts += l.tj;
+                    }
+                }
+                *f = fs;
+                *t = ts;
+            },
+        );
+    }
+
+    /// Second half kick (damping decay after it) and the health check. Returns the damping
+    /// dissipation [J] and the first bad element, if any.
+    fn kick_and_check(&mut self, dt: f64, decay: Option<f64>) -> (f64, Option<(usize, &'static str, f64)>) {
+        let e = &mut self.elements;
+        let results: Vec<(f64, Option<(usize, &'static str, f64)>)> = (
+            e.velocity.par_iter_mut(),
+            e.angular_velocity.par_iter_mut(),
+            (e.position.par_iter(), e.force.par_iter(), e.torque.par_iter()),
+            (e.mass.par_iter(), e.inertia.par_iter(), e.motion.par_iter(), e.radius.par_iter()),
+        )
+            .into_par_iter()
+            .enumerate()
+            .with_min_len(SUM_CHUNK)
+            .chunks(SUM_CHUNK)
+            .map(|chunk| {
+                let mut lost = 0.0;
+                let mut bad = None;
+                for (k, (v, w, (x, f, t), (m, i, motion, r))) in chunk {
+                    if *motion == Motion::Free {
+                        *v = half_kick(*v, *f, 1.0 / m, dt);
+                        *w = half_kick(*w, *t, 1.0 / i, dt);
+                        if let Some(c) = decay {
+                            lost += decay_energy(v, w, *m, *i, c);
+                        }
+                    }
+                    if bad.is_none() {
+                        bad = check(*x, *v, *w, *f, *t, *r, dt).map(|(q, val)| (k, q, val));
+                    }
+                }
+                (lost, bad)
+            })
+            .collect();
+        let lost = results.iter().map(|r| r.0).sum();
+        (lost, results.iter().find_map(|r| r.1))
+    }
+
+    fn take_snapshot(&mut self) {
+        let e = &self.elements;
+        self.snapshot = Some(Snapshot {
+            step: self.step,
+            time: self.time,
+            flows: self.flows,
+            position: e.position.clone(),
+            velocity: e.velocity.clone(),
+            orientation: e.orientation.clone(),
+            angular_velocity: e.angular_velocity.clone(),
+            force: e.force.clone(),
+            torque: e.torque.clone(),
+        });
+    }
+
+    fn restore(&mut self, s: Snapshot) {
+        self.step = s.step;
+        self.time = s.time;
+        self.flows = s.flows;
+        let e = &mut self.elements;
+        e.position = s.position;
+        e.velocity = s.velocity;
+        e.orientation = s.orientation;
+        e.angular_velocity = s.angular_velocity;
+        e.force = s.force;
+        e.torque = s.torque;
+    }
+
+    /// Translational and rotational kinetic energy [J].
+    pub fn kinetic_energy(&self) -> (f64, f64) {
+        let e = &self.elements;
+        let parts: Vec<(f64, f64)> = (e.velocity.par_iter(), e.angular_velocity.par_iter(), e.mass.par_iter(), e.inertia.par_iter())
+            .into_par_iter()
+            .with_min_len(SUM_CHUNK)
+            .chunks(SUM_CHUNK)
+            .map(|c| c.iter().fold((0.0, 0.0), |(a, b), (v, w, m, i)| (a + 0.5 * *m * v.length_squared(), b + 0.5 * *i * w.length_squared())))
+            .collect();
+        parts.iter().fold((0.0, 0.0), |(a, b), p| (a + p.0, b + p.1))
+    }
+
+    /// Strain energy of all beams, by mode [J].
+    pub fn strain_energy(&self) -> StrainEnergy {
+        let parts: Vec<StrainEnergy> = (0..self.beams.len())
+            .into_par_iter()
+            .with_min_len(SUM_CHUNK)
+            .chunks(SUM_CHUNK)
+            .map(|c| {
+                let mut s = StrainEnergy::default();
+                for k in c {
+                    s += self.beam_load(k).energy;
+                }
+                s
+            })
+            .collect();
+        let mut total = StrainEnergy::default();
+        for p in parts {
+            total += p;
+        }
+        total
+    }
+
+    /// The current load of beam `k`.
+    pub fn beam_load(&self, k: usize) -> BeamLoad {
+        let (e, b) = (&self.elements, &self.beams);
+        let (i, j) = (b.i[k] as usize, b.j[k] as usize);
+        beam_load(e.position[i], e.position[j], e.orientation[i] * b.rest_i[k], e.orientation[j] * b.rest_j[k], &b.stiffness[k])
+    }
+
+    /// All energies now [J].
+    pub fn energies(&self) -> Energies {
+        Energies::new(self.kinetic_energy(), self.strain_energy(), self.flows)
+    }
+}
+
+/// Applies the decay factor `c` to `v` and `ω`; returns the kinetic energy removed [J].
+#[inline]
+fn decay_energy(v: &mut DVec3, w: &mut DVec3, m: f64, i: f64, c: f64) -> f64 {
+    let before = 0.5 * (m * v.length_squared() + i * w.length_squared());
+    *v *= c;
+    *w *= c;
+    before * (1.0 - c * c)
+}
+
+/// Health of one element: non-finite values, or a velocity that moves it more than its radius
+/// in one step (an explosion).
+#[inline]
+fn check(x: DVec3, v: DVec3, w: DVec3, f: DVec3, t: DVec3, r: f64, dt: f64) -> Option<(&'static str, f64)> {
+    let named = [("position", x), ("velocity", v), ("angular velocity", w), ("force", f), ("torque", t)];
+    for (name, q) in named {
+        if !q.is_finite() {
+            let bad = [q.x, q.y, q.z].into_iter().find(|c| !c.is_finite()).unwrap_or(f64::NAN);
+            return Some((name, bad));
+        }
+    }
+    let speed = v.length();
+    if speed * dt > r || w.length() * dt > 1.0 {
+        return Some(if speed * dt > r { ("velocity", speed) } else { ("angular velocity", w.length()) });
+    }
+    None
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::dem::beams::BeamMaterial;
+
+    fn two_elements() -> World {
+        let mut e = ElementSet::default();
+        e.push(DVec3::ZERO, 0.5e-3, 1e-6);
+        e.push(DVec3::new(1e-3, 0.0, 0.0), 0.5e-3, 1e-6);
+        let mut b = BeamSet::default();
+        b.connect(&e, 0, 1, &BeamMaterial { young: 1e9, poisson: 0.3, radius_ratio: 0.5 });
+        World::new(e, b, 0.3)
+    }
+
+    #[test]
+    fn damping_removes_recorded_energy() {
+        let mut w = two_elements();
+        w.elements.velocity[1] = DVec3::new(0.01, 0.0, 0.0);
+        w.damping = Some(ViscousDamping { rate: 1e5 });
+        let e0 = w.energies().balance();
+        w.run(500);
+        let e = w.energies();
+        assert!(e.damping > 0.5 * e0, "damping took {} of {}", e.damping, e0);
+        assert!((e.balance() - e0).abs() < 1e-3 * e0);
+    }
+
+    #[test]
+    fn prescribed_motion_work_is_recorded() {
+        let mut w = two_elements();
+        w.elements.motion[1] = Motion::Prescribed(DVec3::new(1e-3, 0.0, 0.0));
+        w.elements.motion[0] = Motion::Fixed;
+        w.refresh_motions();
+        w.run(1000);
+        let e = w.energies();
+        // Pulling a spring from rest: the work done equals the strain energy stored
+        // (plus the constant kinetic energy of the driven element).
+        assert!(e.external_work > 0.0);
+        assert!((e.strain() - e.external_work).abs() < 1e-6 * e.external_work, "{} vs {}", e.strain(), e.external_work);
+    }
+}

@@ -1,0 +1,7 @@
+//! shellcrack: Discrete Element simulation of the dynamic fracture of thin hollow spheres.
+//!
+//! Elements (rigid spheres) are linked by cohesive Euler–Bernoulli beams; the solver core
+//! ([`dem`]) knows nothing about bevy or files. Scenes ([`scene`]) describe a run in RON;
+//! [`app`] runs the solver inside a bevy ECS app, headless or (feature `gui`) with a window.
+
+pub mod dem;
