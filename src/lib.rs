@@ -5,3 +5,8 @@
 //! [`app`] runs the solver inside a bevy ECS app, headless or (feature `gui`) with a window.
 
 pub mod dem;
+pub mod geometry;
+pub mod scene;
+pub mod output;
+pub mod app;
+pub mod bench;

@@ -1,1 +1,177 @@
-fn main() {}
+//! The `shellcrack` command line: view (default), run, check, bench.
+
+use clap::{Parser, Subcommand};
+use shellcrack::app::{HeadlessOptions, run_headless};
+use shellcrack::output::prepare_output_dir;
+use shellcrack::scene::{build_scene, load_scene};
+use std::io::IsTerminal;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+/// DEM simulation and visualiser of the dynamic fracture of thin hollow spheres.
+#[derive(Parser)]
+#[command(name = "shellcrack", version, about)]
+struct Cli {
+    #[command(subcommand)]
+    command: Option<Command>,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Open the interactive visualiser (the default command).
+    View {
+        /// scene file (default: the built-in scene)
+        scene: Option<PathBuf>,
+        /// override a scene field, e.g. --set time_step.safety=0.2 (repeatable)
+        #[arg(long = "set", value_name = "PATH=VALUE")]
+        set: Vec<String>,
+        /// save a screenshot to this PNG after --frames frames, then exit
+        #[arg(long, value_name = "PNG")]
+        screenshot: Option<PathBuf>,
+        /// frames to render before the screenshot
+        #[arg(long, default_value_t = 60)]
+        frames: u32,
+    },
+    /// Run a scene headless and write energies.csv and summary.json.
+    Run {
+        /// scene file (.ron)
+        scene: PathBuf,
+        /// output directory
+        #[arg(long)]
+        out: PathBuf,
+        /// overwrite a non-empty output directory
+        #[arg(long)]
+        force: bool,
+        /// override a scene field, e.g. --set time_step.safety=0.2 (repeatable)
+        #[arg(long = "set", value_name = "PATH=VALUE")]
+        set: Vec<String>,
+        /// solver threads (default: all cores)
+        #[arg(long)]
+        threads: Option<usize>,
+        /// no progress bar
+        #[arg(long)]
+        quiet: bool,
+    },
+    /// Validate a scene and print what it builds, without running it.
+    Check {
+        /// scene file (.ron)
+        scene: PathBuf,
+        /// override a scene field (repeatable)
+        #[arg(long = "set", value_name = "PATH=VALUE")]
+        set: Vec<String>,
+    },
+    /// Measure solver throughput on a random lattice with 1 thread and with all threads.
+    Bench {
+        /// elements in the bench lattice
+        #[arg(long, default_value_t = 60_000)]
+        elements: usize,
+        /// steps timed per stage
+        #[arg(long, default_value_t = 200)]
+        steps: u64,
+        /// print JSON (a list, one object per thread count)
+        #[arg(long)]
+        json: bool,
+    },
+}
+
+/// Exit codes: 1 other failure, 2 bad input, 3 the simulation blew up.
+fn fail(code: u8, msg: impl std::fmt::Display) -> ExitCode {
+    eprintln!("error: {msg}");
+    ExitCode::from(code)
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match cli.command.unwrap_or(Command::View { scene: None, set: vec![], screenshot: None, frames: 60 }) {
+        Command::Run { scene, out, force, set, threads, quiet } => {
+            if let Some(t) = threads
+                && let Err(e) = rayon::ThreadPoolBuilder::new().num_threads(t).build_global()
+            {
+                return fail(1, format!("cannot start {t} threads: {e}"));
+            }
+            let loaded = match load_scene(&scene, &set) {
+                Ok(l) => l,
+                Err(e) => return fail(2, e),
+            };
+            let built = match build_scene(&loaded) {
+                Ok(b) => b,
+                Err(e) => return fail(2, e),
+            };
+            if let Err(e) = prepare_output_dir(&out, force) {
+                return fail(1, e);
+            }
+            let progress = !quiet && std::io::stderr().is_terminal();
+            let outcome = run_headless(built, &HeadlessOptions { progress });
+            if let Err(e) = outcome.write(&out) {
+                return fail(1, format!("cannot write results to {}: {e}", out.display()));
+            }
+            let s = &outcome.summary;
+            if let Some(msg) = &s.message {
+                return fail(3, format!("{msg}\n(results up to that state written to {})", out.display()));
+            }
+            println!(
+                "{}: {} elements, {} beams, dt = {:.3e} s, {} steps in {:.2} s ({:.3e} beam-steps/s), energy balance error {:.2e}; results in {}",
+                scene.display(),
+                s.elements,
+                s.beams,
+                s.dt,
+                s.steps,
+                s.wall_time_s,
+                s.beam_steps_per_s,
+                s.energy_balance_error,
+                out.display()
+            );
+            ExitCode::SUCCESS
+        }
+        Command::Check { scene, set } => {
+            let loaded = match load_scene(&scene, &set) {
+                Ok(l) => l,
+                Err(e) => return fail(2, e),
+            };
+            match build_scene(&loaded) {
+                Ok(b) => {
+                    println!(
+                        "{}: valid; {} elements, {} beams, dt = {:.3e} s (critical {:.3e} s), {} steps",
+                        scene.display(),
+                        b.world.elements.len(),
+                        b.world.beams.len(),
+                        b.world.dt,
+                        b.world.dt_critical,
+                        b.steps
+                    );
+                    ExitCode::SUCCESS
+                }
+                Err(e) => fail(2, e),
+            }
+        }
+        Command::Bench { elements, steps, json } => {
+            if elements == 0 || steps == 0 {
+                return fail(2, "--elements and --steps must be at least 1");
+            }
+            let results = shellcrack::bench::run_bench(elements, steps);
+            if json {
+                println!("{}", serde_json::to_string_pretty(&results).expect("serialises"));
+            } else {
+                print!("{}", shellcrack::bench::format_bench(&results));
+            }
+            ExitCode::SUCCESS
+        }
+        Command::View { scene, set, screenshot, frames } => view(scene, set, screenshot, frames),
+    }
+}
+
+#[cfg(feature = "gui")]
+fn view(scene: Option<PathBuf>, set: Vec<String>, screenshot: Option<PathBuf>, frames: u32) -> ExitCode {
+    match shellcrack::app::view::run_viewer(scene, set, screenshot, frames) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => fail(2, e),
+    }
+}
+
+#[cfg(not(feature = "gui"))]
+fn view(_: Option<PathBuf>, _: Vec<String>, _: Option<PathBuf>, _: u32) -> ExitCode {
+    fail(
+        2,
+        "this build has no visualiser (built without the `gui` feature); run scenes headless with `shellcrack run <scene.ron> --out <dir>`",
+    )
+}

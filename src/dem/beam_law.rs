@@ -106,6 +106,16 @@ pub fn small_rotation(q: DQuat) -> DVec3 {
     if q.w >= 0.0 { 2.0 * v } else { -2.0 * v }
 }
 
+/// `small_rotation(a⁻¹ b)` for unit quaternions, without forming the scalar part's product
+/// beyond its sign.
+#[inline]
+pub fn relative_small_rotation(a: DQuat, b: DQuat) -> DVec3 {
+    let (av, bv) = (DVec3::new(a.x, a.y, a.z), DVec3::new(b.x, b.y, b.z));
+    let w = a.w * b.w + av.dot(bv);
+    let v = a.w * bv - b.w * av - av.cross(bv);
+    if w >= 0.0 { 2.0 * v } else { -2.0 * v }
+}
+
 /// Rest-frame rotation of a beam whose chord points along `dir` (unit): any rotation taking
 /// the local x axis to `dir`.
 pub fn rest_frame(dir: DVec3) -> DQuat {
@@ -125,9 +135,8 @@ pub fn beam_load(xi: DVec3, xj: DVec3, qi_end: DQuat, qj_end: DQuat, k: &BeamSti
     let qj_h = if qi_end.dot(qj_end) < 0.0 { -qj_end } else { qj_end };
     let qm = (qi_end + qj_h).normalize();
     let qc = DQuat::from_rotation_arc(qm * DVec3::X, e) * qm;
-    let qc_inv = qc.conjugate();
-    let ti = small_rotation(qc_inv * qi_end);
-    let tj = small_rotation(qc_inv * qj_h);
+    let ti = relative_small_rotation(qc, qi_end);
+    let tj = relative_small_rotation(qc, qj_h);
 
     let stretch = len - k.l0;
     let n = k.k_axial * stretch;
@@ -460,6 +469,16 @@ mod tests {
         let p = 1e-4 * s.k.k_axial * l;
         let (u, _) = cantilever(&s, DVec3::new(p, 0.0, 0.0), DVec3::ZERO);
         assert!(close(u.x, p / s.k.k_axial, 1e-6));
+    }
+
+    #[test]
+    fn relative_rotation_matches_the_quaternion_product() {
+        let mut rng = ChaCha8Rng::seed_from_u64(8);
+        for _ in 0..100 {
+            let (a, b) = (rand_quat(&mut rng), rand_quat(&mut rng));
+            let d = relative_small_rotation(a, b) - small_rotation(a.conjugate() * b);
+            assert!(d.length() < 1e-14);
+        }
     }
 
     #[test]

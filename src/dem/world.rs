@@ -188,14 +188,14 @@ impl World {
         let decay = self.damping.map(|d| (-0.5 * d.rate * dt).exp());
         let mut damped = self.kick_drift(dt, decay);
         let old_driven: Vec<DVec3> = self.driven.iter().map(|&k| self.elements.force[k as usize]).collect();
-        self.compute_forces();
+        self.compute_beam_loads();
+        let (d2, bad) = self.gather_kick_check(Some((dt, decay)));
         // External work of prescribed motions: the agent supplies −F_internal (trapezoid rule).
         for (n, &k) in self.driven.iter().enumerate() {
             let k = k as usize;
             let f_avg = 0.5 * (old_driven[n] + self.elements.force[k]);
             self.flows.external_work -= f_avg.dot(self.elements.velocity[k]) * dt;
         }
-        let (d2, bad) = self.kick_and_check(dt, decay);
         damped += d2;
         self.flows.damping += damped;
         self.step += 1;
@@ -213,35 +213,36 @@ impl World {
         true
     }
 
-    /// First half kick (with damping decay first) and drift. Returns the damping dissipation [J].
-    fn kick_drift(&mut self, dt: f64, decay: Option<f64>) -> f64 {
+    /// Stage 1 of a step (public for benchmarks): first half kick (damping decay first) and
+    /// drift. Returns the damping dissipation [J].
+    pub fn kick_drift(&mut self, dt: f64, decay: Option<f64>) -> f64 {
         let e = &mut self.elements;
-        let dissipated: Vec<f64> = (
-            e.position.par_iter_mut(),
-            e.velocity.par_iter_mut(),
-            e.orientation.par_iter_mut(),
-            e.angular_velocity.par_iter_mut(),
-            (e.force.par_iter(), e.torque.par_iter()),
-            (e.mass.par_iter(), e.inertia.par_iter(), e.motion.par_iter()),
-        )
-            .into_par_iter()
-            .with_min_len(SUM_CHUNK)
-            .chunks(SUM_CHUNK)
-            .map(|chunk| {
+        let dissipated: Vec<f64> = e
+            .position
+            .par_chunks_mut(SUM_CHUNK)
+            .zip(e.velocity.par_chunks_mut(SUM_CHUNK))
+            .zip(e.orientation.par_chunks_mut(SUM_CHUNK))
+            .zip(e.angular_velocity.par_chunks_mut(SUM_CHUNK))
+            .enumerate()
+            .map(|(c, (((xs, vs), qs), ws))| {
+                let base = c * SUM_CHUNK;
                 let mut lost = 0.0;
-                for (x, v, q, w, (f, t), (m, i, motion)) in chunk {
-                    match motion {
+                for k in 0..xs.len() {
+                    let g = base + k;
+                    let (x, v, q, w) = (&mut xs[k], &mut vs[k], &mut qs[k], &mut ws[k]);
+                    match e.motion[g] {
                         Motion::Free => {
+                            let (m, i) = (e.mass[g], e.inertia[g]);
                             if let Some(c) = decay {
-                                lost += decay_energy(v, w, *m, *i, c);
+                                lost += decay_energy(v, w, m, i, c);
                             }
-                            *v = half_kick(*v, *f, 1.0 / m, dt);
-                            *w = half_kick(*w, *t, 1.0 / i, dt);
+                            *v = half_kick(*v, e.force[g], 1.0 / m, dt);
+                            *w = half_kick(*w, e.torque[g], 1.0 / i, dt);
                             *x = drift(*x, *v, dt);
                             *q = rotate(*q, *w, dt);
                         }
                         Motion::Fixed => {}
-                        Motion::Prescribed(vp) => *x = drift(*x, *vp, dt),
+                        Motion::Prescribed(vp) => *x = drift(*x, vp, dt),
                     }
                 }
                 lost
@@ -252,6 +253,12 @@ impl World {
 
     /// Computes every beam's load and gathers the element forces and torques.
     pub fn compute_forces(&mut self) {
+        self.compute_beam_loads();
+        self.gather_kick_check(None);
+    }
+
+    /// Stage 2 of a step: every beam's load into its own slot.
+    pub fn compute_beam_loads(&mut self) {
         let e = &self.elements;
         let b = &self.beams;
         self.loads.par_iter_mut().with_min_len(MIN_LEN).enumerate().for_each(|(k, out)| {
@@ -265,55 +272,54 @@ impl World {
             );
             *out = Load3 { f: l.force_i, ti: l.torque_i, tj: l.torque_j };
         });
+    }
+
+    /// Stage 3 of a step (public for benchmarks): each element sums its beams' loads in
+    /// adjacency order; then, when `kick` is given as `(dt, decay)`, the second half kick
+    /// (damping decay after it) and the health check. Returns the damping dissipation [J]
+    /// and the first bad element.
+    pub fn gather_kick_check(&mut self, kick: Option<(f64, Option<f64>)>) -> (f64, Option<(usize, &'static str, f64)>) {
         let loads = &self.loads;
         let adj = &self.adjacency;
         let e = &mut self.elements;
-        (e.force.par_iter_mut(), e.torque.par_iter_mut()).into_par_iter().with_min_len(MIN_LEN).enumerate().for_each(
-            |(k, (f, t))| {
-                let (mut fs, mut ts) = (DVec3::ZERO, DVec3::ZERO);
-                for inc in adj.of(k) {
-                    let l = &loads[inc.beam as usize];
-                    if inc.is_i {
-                        fs += l.f;
-                        ts += l.ti;
-                    } else {
-                        fs -= l.f;
-                        ts += l.tj;
-                    }
-                }
-                *f = fs;
-                *t = ts;
-            },
-        );
-    }
-
-    /// Second half kick (damping decay after it) and the health check. Returns the damping
-    /// dissipation [J] and the first bad element, if any.
-    fn kick_and_check(&mut self, dt: f64, decay: Option<f64>) -> (f64, Option<(usize, &'static str, f64)>) {
-        let e = &mut self.elements;
-        let results: Vec<(f64, Option<(usize, &'static str, f64)>)> = (
-            e.velocity.par_iter_mut(),
-            e.angular_velocity.par_iter_mut(),
-            (e.position.par_iter(), e.force.par_iter(), e.torque.par_iter()),
-            (e.mass.par_iter(), e.inertia.par_iter(), e.motion.par_iter(), e.radius.par_iter()),
-        )
-            .into_par_iter()
+        let results: Vec<(f64, Option<(usize, &'static str, f64)>)> = e
+            .force
+            .par_chunks_mut(SUM_CHUNK)
+            .zip(e.torque.par_chunks_mut(SUM_CHUNK))
+            .zip(e.velocity.par_chunks_mut(SUM_CHUNK))
+            .zip(e.angular_velocity.par_chunks_mut(SUM_CHUNK))
             .enumerate()
-            .with_min_len(SUM_CHUNK)
-            .chunks(SUM_CHUNK)
-            .map(|chunk| {
+            .map(|(c, (((fs, ts), vs), ws))| {
+                let base = c * SUM_CHUNK;
                 let mut lost = 0.0;
                 let mut bad = None;
-                for (k, (v, w, (x, f, t), (m, i, motion, r))) in chunk {
-                    if *motion == Motion::Free {
-                        *v = half_kick(*v, *f, 1.0 / m, dt);
-                        *w = half_kick(*w, *t, 1.0 / i, dt);
+                for k in 0..fs.len() {
+                    let g = base + k;
+                    let (mut f, mut t) = (DVec3::ZERO, DVec3::ZERO);
+                    for inc in adj.of(g) {
+                        let l = &loads[inc.beam as usize];
+                        if inc.is_i {
+                            f += l.f;
+                            t += l.ti;
+                        } else {
+                            f -= l.f;
+                            t += l.tj;
+                        }
+                    }
+                    fs[k] = f;
+                    ts[k] = t;
+                    let Some((dt, decay)) = kick else { continue };
+                    let (v, w) = (&mut vs[k], &mut ws[k]);
+                    if e.motion[g] == Motion::Free {
+                        let (m, i) = (e.mass[g], e.inertia[g]);
+                        *v = half_kick(*v, f, 1.0 / m, dt);
+                        *w = half_kick(*w, t, 1.0 / i, dt);
                         if let Some(c) = decay {
-                            lost += decay_energy(v, w, *m, *i, c);
+                            lost += decay_energy(v, w, m, i, c);
                         }
                     }
                     if bad.is_none() {
-                        bad = check(*x, *v, *w, *f, *t, *r, dt).map(|(q, val)| (k, q, val));
+                        bad = check(e.position[g], *v, *w, f, t, e.radius[g], dt).map(|(q, val)| (g, q, val));
                     }
                 }
                 (lost, bad)

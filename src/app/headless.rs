@@ -1,0 +1,105 @@
+//! Headless runs: the same ECS app and `SimPlugin` as the visualiser, without window or
+//! renderer, driven by `app.update()` until the scene's step count is reached.
+
+use super::sim::{SimPlugin, Simulation};
+use crate::dem::Status;
+use crate::output::{Summary, write_energies, write_summary};
+use crate::scene::Built;
+use bevy::prelude::*;
+use bevy::time::TimeUpdateStrategy;
+use std::path::Path;
+
+/// How to run.
+#[derive(Clone, Debug, Default)]
+pub struct HeadlessOptions {
+    /// draw a progress bar on the terminal
+    pub progress: bool,
+}
+
+/// What a headless run produced.
+#[derive(Debug)]
+pub struct RunOutcome {
+    /// the final simulation state
+    pub sim: Simulation,
+    /// the summary written to summary.json
+    pub summary: Summary,
+}
+
+impl RunOutcome {
+    /// True when the run blew up.
+    pub fn blew_up(&self) -> bool {
+        self.sim.world.status() != &Status::Running
+    }
+
+    /// Writes `energies.csv` and `summary.json` into `dir`.
+    pub fn write(&self, dir: &Path) -> std::io::Result<()> {
+        write_energies(&dir.join("energies.csv"), &self.sim.rows)?;
+        write_summary(&dir.join("summary.json"), &self.summary)
+    }
+}
+
+/// A bevy app with `SimPlugin` and no window: each `update()` runs `FixedUpdate` once.
+pub fn headless_app(sim: Simulation) -> App {
+    let mut app = App::new();
+    app.add_plugins(bevy::time::TimePlugin)
+        .insert_resource(TimeUpdateStrategy::FixedTimesteps(1))
+        .add_plugins(SimPlugin)
+        .insert_resource(sim);
+    app
+}
+
+/// Runs a built scene to its end in the headless app.
+pub fn run_headless(built: Built, opts: &HeadlessOptions) -> RunOutcome {
+    let beams = built.world.beams.len().max(1) as u64;
+    let total = built.steps;
+    let mut sim = Simulation::new(built.world, built.record_every, Some(total));
+    // About 2 million beam-steps per tick keeps the progress bar lively at little overhead.
+    sim.playback.steps_per_tick = (2_000_000 / beams).clamp(1, 100_000);
+    let mut app = headless_app(sim);
+    let bar = if opts.progress { indicatif::ProgressBar::new(total) } else { indicatif::ProgressBar::hidden() };
+    bar.set_style(
+        indicatif::ProgressStyle::with_template("{spinner} [{elapsed_precise}] {bar:40} {pos}/{len} steps ({per_sec}, eta {eta})")
+            .expect("valid template"),
+    );
+    loop {
+        app.update();
+        let sim = app.world().resource::<Simulation>();
+        bar.set_position(sim.world.step);
+        if sim.finished() {
+            break;
+        }
+    }
+    bar.finish_and_clear();
+    let sim = app.world_mut().remove_resource::<Simulation>().expect("simulation resource");
+    let summary = summarise(&built.name, &sim);
+    RunOutcome { sim, summary }
+}
+
+/// The summary of a simulation's state.
+pub fn summarise(name: &str, sim: &Simulation) -> Summary {
+    let w = &sim.world;
+    let (status, message) = match w.status() {
+        Status::Running => ("completed".to_string(), None),
+        Status::BlownUp(b) => ("blown_up".to_string(), Some(b.to_string())),
+    };
+    let wall = sim.step_wall_s;
+    let energies = sim.rows.last().map(|r| r.energies).unwrap_or_else(|| w.energies());
+    Summary {
+        scene: name.to_string(),
+        elements: w.elements.len(),
+        beams: w.beams.len(),
+        dt: w.dt,
+        dt_critical: w.dt_critical,
+        safety: w.dt / w.dt_critical,
+        steps: w.step,
+        simulated_time_s: w.time,
+        wall_time_s: wall,
+        steps_per_s: if wall > 0.0 { w.step as f64 / wall } else { 0.0 },
+        beam_steps_per_s: if wall > 0.0 { (w.step * w.beams.len() as u64) as f64 / wall } else { 0.0 },
+        threads: rayon::current_num_threads(),
+        energies,
+        energy_balance_error: sim.balance.relative_error(),
+        status,
+        message,
+    }
+}

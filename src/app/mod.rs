@@ -1,0 +1,8 @@
+//! The bevy layer: `SimPlugin` runs the DEM step in `FixedUpdate`, headless or under the
+//! visualiser (feature `gui`).
+
+pub mod headless;
+pub mod sim;
+
+pub use headless::{HeadlessOptions, RunOutcome, run_headless};
+pub use sim::{Playback, SimPlugin, Simulation};

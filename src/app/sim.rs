@@ -1,0 +1,117 @@
+//! `SimPlugin` and the `Simulation` resource: the DEM world inside the ECS, stepped by a
+//! `FixedUpdate` system under playback control (pause, single step, steps per tick), with the
+//! energy recorder. The physical time step is the world's; playback only says how many
+//! steps run per fixed tick.
+
+use crate::dem::{BalanceTracker, Status, World};
+use crate::output::EnergyRow;
+use bevy::prelude::*;
+
+/// Playback controls, separate from the physical time step.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Playback {
+    /// no steps while paused (except requested single steps)
+    pub paused: bool,
+    /// DEM steps per fixed tick while running
+    pub steps_per_tick: u64,
+    /// single steps requested while paused
+    pub pending_steps: u64,
+}
+
+impl Default for Playback {
+    fn default() -> Self {
+        Self { paused: false, steps_per_tick: 10, pending_steps: 0 }
+    }
+}
+
+/// The simulation state as a bevy resource.
+#[derive(Resource, Debug)]
+pub struct Simulation {
+    /// the DEM world
+    pub world: World,
+    /// playback controls
+    pub playback: Playback,
+    /// stop after this many steps (None: run until paused)
+    pub target_steps: Option<u64>,
+    /// record energies every this many steps
+    pub record_every: u64,
+    /// recorded rows
+    pub rows: Vec<EnergyRow>,
+    /// balance error tracker over the recorded rows
+    pub balance: BalanceTracker,
+    /// wall time spent in DEM steps [s]
+    pub step_wall_s: f64,
+}
+
+impl Simulation {
+    /// Wraps a world; records its initial energies.
+    pub fn new(world: World, record_every: u64, target_steps: Option<u64>) -> Self {
+        let mut s = Self {
+            world,
+            playback: Playback::default(),
+            target_steps,
+            record_every: record_every.max(1),
+            rows: Vec::new(),
+            balance: BalanceTracker::default(),
+            step_wall_s: 0.0,
+        };
+        s.record();
+        s
+    }
+
+    /// True when the target step count is reached or the run blew up.
+    pub fn finished(&self) -> bool {
+        self.world.status() != &Status::Running || self.target_steps.is_some_and(|t| self.world.step >= t)
+    }
+
+    /// Records the current energies.
+    pub fn record(&mut self) {
+        let energies = self.world.energies();
+        self.balance.record(&energies);
+        self.rows.push(EnergyRow { step: self.world.step, time: self.world.time, energies, balance_error: self.balance.current_relative_error() });
+    }
+
+    /// Runs up to `n` steps, recording at every multiple of `record_every`.
+    pub fn advance(&mut self, mut n: u64) {
+        if let Some(t) = self.target_steps {
+            n = n.min(t.saturating_sub(self.world.step));
+        }
+        let start = std::time::Instant::now();
+        while n > 0 && self.world.status() == &Status::Running {
+            let to_boundary = self.record_every - self.world.step % self.record_every;
+            let k = n.min(to_boundary);
+            let before = self.world.step;
+            self.world.run(k);
+            let done = self.world.step.saturating_sub(before);
+            if self.world.status() != &Status::Running {
+                break;
+            }
+            n -= done;
+            if self.world.step % self.record_every == 0 || self.target_steps == Some(self.world.step) {
+                self.record();
+            }
+        }
+        self.step_wall_s += start.elapsed().as_secs_f64();
+    }
+}
+
+/// Adds the fixed-timestep DEM system. Insert a [`Simulation`] resource to give it a world.
+pub struct SimPlugin;
+
+impl Plugin for SimPlugin {
+    fn build(&self, app: &mut App) {
+        app.add_systems(FixedUpdate, step_simulation);
+    }
+}
+
+/// The `FixedUpdate` system: the steps that playback asks for this tick.
+pub fn step_simulation(sim: Option<ResMut<Simulation>>) {
+    let Some(mut sim) = sim else { return };
+    if sim.finished() {
+        return;
+    }
+    let n = if sim.playback.paused { std::mem::take(&mut sim.playback.pending_steps) } else { sim.playback.steps_per_tick };
+    if n > 0 {
+        sim.advance(n);
+    }
+}

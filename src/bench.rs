@@ -1,0 +1,178 @@
+//! Throughput benchmark: a random beam lattice (jittered simple cubic, radius dispersion
+//! ±20 %, each element bonded to its grid neighbours: about 3 beams per element) stepped with
+//! 1 thread and with all threads, timing the force stage, the integration stage and the
+//! whole step, beside a trivially parallel loop that shows what speed-up the machine gives.
+
+use crate::dem::{BeamMaterial, BeamSet, ElementSet, World};
+use crate::geometry::jittered_cubic;
+use serde::Serialize;
+use std::time::Instant;
+
+/// Figures for one thread count.
+#[derive(Clone, Debug, Serialize)]
+pub struct BenchResult {
+    /// worker threads
+    pub threads: usize,
+    /// elements
+    pub elements: usize,
+    /// beams
+    pub beams: usize,
+    /// steps timed per stage
+    pub steps: u64,
+    /// beam loads computed per second (the gather is part of the integration stage)
+    pub force_beam_steps_per_s: f64,
+    /// elements integrated (load gather, both half kicks, drift, check) per second
+    pub integrate_element_steps_per_s: f64,
+    /// beams × whole steps per second
+    pub step_beam_steps_per_s: f64,
+    /// iterations per second of a trivially parallel reference loop
+    pub reference_items_per_s: f64,
+}
+
+/// The bench lattice: about `n` elements of 1 mm spacing, E_μ = 4.5 GPa, r_μ = 0.6.
+pub fn bench_world(n: usize) -> World {
+    let a = 1e-3;
+    let arr = jittered_cubic(n, a, 0.1, 0.2, 42);
+    let side = (n as f64).cbrt().round().max(1.0) as usize;
+    let mut e = ElementSet::default();
+    let rho = 2150.0 * a * a * a;
+    for (x, r) in arr.centres.iter().zip(&arr.radii) {
+        let vol = 4.0 / 3.0 * std::f64::consts::PI * r.powi(3);
+        e.push(*x, *r, rho * vol / (4.0 / 3.0 * std::f64::consts::PI * (0.5 * a).powi(3)));
+    }
+    let m = BeamMaterial { young: 4.5e9, poisson: 0.3, radius_ratio: 0.6 };
+    let mut b = BeamSet::default();
+    let len = e.len();
+    for k in 0..len {
+        let (ix, iy) = (k % side, (k / side) % side);
+        for (ok, step) in [(ix + 1 < side, 1), (iy + 1 < side, side), (true, side * side)] {
+            if ok && k + step < len {
+                b.connect(&e, k, k + step, &m);
+            }
+        }
+    }
+    // Some motion so that every beam is loaded.
+    crate::scene::build::apply_initial(
+        &[crate::scene::schema::InitialField::Random { region: crate::scene::schema::Region::All, amplitude: 1e-3, seed: 1 }],
+        &mut e,
+    );
+    World::new(e, b, 0.3)
+}
+
+fn reference_loop(data: &mut [f64]) {
+    use rayon::prelude::*;
+    data.par_iter_mut().with_min_len(1024).for_each(|x| {
+        let mut y = *x;
+        for _ in 0..64 {
+            y = (y * 1.000_001 + 0.5).sqrt();
+        }
+        *x = y;
+    });
+}
+
+/// Best wall time of `reps` runs of `f` [s]: the machine is shared, the best run is the
+/// least disturbed.
+fn best_of(reps: usize, mut f: impl FnMut()) -> f64 {
+    (0..reps)
+        .map(|_| {
+            let t = Instant::now();
+            f();
+            t.elapsed().as_secs_f64()
+        })
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// Times each stage for `steps` steps in a pool of `threads` threads (best of 3).
+pub fn bench_threads(world: &World, threads: usize, steps: u64) -> BenchResult {
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().expect("thread pool");
+    pool.install(|| {
+        let mut w = world.clone();
+        let (nb, ne) = (w.beams.len() as f64, w.elements.len() as f64);
+        let dt = w.dt;
+        w.run(10); // warm up
+        let force = best_of(3, || {
+            for _ in 0..steps {
+                w.compute_beam_loads();
+            }
+        });
+        let integrate = best_of(3, || {
+            for _ in 0..steps {
+                w.kick_drift(dt, None);
+                w.gather_kick_check(Some((dt, None)));
+            }
+        });
+        let mut w = world.clone();
+        let whole = best_of(3, || {
+            w.run(steps);
+        });
+        let mut data: Vec<f64> = (0..w.elements.len()).map(|k| k as f64).collect();
+        let ref_steps = steps.min(200);
+        let reference = best_of(3, || {
+            for _ in 0..ref_steps {
+                reference_loop(&mut data);
+            }
+        });
+        std::hint::black_box(&data);
+        let s = steps as f64;
+        BenchResult {
+            threads,
+            elements: ne as usize,
+            beams: nb as usize,
+            steps,
+            force_beam_steps_per_s: nb * s / force,
+            integrate_element_steps_per_s: ne * s / integrate,
+            step_beam_steps_per_s: nb * s / whole,
+            reference_items_per_s: data.len() as f64 * ref_steps as f64 / reference,
+        }
+    })
+}
+
+/// Runs the benchmark with 1 thread and with all available threads.
+pub fn run_bench(n: usize, steps: u64) -> Vec<BenchResult> {
+    let world = bench_world(n);
+    let all = std::thread::available_parallelism().map_or(1, |p| p.get());
+    let mut counts = vec![1];
+    if all > 1 {
+        counts.push(all);
+    }
+    counts.into_iter().map(|t| bench_threads(&world, t, steps)).collect()
+}
+
+/// A plain-text table of bench results, with the speed-ups relative to the first row.
+pub fn format_bench(results: &[BenchResult]) -> String {
+    let mut s = String::new();
+    if let Some(r) = results.first() {
+        s += &format!("lattice: {} elements, {} beams ({:.2} beams/element), {} steps per stage, best of 3\n", r.elements, r.beams, r.beams as f64 / r.elements as f64, r.steps);
+    }
+    s += "threads  force [beam-steps/s]  integrate [element-steps/s]  whole step [beam-steps/s]  reference loop [items/s]\n";
+    for r in results {
+        s += &format!(
+            "{:>7}  {:>20.3e}  {:>27.3e}  {:>25.3e}  {:>24.3e}\n",
+            r.threads, r.force_beam_steps_per_s, r.integrate_element_steps_per_s, r.step_beam_steps_per_s, r.reference_items_per_s
+        );
+    }
+    if let [one, .., many] = results {
+        s += &format!(
+            "speed-up 1 → {} threads: whole step {:.2}×, force {:.2}×, integrate {:.2}×; trivially parallel loop {:.2}×\n",
+            many.threads,
+            many.step_beam_steps_per_s / one.step_beam_steps_per_s,
+            many.force_beam_steps_per_s / one.force_beam_steps_per_s,
+            many.integrate_element_steps_per_s / one.integrate_element_steps_per_s,
+            many.reference_items_per_s / one.reference_items_per_s
+        );
+    }
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn bench_lattice_has_about_three_beams_per_element() {
+        let w = bench_world(8000);
+        assert_eq!(w.elements.len(), 8000);
+        let per = w.beams.len() as f64 / 8000.0;
+        assert!(per > 2.7 && per <= 3.0, "{per}");
+    }
+}

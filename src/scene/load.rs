@@ -1,0 +1,384 @@
+//! Reading scenes: RON parsing, command-line overrides (`--set path=value`) and validation,
+//! with errors that name the file, the line and the field.
+
+use super::schema::{Damping, Geometry, InitialField, Region, RunLength, SCENE_VERSION, Scene};
+use std::path::{Path, PathBuf};
+
+/// Why a scene cannot be used.
+#[derive(Debug, thiserror::Error)]
+pub enum SceneError {
+    /// the file could not be read
+    #[error("{file}: cannot read: {source}")]
+    Io {
+        /// file
+        file: PathBuf,
+        /// cause
+        source: std::io::Error,
+    },
+    /// RON syntax error, unknown field, wrong type
+    #[error("{file}:{line}:{column}: {message}")]
+    Syntax {
+        /// file
+        file: PathBuf,
+        /// 1-based line
+        line: usize,
+        /// 1-based column
+        column: usize,
+        /// what is wrong
+        message: String,
+    },
+    /// a version this build does not read
+    #[error("{file}: version: unsupported scene version {found}; this build reads version {SCENE_VERSION}")]
+    Version {
+        /// file
+        file: PathBuf,
+        /// the version found
+        found: u32,
+    },
+    /// a value outside its physical range
+    #[error("{file}{}: {field}: {message}", line.map(|l| format!(":{l}")).unwrap_or_default())]
+    Invalid {
+        /// file
+        file: PathBuf,
+        /// line of the field, when it can be found
+        line: Option<usize>,
+        /// field path, e.g. `material.young`
+        field: String,
+        /// what is wrong
+        message: String,
+    },
+    /// a bad `--set` override
+    #[error("--set {spec}: {message}")]
+    Override {
+        /// the override as given
+        spec: String,
+        /// what is wrong
+        message: String,
+    },
+    /// a problem in a referenced file (element list)
+    #[error("{file}:{line}: {message}")]
+    Data {
+        /// file
+        file: PathBuf,
+        /// 1-based line (0 when not tied to a line)
+        line: usize,
+        /// what is wrong
+        message: String,
+    },
+}
+
+/// A scene and the file it came from.
+#[derive(Clone, Debug)]
+pub struct LoadedScene {
+    /// the scene, overrides applied and validated
+    pub scene: Scene,
+    /// the scene file (for error messages and relative paths)
+    pub file: PathBuf,
+}
+
+impl LoadedScene {
+    /// Resolves a path written in the scene relative to the scene file's folder.
+    pub fn resolve(&self, p: &str) -> PathBuf {
+        let p = Path::new(p);
+        if p.is_absolute() { p.to_path_buf() } else { self.file.parent().unwrap_or(Path::new(".")).join(p) }
+    }
+}
+
+/// Reads, overrides and validates a scene file.
+pub fn load_scene(file: &Path, overrides: &[String]) -> Result<LoadedScene, SceneError> {
+    let text = std::fs::read_to_string(file).map_err(|source| SceneError::Io { file: file.to_path_buf(), source })?;
+    parse_scene(&text, file, overrides)
+}
+
+/// Parses, overrides and validates scene text; `file` names it in errors.
+pub fn parse_scene(text: &str, file: &Path, overrides: &[String]) -> Result<LoadedScene, SceneError> {
+    let file = file.to_path_buf();
+    // Read the version first, so that a newer file says so rather than failing on new fields.
+    #[derive(serde::Deserialize)]
+    struct Probe {
+        #[serde(default)]
+        version: u32,
+    }
+    let syntax = |e: ron::error::SpannedError| SceneError::Syntax {
+        file: file.clone(),
+        line: e.span.start.line,
+        column: e.span.start.col,
+        message: e.code.to_string(),
+    };
+    let probe: Probe = ron::from_str(text).map_err(syntax)?;
+    match probe.version {
+        SCENE_VERSION => {}
+        0 => {
+            return Err(SceneError::Invalid { file, line: None, field: "version".into(), message: format!("missing; write `version: {SCENE_VERSION}`") });
+        }
+        found => return Err(SceneError::Version { file, found }),
+    }
+    let mut scene: Scene = ron::from_str(text).map_err(syntax)?;
+    if !overrides.is_empty() {
+        scene = apply_overrides(scene, overrides)?;
+    }
+    validate(&scene).map_err(|(field, message)| {
+        let line = find_line(text, &field);
+        SceneError::Invalid { file: file.clone(), line, field, message }
+    })?;
+    Ok(LoadedScene { scene, file })
+}
+
+/// The line of the last segment of `field` in the source, when it occurs once.
+fn find_line(text: &str, field: &str) -> Option<usize> {
+    let last = field.rsplit('.').next()?;
+    let name = last.split('[').next()?;
+    let hits: Vec<usize> = text
+        .lines()
+        .enumerate()
+        .filter(|(_, l)| {
+            let code = l.split("//").next().unwrap_or("");
+            code.match_indices(name).any(|(p, _)| {
+                let before = code[..p].chars().last();
+                let after = code[p + name.len()..].trim_start();
+                !before.is_some_and(|c| c.is_alphanumeric() || c == '_') && after.starts_with(':')
+            })
+        })
+        .map(|(n, _)| n + 1)
+        .collect();
+    (hits.len() == 1).then(|| hits[0])
+}
+
+/// Applies `path=value` overrides (value in RON syntax) through the scene's serde tree.
+pub fn apply_overrides(scene: Scene, overrides: &[String]) -> Result<Scene, SceneError> {
+    let mut tree = serde_json::to_value(&scene).expect("scenes serialise");
+    for spec in overrides {
+        let bad = |m: String| SceneError::Override { spec: spec.clone(), message: m };
+        let (path, value) = spec.split_once('=').ok_or_else(|| bad("expected path=value, e.g. time_step.safety=0.2".into()))?;
+        let value = parse_value(value.trim()).map_err(bad)?;
+        set_path(&mut tree, path.trim(), value).map_err(bad)?;
+        // Re-type after each override so a bad one is reported as itself.
+        let typed: Scene = serde_json::from_value(tree.clone()).map_err(|e| bad(format!("wrong type: {e}")))?;
+        tree = serde_json::to_value(&typed).expect("scenes serialise");
+    }
+    Ok(serde_json::from_value(tree).expect("checked above"))
+}
+
+/// Parses an override value: a RON number, bool, string, tuple or list, a bare identifier
+/// (an enum variant, e.g. `Fcc`), or `Variant(value)`.
+fn parse_value(s: &str) -> Result<serde_json::Value, String> {
+    let ident_end = s.find(|c: char| !(c.is_alphanumeric() || c == '_')).unwrap_or(s.len());
+    let (ident, rest) = s.split_at(ident_end);
+    if !ident.is_empty() && ident.chars().next().is_some_and(|c| c.is_ascii_uppercase()) {
+        if rest.is_empty() {
+            return Ok(serde_json::Value::String(ident.into()));
+        }
+        if let Some(inner) = rest.strip_prefix('(').and_then(|r| r.strip_suffix(')')) {
+            return Ok(serde_json::json!({ ident: parse_value(inner)? }));
+        }
+    }
+    if let Ok(v) = ron::from_str::<serde_json::Value>(s)
+        && !v.is_null()
+    {
+        return Ok(v);
+    }
+    Err(format!("cannot read value `{s}` (RON: a number, true/false, \"text\", (x, y, z), or a variant such as Fcc or Steps(1000))"))
+}
+
+fn set_path(tree: &mut serde_json::Value, path: &str, value: serde_json::Value) -> Result<(), String> {
+    let mut node = tree;
+    let segments: Vec<&str> = path.split('.').collect();
+    for (n, seg) in segments.iter().enumerate() {
+        let last = n + 1 == segments.len();
+        // Step through an enum tag (`{"Lattice": {...}}`) when the field is inside it.
+        let through_tag = matches!(&*node, serde_json::Value::Object(map)
+            if !map.contains_key(*seg)
+                && map.len() == 1
+                && map.keys().next().is_some_and(|k| k.starts_with(|c: char| c.is_ascii_uppercase())));
+        if through_tag {
+            node = node.as_object_mut().unwrap().values_mut().next().unwrap();
+        }
+        node = match node {
+            serde_json::Value::Object(map) => {
+                if !map.contains_key(*seg) {
+                    let mut fields: Vec<&String> = map.keys().collect();
+                    fields.sort();
+                    let names: Vec<&str> = fields.iter().map(|s| s.as_str()).collect();
+                    return Err(format!("no field `{seg}` here (fields: {})", names.join(", ")));
+                }
+                map.get_mut(*seg).unwrap()
+            }
+            serde_json::Value::Array(list) => {
+                let k: usize = seg.parse().map_err(|_| format!("`{seg}` is not an index into a list"))?;
+                let len = list.len();
+                list.get_mut(k).ok_or_else(|| format!("index {k} out of range (length {len})"))?
+            }
+            _ => return Err(format!("`{seg}`: the field before it has no fields")),
+        };
+        if last {
+            *node = value;
+            return Ok(());
+        }
+    }
+    Err("empty path".into())
+}
+
+type Check = Result<(), (String, String)>;
+
+fn positive(field: &str, v: f64) -> Check {
+    if v.is_finite() && v > 0.0 { Ok(()) } else { Err((field.into(), format!("must be positive and finite, got {v}"))) }
+}
+
+fn finite3(field: &str, v: &[f64; 3]) -> Check {
+    if v.iter().all(|c| c.is_finite()) { Ok(()) } else { Err((field.into(), format!("must be finite, got {v:?}"))) }
+}
+
+fn check_region(field: &str, r: &Region) -> Check {
+    match r {
+        Region::All => Ok(()),
+        Region::Box { min, max } => {
+            finite3(&format!("{field}.min"), min)?;
+            finite3(&format!("{field}.max"), max)?;
+            if (0..3).all(|k| min[k] <= max[k]) { Ok(()) } else { Err((format!("{field}.max"), format!("must be ≥ min in every component, got min {min:?}, max {max:?}"))) }
+        }
+        Region::Sphere { center, radius } => {
+            finite3(&format!("{field}.center"), center)?;
+            positive(&format!("{field}.radius"), *radius)
+        }
+        Region::Slab { min, max, .. } => {
+            if min.is_finite() && max.is_finite() && min <= max { Ok(()) } else { Err((format!("{field}.max"), format!("must be finite and ≥ min, got min {min}, max {max}"))) }
+        }
+    }
+}
+
+/// Checks every value against its physical range; returns the first problem as (field, message).
+pub fn validate(s: &Scene) -> Check {
+    let m = &s.material;
+    positive("material.young", m.young)?;
+    if !(m.poisson > -1.0 && m.poisson < 0.5) {
+        return Err(("material.poisson".into(), format!("must lie in (−1, 0.5), got {}", m.poisson)));
+    }
+    positive("material.radius_ratio", m.radius_ratio)?;
+    positive("material.density", m.density)?;
+    match &s.geometry {
+        Geometry::Lattice { size, spacing, origin, .. } => {
+            positive("geometry.spacing", *spacing)?;
+            for (k, c) in size.iter().enumerate() {
+                positive(&format!("geometry.size[{k}]"), *c)?;
+            }
+            finite3("geometry.origin", origin)?;
+        }
+        Geometry::ElementFile { path, volume, neighbour_gap } => {
+            if path.is_empty() {
+                return Err(("geometry.path".into(), "must name a file".into()));
+            }
+            if let Some(v) = volume {
+                positive("geometry.volume", *v)?;
+            }
+            if !(neighbour_gap.is_finite() && *neighbour_gap >= 0.0) {
+                return Err(("geometry.neighbour_gap".into(), format!("must be ≥ 0, got {neighbour_gap}")));
+            }
+        }
+    }
+    let safety = s.time_step.safety;
+    if !(safety > 0.0 && safety < 1.0) {
+        return Err(("time_step.safety".into(), format!("must lie in (0, 1) (dt = safety · Δt_c; 1 or more is unstable), got {safety}")));
+    }
+    for (n, f) in s.initial.iter().enumerate() {
+        let field = format!("initial[{n}]");
+        match f {
+            InitialField::Uniform { region, velocity } => {
+                check_region(&format!("{field}.region"), region)?;
+                finite3(&format!("{field}.velocity"), velocity)?;
+            }
+            InitialField::Random { region, amplitude, .. } => {
+                check_region(&format!("{field}.region"), region)?;
+                if !(amplitude.is_finite() && *amplitude >= 0.0) {
+                    return Err((format!("{field}.amplitude"), format!("must be ≥ 0, got {amplitude}")));
+                }
+            }
+            InitialField::Sine { region, direction, amplitude, wavelength, phase, .. } => {
+                check_region(&format!("{field}.region"), region)?;
+                finite3(&format!("{field}.direction"), direction)?;
+                if direction.iter().all(|c| *c == 0.0) {
+                    return Err((format!("{field}.direction"), "must not be zero".into()));
+                }
+                if !amplitude.is_finite() || !phase.is_finite() {
+                    return Err((format!("{field}.amplitude"), "must be finite".into()));
+                }
+                positive(&format!("{field}.wavelength"), *wavelength)?;
+            }
+            InitialField::Spin { region, center, omega } => {
+                check_region(&format!("{field}.region"), region)?;
+                finite3(&format!("{field}.center"), center)?;
+                finite3(&format!("{field}.omega"), omega)?;
+            }
+        }
+    }
+    for (n, g) in s.groups.iter().enumerate() {
+        check_region(&format!("groups[{n}].region"), &g.region)?;
+        if let super::schema::GroupMotion::Velocity(v) = &g.motion {
+            finite3(&format!("groups[{n}].motion"), v)?;
+        }
+    }
+    if let Some(Damping::Viscous { rate }) = &s.damping
+        && !(rate.is_finite() && *rate >= 0.0)
+    {
+        return Err(("damping.rate".into(), format!("must be ≥ 0, got {rate}")));
+    }
+    match s.run {
+        RunLength::Steps(0) => return Err(("run".into(), "Steps must be at least 1".into())),
+        RunLength::Duration(t) => positive("run", t)?,
+        RunLength::Steps(_) => {}
+    }
+    if s.record.every == 0 {
+        return Err(("record.every".into(), "must be at least 1".into()));
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const MINIMAL: &str = r#"(
+        version: 1,
+        material: (young: 1e9, poisson: 0.3, radius_ratio: 0.5, density: 1000.0),
+        geometry: Lattice(kind: SimpleCubic, size: (3e-3, 1e-3, 1e-3), spacing: 1e-3),
+        run: Steps(10),
+    )"#;
+
+    #[test]
+    fn minimal_scene_gets_defaults() {
+        let s = parse_scene(MINIMAL, Path::new("m.ron"), &[]).unwrap().scene;
+        assert_eq!(s.time_step.safety, 0.3);
+        assert_eq!(s.record.every, 100);
+    }
+
+    #[test]
+    fn overrides_reach_nested_and_enum_fields() {
+        let o = ["time_step.safety=0.2".to_string(), "geometry.spacing=2e-3".into(), "geometry.kind=Fcc".into(), "run=Steps(5)".into()];
+        let s = parse_scene(MINIMAL, Path::new("m.ron"), &o).unwrap().scene;
+        assert_eq!(s.time_step.safety, 0.2);
+        assert_eq!(s.run, RunLength::Steps(5));
+        match s.geometry {
+            Geometry::Lattice { spacing, kind, .. } => {
+                assert_eq!(spacing, 2e-3);
+                assert_eq!(kind, crate::geometry::LatticeKind::Fcc);
+            }
+            _ => panic!(),
+        }
+    }
+
+    #[test]
+    fn overrides_are_validated() {
+        let err = parse_scene(MINIMAL, Path::new("m.ron"), &["time_step.safety=1.5".into()]).unwrap_err().to_string();
+        assert!(err.contains("time_step.safety") && err.contains("(0, 1)"), "{err}");
+        let err = parse_scene(MINIMAL, Path::new("m.ron"), &["time_step.safty=0.1".into()]).unwrap_err().to_string();
+        assert!(err.contains("no field `safty`") && err.contains("safety"), "{err}");
+        let err = parse_scene(MINIMAL, Path::new("m.ron"), &["material.young=\"soft\"".into()]).unwrap_err().to_string();
+        assert!(err.contains("wrong type"), "{err}");
+    }
+
+    #[test]
+    fn invalid_value_names_field_and_line() {
+        let text = MINIMAL.replace("young: 1e9", "young: -1e9");
+        let err = parse_scene(&text, Path::new("m.ron"), &[]).unwrap_err().to_string();
+        assert_eq!(err, "m.ron:3: material.young: must be positive and finite, got -1000000000");
+    }
+}

@@ -1,0 +1,9 @@
+//! Scenes: the versioned RON schema, loading with clear errors, and scene → `World`.
+
+pub mod build;
+pub mod load;
+pub mod schema;
+
+pub use build::{Built, build_scene};
+pub use load::{LoadedScene, SceneError, load_scene, parse_scene};
+pub use schema::Scene;

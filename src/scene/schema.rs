@@ -1,0 +1,262 @@
+//! The RON scene schema, version 1. Every field is in SI units. See `scenes/` for examples.
+
+use crate::geometry::LatticeKind;
+use serde::{Deserialize, Serialize};
+
+/// The scene format version this build reads.
+pub const SCENE_VERSION: u32 = 1;
+
+/// A complete description of one run.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scene {
+    /// must be 1
+    pub version: u32,
+    /// short name, shown in outputs
+    #[serde(default)]
+    pub name: String,
+    /// what the scene is for
+    #[serde(default)]
+    pub description: String,
+    /// beam material (micro-parameters) and density
+    pub material: Material,
+    /// where the elements come from
+    pub geometry: Geometry,
+    /// time step control
+    #[serde(default)]
+    pub time_step: TimeStep,
+    /// initial velocity fields, applied in order (velocities add)
+    #[serde(default)]
+    pub initial: Vec<InitialField>,
+    /// fixed or driven element groups, applied in order (a later group wins)
+    #[serde(default)]
+    pub groups: Vec<Group>,
+    /// optional damping (quasi-static stages only; its dissipation is recorded)
+    #[serde(default)]
+    pub damping: Option<Damping>,
+    /// how long to run
+    pub run: RunLength,
+    /// what to record
+    #[serde(default)]
+    pub record: Record,
+}
+
+/// Beam micro-parameters and the material density.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Material {
+    /// beam Young's modulus `E_μ` [Pa]
+    pub young: f64,
+    /// beam Poisson ratio `ν_μ` [-], in (−1, 0.5)
+    pub poisson: f64,
+    /// beam radius over the mean element radius `r_μ` [-]
+    pub radius_ratio: f64,
+    /// material density ρ [kg/m³]; element masses are scaled so that the total is ρ·V_domain
+    pub density: f64,
+}
+
+/// Element sources.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub enum Geometry {
+    /// a regular lattice of touching spheres filling a box
+    Lattice {
+        /// lattice type
+        kind: LatticeKind,
+        /// box edge lengths [m]
+        size: [f64; 3],
+        /// cube edge of the lattice cell [m]
+        spacing: f64,
+        /// lower corner of the box [m]
+        #[serde(default)]
+        origin: [f64; 3],
+    },
+    /// elements listed in a text file, one `x y z radius` line each [m], `#` comments
+    ElementFile {
+        /// path, relative to the scene file
+        path: String,
+        /// volume of the domain the elements fill [m³]; without it the spheres get density ρ
+        #[serde(default)]
+        volume: Option<f64>,
+        /// beams join pairs closer than `(R_i + R_j)(1 + gap)` [-]
+        #[serde(default = "default_gap")]
+        neighbour_gap: f64,
+    },
+}
+
+fn default_gap() -> f64 {
+    0.05
+}
+
+/// Time step control.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TimeStep {
+    /// `dt = safety · Δt_c` [-], in (0, 1); default 0.3
+    #[serde(default = "default_safety")]
+    pub safety: f64,
+}
+
+fn default_safety() -> f64 {
+    0.3
+}
+
+impl Default for TimeStep {
+    fn default() -> Self {
+        Self { safety: default_safety() }
+    }
+}
+
+/// An axis of the scene frame.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Axis {
+    /// x
+    X,
+    /// y
+    Y,
+    /// z
+    Z,
+}
+
+impl Axis {
+    /// 0, 1 or 2.
+    pub fn index(self) -> usize {
+        self as usize
+    }
+}
+
+/// A region of space that selects elements by their centre.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub enum Region {
+    /// every element
+    All,
+    /// axis-aligned box [m]
+    Box {
+        /// lower corner [m]
+        min: [f64; 3],
+        /// upper corner [m]
+        max: [f64; 3],
+    },
+    /// ball [m]
+    Sphere {
+        /// centre [m]
+        center: [f64; 3],
+        /// radius [m]
+        radius: f64,
+    },
+    /// slab `min ≤ x_axis ≤ max` [m]
+    Slab {
+        /// axis
+        axis: Axis,
+        /// lower bound [m]
+        min: f64,
+        /// upper bound [m]
+        max: f64,
+    },
+}
+
+/// An initial velocity field.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub enum InitialField {
+    /// the same velocity everywhere [m/s]
+    Uniform {
+        /// where
+        region: Region,
+        /// velocity [m/s]
+        velocity: [f64; 3],
+    },
+    /// independent random velocities, each component uniform in ±amplitude [m/s]
+    Random {
+        /// where
+        region: Region,
+        /// amplitude [m/s]
+        amplitude: f64,
+        /// random seed
+        seed: u64,
+    },
+    /// `v = amplitude · direction · sin(2π x_axis / wavelength + phase)` [m/s]
+    Sine {
+        /// where
+        region: Region,
+        /// unit direction of the velocity
+        direction: [f64; 3],
+        /// amplitude [m/s]
+        amplitude: f64,
+        /// coordinate the sine runs along
+        axis: Axis,
+        /// wavelength [m]
+        wavelength: f64,
+        /// phase [rad]
+        #[serde(default)]
+        phase: f64,
+    },
+    /// a rigid rotation `v = ω × (x − center)`, `ω` given as a rotation-rate vector [rad/s]
+    Spin {
+        /// where
+        region: Region,
+        /// rotation centre [m]
+        center: [f64; 3],
+        /// angular velocity [rad/s]
+        omega: [f64; 3],
+    },
+}
+
+/// A group of elements with a prescribed motion.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Group {
+    /// which elements
+    pub region: Region,
+    /// how they move
+    pub motion: GroupMotion,
+}
+
+/// Prescribed motions.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub enum GroupMotion {
+    /// held in place (clamped: position and orientation)
+    Fixed,
+    /// translating at a constant velocity [m/s], orientation held
+    Velocity([f64; 3]),
+}
+
+/// Damping models.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub enum Damping {
+    /// global viscous damping `dv/dt = … − rate·v` [1/s]
+    Viscous {
+        /// decay rate [1/s]
+        rate: f64,
+    },
+}
+
+/// Run length.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub enum RunLength {
+    /// a number of steps
+    Steps(u64),
+    /// simulated time [s]
+    Duration(f64),
+}
+
+/// Recording.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Record {
+    /// record energies every this many steps
+    #[serde(default = "default_every")]
+    pub every: u64,
+}
+
+fn default_every() -> u64 {
+    100
+}
+
+impl Default for Record {
+    fn default() -> Self {
+        Self { every: default_every() }
+    }
+}
