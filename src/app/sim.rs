@@ -87,7 +87,7 @@ impl Simulation {
                 break;
             }
             n -= done;
-            if self.world.step % self.record_every == 0 || self.target_steps == Some(self.world.step) {
+            if self.world.step.is_multiple_of(self.record_every) || self.target_steps == Some(self.world.step) {
                 self.record();
             }
         }

@@ -116,6 +116,20 @@ pub fn relative_small_rotation(a: DQuat, b: DQuat) -> DVec3 {
     if w >= 0.0 { 2.0 * v } else { -2.0 * v }
 }
 
+/// The rotation of least angle taking unit vector `a` to unit vector `b`. Unlike glam's
+/// `from_rotation_arc` it has no dead zone near `a = b` (a dead zone there turns the
+/// co-rotational frame off the chord by up to 3e-8 rad, and injects energy into small
+/// vibrations).
+#[inline]
+pub fn shortest_arc(a: DVec3, b: DVec3) -> DQuat {
+    let w = 1.0 + a.dot(b);
+    if w < 1e-12 {
+        return DQuat::from_axis_angle(a.any_orthonormal_vector(), std::f64::consts::PI);
+    }
+    let c = a.cross(b);
+    DQuat::from_xyzw(c.x, c.y, c.z, w).normalize()
+}
+
 /// Rest-frame rotation of a beam whose chord points along `dir` (unit): any rotation taking
 /// the local x axis to `dir`.
 pub fn rest_frame(dir: DVec3) -> DQuat {
@@ -134,7 +148,7 @@ pub fn beam_load(xi: DVec3, xj: DVec3, qi_end: DQuat, qj_end: DQuat, k: &BeamSti
     // Midpoint of the end frames (same hemisphere), then aligned to the chord.
     let qj_h = if qi_end.dot(qj_end) < 0.0 { -qj_end } else { qj_end };
     let qm = (qi_end + qj_h).normalize();
-    let qc = DQuat::from_rotation_arc(qm * DVec3::X, e) * qm;
+    let qc = shortest_arc(qm * DVec3::X, e) * qm;
     let ti = relative_small_rotation(qc, qi_end);
     let tj = relative_small_rotation(qc, qj_h);
 
@@ -164,6 +178,7 @@ pub fn beam_load(xi: DVec3, xj: DVec3, qi_end: DQuat, qj_end: DQuat, k: &BeamSti
 }
 
 #[cfg(test)]
+#[allow(clippy::needless_range_loop)] // matrix code reads best with indices
 mod tests {
     use super::*;
     use rand::{Rng, SeedableRng};
@@ -479,6 +494,17 @@ mod tests {
             let d = relative_small_rotation(a, b) - small_rotation(a.conjugate() * b);
             assert!(d.length() < 1e-14);
         }
+    }
+
+    #[test]
+    fn shortest_arc_is_smooth_near_identity() {
+        for angle in [1e-12f64, 1e-9, 1e-6, 0.3, 3.0] {
+            let b = DVec3::new(angle.cos(), angle.sin(), 0.0);
+            let q = shortest_arc(DVec3::X, b);
+            assert!((q * DVec3::X - b).length() < 1e-15, "angle {angle}");
+            assert!((small_rotation(q).z - 2.0 * (0.5 * angle).sin()).abs() < 1e-15);
+        }
+        assert!((shortest_arc(DVec3::X, DVec3::NEG_X) * DVec3::X - DVec3::NEG_X).length() < 1e-15);
     }
 
     #[test]

@@ -207,7 +207,7 @@ impl World {
             self.status = Status::BlownUp(blow);
             return false;
         }
-        if self.step % SNAPSHOT_EVERY == 0 {
+        if self.step.is_multiple_of(SNAPSHOT_EVERY) {
             self.take_snapshot();
         }
         true
@@ -282,7 +282,8 @@ impl World {
         let loads = &self.loads;
         let adj = &self.adjacency;
         let e = &mut self.elements;
-        let results: Vec<(f64, Option<(usize, &'static str, f64)>)> = e
+        type Bad = Option<(u8, usize, &'static str, f64)>;
+        let results: Vec<(f64, Bad)> = e
             .force
             .par_chunks_mut(SUM_CHUNK)
             .zip(e.torque.par_chunks_mut(SUM_CHUNK))
@@ -292,7 +293,7 @@ impl World {
             .map(|(c, (((fs, ts), vs), ws))| {
                 let base = c * SUM_CHUNK;
                 let mut lost = 0.0;
-                let mut bad = None;
+                let mut bad: Bad = None;
                 for k in 0..fs.len() {
                     let g = base + k;
                     let (mut f, mut t) = (DVec3::ZERO, DVec3::ZERO);
@@ -318,15 +319,20 @@ impl World {
                             lost += decay_energy(v, w, m, i, c);
                         }
                     }
-                    if bad.is_none() {
-                        bad = check(e.position[g], *v, *w, f, t, e.radius[g], dt).map(|(q, val)| (g, q, val));
+                    if let Some((rank, q, val)) = check(e.position[g], *v, *w, f, t, e.radius[g], dt)
+                        && bad.is_none_or(|(r, ..)| rank < r)
+                    {
+                        bad = Some((rank, g, q, val));
                     }
                 }
                 (lost, bad)
             })
             .collect();
         let lost = results.iter().map(|r| r.0).sum();
-        (lost, results.iter().find_map(|r| r.1))
+        // The most basic quantity first (a NaN position is where a NaN started), then the
+        // lowest index.
+        let worst = results.iter().filter_map(|r| r.1).min_by_key(|&(rank, g, ..)| (rank, g));
+        (lost, worst.map(|(_, g, q, val)| (g, q, val)))
     }
 
     fn take_snapshot(&mut self) {
@@ -413,19 +419,22 @@ fn decay_energy(v: &mut DVec3, w: &mut DVec3, m: f64, i: f64, c: f64) -> f64 {
 }
 
 /// Health of one element: non-finite values, or a velocity that moves it more than its radius
-/// in one step (an explosion).
+/// in one step (an explosion). Returns (rank, quantity, value); a lower rank is more basic.
 #[inline]
-fn check(x: DVec3, v: DVec3, w: DVec3, f: DVec3, t: DVec3, r: f64, dt: f64) -> Option<(&'static str, f64)> {
+fn check(x: DVec3, v: DVec3, w: DVec3, f: DVec3, t: DVec3, r: f64, dt: f64) -> Option<(u8, &'static str, f64)> {
     let named = [("position", x), ("velocity", v), ("angular velocity", w), ("force", f), ("torque", t)];
-    for (name, q) in named {
+    for (rank, (name, q)) in named.into_iter().enumerate() {
         if !q.is_finite() {
             let bad = [q.x, q.y, q.z].into_iter().find(|c| !c.is_finite()).unwrap_or(f64::NAN);
-            return Some((name, bad));
+            return Some((rank as u8, name, bad));
         }
     }
     let speed = v.length();
-    if speed * dt > r || w.length() * dt > 1.0 {
-        return Some(if speed * dt > r { ("velocity", speed) } else { ("angular velocity", w.length()) });
+    if speed * dt > r {
+        return Some((5, "velocity", speed));
+    }
+    if w.length() * dt > 1.0 {
+        return Some((6, "angular velocity", w.length()));
     }
     None
 }

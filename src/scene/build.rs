@@ -48,7 +48,7 @@ pub fn read_element_file(path: &std::path::Path) -> Result<Arrangement, SceneErr
         if data.is_empty() {
             continue;
         }
-        let err = |m: String| SceneError::Data { file: path.to_path_buf(), line: n + 1, message: m };
+        let err = |m: String| SceneError::Data { file: path.to_path_buf(), line: Some(n + 1), message: m };
         let nums: Result<Vec<f64>, _> = data.split(|c: char| c.is_whitespace() || c == ',').filter(|s| !s.is_empty()).map(str::parse::<f64>).collect();
         let nums = nums.map_err(|e| err(format!("not a number: {e}")))?;
         if nums.len() != 4 {
@@ -64,7 +64,7 @@ pub fn read_element_file(path: &std::path::Path) -> Result<Arrangement, SceneErr
         a.radii.push(nums[3]);
     }
     if a.centres.is_empty() {
-        return Err(SceneError::Data { file: path.to_path_buf(), line: 0, message: "no elements".into() });
+        return Err(SceneError::Data { file: path.to_path_buf(), line: None, message: "no elements".into() });
     }
     Ok(a)
 }
@@ -85,7 +85,7 @@ pub fn build_scene(loaded: &LoadedScene) -> Result<Built, SceneError> {
     };
     let pairs = neighbour_pairs(&arr.centres, &arr.radii, gap).map_err(|e| SceneError::Data {
         file: loaded.file.clone(),
-        line: 0,
+        line: None,
         message: format!("geometry: {e}"),
     })?;
     let sphere_volume: f64 = arr.radii.iter().map(|r| 4.0 / 3.0 * std::f64::consts::PI * r.powi(3)).sum();

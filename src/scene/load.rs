@@ -55,13 +55,13 @@ pub enum SceneError {
         /// what is wrong
         message: String,
     },
-    /// a problem in a referenced file (element list)
-    #[error("{file}:{line}: {message}")]
+    /// a problem in a referenced file (element list) or in what the scene builds
+    #[error("{file}{}: {message}", line.map(|l| format!(":{l}")).unwrap_or_default())]
     Data {
         /// file
         file: PathBuf,
-        /// 1-based line (0 when not tied to a line)
-        line: usize,
+        /// 1-based line, when the problem is on one
+        line: Option<usize>,
         /// what is wrong
         message: String,
     },
@@ -159,25 +159,9 @@ pub fn apply_overrides(scene: Scene, overrides: &[String]) -> Result<Scene, Scen
     Ok(serde_json::from_value(tree).expect("checked above"))
 }
 
-/// Parses an override value: a RON number, bool, string, tuple or list, a bare identifier
-/// (an enum variant, e.g. `Fcc`), or `Variant(value)`.
+/// Parses an override value written in RON (see [`super::value`]).
 fn parse_value(s: &str) -> Result<serde_json::Value, String> {
-    let ident_end = s.find(|c: char| !(c.is_alphanumeric() || c == '_')).unwrap_or(s.len());
-    let (ident, rest) = s.split_at(ident_end);
-    if !ident.is_empty() && ident.chars().next().is_some_and(|c| c.is_ascii_uppercase()) {
-        if rest.is_empty() {
-            return Ok(serde_json::Value::String(ident.into()));
-        }
-        if let Some(inner) = rest.strip_prefix('(').and_then(|r| r.strip_suffix(')')) {
-            return Ok(serde_json::json!({ ident: parse_value(inner)? }));
-        }
-    }
-    if let Ok(v) = ron::from_str::<serde_json::Value>(s)
-        && !v.is_null()
-    {
-        return Ok(v);
-    }
-    Err(format!("cannot read value `{s}` (RON: a number, true/false, \"text\", (x, y, z), or a variant such as Fcc or Steps(1000))"))
+    super::value::ron_to_json(s).map_err(|e| format!("cannot read value `{s}`: {e} (write RON: 0.2, true, \"text\", (x, y, z), Fcc, Steps(1000))"))
 }
 
 fn set_path(tree: &mut serde_json::Value, path: &str, value: serde_json::Value) -> Result<(), String> {

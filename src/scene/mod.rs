@@ -3,6 +3,7 @@
 pub mod build;
 pub mod load;
 pub mod schema;
+pub mod value;
 
 pub use build::{Built, build_scene};
 pub use load::{LoadedScene, SceneError, load_scene, parse_scene};

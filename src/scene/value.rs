@@ -1,0 +1,189 @@
+//! A small reader from RON value text to a JSON value tree in serde's externally tagged enum
+//! form, for `--set path=value`: `Fcc` → `"Fcc"`, `Steps(5)` → `{"Steps": 5}`,
+//! `Viscous(rate: 2)` → `{"Viscous": {"rate": 2}}`, `(1, 2, 3)` → `[1, 2, 3]`,
+//! `(a: 1)` → `{"a": 1}`, `Some(x)` → `x`, `None` → `null`.
+
+use serde_json::{Map, Value};
+
+/// Parses one RON value.
+pub fn ron_to_json(text: &str) -> Result<Value, String> {
+    let mut p = Parser { s: text.as_bytes(), i: 0 };
+    let v = p.value()?;
+    p.ws();
+    if p.i != p.s.len() {
+        return Err(format!("unexpected `{}` at column {}", &text[p.i..], p.i + 1));
+    }
+    Ok(v)
+}
+
+struct Parser<'a> {
+    s: &'a [u8],
+    i: usize,
+}
+
+impl Parser<'_> {
+    fn ws(&mut self) {
+        while self.i < self.s.len() && self.s[self.i].is_ascii_whitespace() {
+            self.i += 1;
+        }
+    }
+
+    fn peek(&mut self) -> Option<u8> {
+        self.ws();
+        self.s.get(self.i).copied()
+    }
+
+    fn eat(&mut self, c: u8) -> bool {
+        if self.peek() == Some(c) {
+            self.i += 1;
+            true
+        } else {
+            false
+        }
+    }
+
+    fn ident(&mut self) -> String {
+        self.ws();
+        let start = self.i;
+        while self.i < self.s.len() && (self.s[self.i].is_ascii_alphanumeric() || self.s[self.i] == b'_') {
+            self.i += 1;
+        }
+        String::from_utf8_lossy(&self.s[start..self.i]).into_owned()
+    }
+
+    fn value(&mut self) -> Result<Value, String> {
+        match self.peek() {
+            None => Err("missing value".into()),
+            Some(b'"') => self.string(),
+            Some(b'[') => {
+                self.i += 1;
+                Ok(Value::Array(self.items(b']')?))
+            }
+            Some(b'(') => {
+                self.i += 1;
+                self.paren()
+            }
+            Some(c) if c == b'-' || c == b'+' || c == b'.' || c.is_ascii_digit() => self.number(),
+            Some(c) if c.is_ascii_alphabetic() => {
+                let id = self.ident();
+                match id.as_str() {
+                    "true" => return Ok(Value::Bool(true)),
+                    "false" => return Ok(Value::Bool(false)),
+                    "None" => return Ok(Value::Null),
+                    "NaN" | "inf" => return Err(format!("`{id}` is not a usable value")),
+                    _ => {}
+                }
+                if self.eat(b'(') {
+                    let inner = self.paren()?;
+                    if id == "Some" {
+                        return Ok(inner);
+                    }
+                    let mut m = Map::new();
+                    m.insert(id, inner);
+                    Ok(Value::Object(m))
+                } else {
+                    Ok(Value::String(id))
+                }
+            }
+            Some(c) => Err(format!("unexpected `{}`", c as char)),
+        }
+    }
+
+    /// After `(`: a struct body `(a: 1, b: 2)`, a tuple `(1, 2)`, or one value `(x)`.
+    fn paren(&mut self) -> Result<Value, String> {
+        let save = self.i;
+        let id = self.ident();
+        let is_struct = !id.is_empty() && self.peek() == Some(b':');
+        self.i = save;
+        if is_struct {
+            let mut m = Map::new();
+            loop {
+                if self.eat(b')') {
+                    return Ok(Value::Object(m));
+                }
+                let key = self.ident();
+                if !self.eat(b':') {
+                    return Err(format!("expected `:` after `{key}`"));
+                }
+                let v = self.value()?;
+                m.insert(key, v);
+                if !self.eat(b',') && self.peek() != Some(b')') {
+                    return Err("expected `,` or `)`".into());
+                }
+            }
+        }
+        let mut items = self.items(b')')?;
+        Ok(if items.len() == 1 { items.pop().unwrap() } else { Value::Array(items) })
+    }
+
+    fn items(&mut self, close: u8) -> Result<Vec<Value>, String> {
+        let mut v = Vec::new();
+        loop {
+            if self.eat(close) {
+                return Ok(v);
+            }
+            v.push(self.value()?);
+            if !self.eat(b',') && self.peek() != Some(close) {
+                return Err(format!("expected `,` or `{}`", close as char));
+            }
+        }
+    }
+
+    fn number(&mut self) -> Result<Value, String> {
+        let start = self.i;
+        while self.i < self.s.len() && (self.s[self.i].is_ascii_alphanumeric() || b"+-._".contains(&self.s[self.i])) {
+            self.i += 1;
+        }
+        let t = String::from_utf8_lossy(&self.s[start..self.i]).replace('_', "");
+        if let Ok(n) = t.parse::<u64>() {
+            return Ok(Value::from(n));
+        }
+        if let Ok(n) = t.parse::<i64>() {
+            return Ok(Value::from(n));
+        }
+        t.parse::<f64>().ok().filter(|x| x.is_finite()).map(Value::from).ok_or_else(|| format!("`{t}` is not a number"))
+    }
+
+    fn string(&mut self) -> Result<Value, String> {
+        self.i += 1;
+        let mut out = String::new();
+        while self.i < self.s.len() {
+            let c = self.s[self.i];
+            self.i += 1;
+            match c {
+                b'"' => return Ok(Value::String(out)),
+                b'\\' if self.i < self.s.len() => {
+                    out.push(self.s[self.i] as char);
+                    self.i += 1;
+                }
+                _ => out.push(c as char),
+            }
+        }
+        Err("unterminated string".into())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use serde_json::json;
+
+    #[test]
+    fn reads_the_ron_shapes_scenes_use() {
+        assert_eq!(ron_to_json("0.2").unwrap(), json!(0.2));
+        assert_eq!(ron_to_json("-3e-3").unwrap(), json!(-3e-3));
+        assert_eq!(ron_to_json("12").unwrap(), json!(12));
+        assert_eq!(ron_to_json("Fcc").unwrap(), json!("Fcc"));
+        assert_eq!(ron_to_json("Steps(5)").unwrap(), json!({"Steps": 5}));
+        assert_eq!(ron_to_json("(1.0, 2, 3)").unwrap(), json!([1.0, 2, 3]));
+        assert_eq!(ron_to_json("Some(Viscous(rate: 2e4))").unwrap(), json!({"Viscous": {"rate": 2e4}}));
+        assert_eq!(ron_to_json("None").unwrap(), json!(null));
+        assert_eq!(
+            ron_to_json("[Uniform(region: All, velocity: (0, 0, 1))]").unwrap(),
+            json!([{"Uniform": {"region": "All", "velocity": [0, 0, 1]}}])
+        );
+        assert_eq!(ron_to_json("\"a b\"").unwrap(), json!("a b"));
+        assert!(ron_to_json("(1, 2").is_err());
+        assert!(ron_to_json("1 2").is_err());
+    }
+}

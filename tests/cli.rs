@@ -1,0 +1,122 @@
+//! Contract: the command line. `run` writes energies.csv (header with units) and summary.json
+//! (the documented keys), refuses to overwrite a non-empty output folder without `--force`,
+//! applies `--set` overrides with validation, exits 2 on bad input and 3 on a blow-up (with a
+//! message naming step, element and quantity); `bench --json` prints one object per thread
+//! count with the documented keys.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_shellcrack"))
+}
+
+fn scene(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes").join(name)
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("shellcrack-cli-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+fn text(o: &Output) -> String {
+    format!("{}{}", String::from_utf8_lossy(&o.stdout), String::from_utf8_lossy(&o.stderr))
+}
+
+#[test]
+fn run_writes_csv_and_summary() {
+    let out = tmp("run");
+    let o = bin().args(["run"]).arg(scene("pulled_bar.ron")).arg("--out").arg(&out).args(["--set", "run=Steps(2000)"]).output().unwrap();
+    assert!(o.status.success(), "{}", text(&o));
+    let csv = std::fs::read_to_string(out.join("energies.csv")).unwrap();
+    let header = csv.lines().next().unwrap();
+    assert!(header.starts_with("step,time_s,kinetic_translational_J"), "{header}");
+    // Rows at steps 0, 500, ..., 2000.
+    assert_eq!(csv.lines().count(), 1 + 5);
+    let s: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    for key in ["elements", "beams", "dt", "steps", "wall_time_s", "energy_balance_error", "energies", "steps_per_s"] {
+        assert!(s.get(key).is_some(), "summary lacks {key}: {s}");
+    }
+    assert_eq!(s["steps"], 2000);
+    assert_eq!(s["elements"], 80);
+    assert!(s["energies"]["external_work_J"].is_null(), "energies keys carry no unit suffix");
+    assert!(s["energies"]["external_work"].as_f64().unwrap() > 0.0);
+    assert!(s["energy_balance_error"].as_f64().unwrap() < 1e-6);
+
+    // No silent overwrite; --force overwrites.
+    let again = bin().args(["run"]).arg(scene("pulled_bar.ron")).arg("--out").arg(&out).output().unwrap();
+    assert_eq!(again.status.code(), Some(1));
+    assert!(text(&again).contains("--force"), "{}", text(&again));
+    let forced = bin()
+        .args(["run", "--quiet", "--force"])
+        .arg(scene("pulled_bar.ron"))
+        .arg("--out")
+        .arg(&out)
+        .args(["--set", "run=Steps(100)", "--set", "time_step.safety=0.1"])
+        .output()
+        .unwrap();
+    assert!(forced.status.success(), "{}", text(&forced));
+    let s: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(s["steps"], 100);
+    assert!((s["safety"].as_f64().unwrap() - 0.1).abs() < 1e-12);
+    std::fs::remove_dir_all(out).unwrap();
+}
+
+#[test]
+fn bad_input_exits_with_code_2_and_a_message() {
+    let out = tmp("bad");
+    let o = bin().args(["run"]).arg(scene("pulled_bar.ron")).arg("--out").arg(&out).args(["--set", "material.poisson=0.7"]).output().unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(text(&o).contains("material.poisson: must lie in (−1, 0.5), got 0.7"), "{}", text(&o));
+    assert!(!out.exists(), "no output for a rejected scene");
+    let o = bin().args(["run", "no_such.ron", "--out"]).arg(&out).output().unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(text(&o).contains("no_such.ron: cannot read"), "{}", text(&o));
+}
+
+#[test]
+fn blow_up_exits_with_code_3_and_keeps_results() {
+    let out = tmp("blowup");
+    // A velocity that crosses an element radius within a step.
+    let o = bin()
+        .args(["run", "--quiet"])
+        .arg(scene("pulled_bar.ron"))
+        .arg("--out")
+        .arg(&out)
+        .args(["--set", "initial=[Uniform(region: Sphere(center: (10e-3, 1e-3, 1e-3), radius: 0.8e-3), velocity: (0.0, 0.0, 5000.0))]"])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(3), "{}", text(&o));
+    let t = text(&o);
+    assert!(t.contains("blew up at step 1") && t.contains("element") && t.contains("velocity"), "{t}");
+    let s: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(s["status"], "blown_up");
+    assert!(s["message"].as_str().unwrap().contains("last good state"));
+    std::fs::remove_dir_all(out).unwrap();
+}
+
+#[test]
+fn bench_json_has_one_object_per_thread_count() {
+    let o = bin().args(["bench", "--elements", "3000", "--steps", "5", "--json"]).output().unwrap();
+    assert!(o.status.success(), "{}", text(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let list = v.as_array().unwrap();
+    assert!(!list.is_empty());
+    assert_eq!(list[0]["threads"], 1);
+    for r in list {
+        for key in ["threads", "elements", "beams", "force_beam_steps_per_s", "integrate_element_steps_per_s", "step_beam_steps_per_s"] {
+            assert!(r.get(key).is_some(), "bench lacks {key}");
+        }
+        assert_eq!(r["elements"], 3000);
+        assert!(r["step_beam_steps_per_s"].as_f64().unwrap() > 0.0);
+    }
+}
+
+#[test]
+fn check_reports_counts() {
+    let o = bin().arg("check").arg(scene("bar_bending.ron")).output().unwrap();
+    assert!(o.status.success(), "{}", text(&o));
+    assert!(text(&o).contains("216 elements"), "{}", text(&o));
+}

@@ -1,0 +1,33 @@
+//! Contract: a run is deterministic and independent of the thread count: the same scene gives
+//! bit-identical state after N steps with 1 and with 2 threads.
+
+use shellcrack::bench::bench_world;
+
+fn run_with(threads: usize) -> shellcrack::dem::World {
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+    pool.install(|| {
+        // 12 000 elements, 35 000 beams: several parallel chunks of elements and beams.
+        let mut w = bench_world(12_000);
+        w.damping = Some(shellcrack::dem::ViscousDamping { rate: 1e3 });
+        w.run(200);
+        w
+    })
+}
+
+#[test]
+fn one_and_two_threads_give_identical_bits() {
+    let a = run_with(1);
+    let b = run_with(2);
+    assert_eq!(a.step, 200);
+    let bits = |v: &[glam::DVec3]| v.iter().flat_map(|x| x.to_array().map(f64::to_bits)).collect::<Vec<u64>>();
+    assert_eq!(bits(&a.elements.position), bits(&b.elements.position));
+    assert_eq!(bits(&a.elements.velocity), bits(&b.elements.velocity));
+    assert_eq!(bits(&a.elements.angular_velocity), bits(&b.elements.angular_velocity));
+    let qbits = |w: &shellcrack::dem::World| w.elements.orientation.iter().flat_map(|q| q.to_array().map(f64::to_bits)).collect::<Vec<u64>>();
+    assert_eq!(qbits(&a), qbits(&b));
+    let (ea, eb) = (a.energies(), b.energies());
+    assert_eq!(ea.balance().to_bits(), eb.balance().to_bits());
+    assert_eq!(ea.damping.to_bits(), eb.damping.to_bits());
+    // The run did something.
+    assert!(ea.strain() > 0.0 && ea.damping > 0.0);
+}
