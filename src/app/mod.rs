@@ -3,6 +3,8 @@
 
 pub mod headless;
 pub mod sim;
+#[cfg(feature = "gui")]
+pub mod view;
 
 pub use headless::{HeadlessOptions, RunOutcome, run_headless};
 pub use sim::{Playback, SimPlugin, Simulation};

@@ -1,4 +1,6 @@
-//! Output files: the energy time series (CSV) and the run summary (JSON).
+//! Output files: the energy time series (CSV) and the run summary (JSON); the colour map.
+
+pub mod colormap;
 
 use crate::dem::Energies;
 use serde::Serialize;
