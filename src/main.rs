@@ -52,6 +52,23 @@ enum Command {
         #[arg(long)]
         quiet: bool,
     },
+    /// Build a scene's geometry only: write lattice.json (statistics) and lattice.vtu (ParaView).
+    Build {
+        /// scene file (.ron)
+        scene: PathBuf,
+        /// output directory
+        #[arg(long)]
+        out: PathBuf,
+        /// overwrite a non-empty output directory
+        #[arg(long)]
+        force: bool,
+        /// override a scene field (repeatable)
+        #[arg(long = "set", value_name = "PATH=VALUE")]
+        set: Vec<String>,
+        /// no progress bar
+        #[arg(long)]
+        quiet: bool,
+    },
     /// Validate a scene and print what it builds, without running it.
     Check {
         /// scene file (.ron)
@@ -121,6 +138,29 @@ fn main() -> ExitCode {
                 s.energy_balance_error,
                 out.display()
             );
+            ExitCode::SUCCESS
+        }
+        Command::Build { scene, out, force, set, quiet } => {
+            let loaded = match load_scene(&scene, &set) {
+                Ok(l) => l,
+                Err(e) => return fail(2, e),
+            };
+            if let Err(e) = prepare_output_dir(&out, force) {
+                return fail(1, e);
+            }
+            let bar = if !quiet && std::io::stderr().is_terminal() { indicatif::ProgressBar::new(100) } else { indicatif::ProgressBar::hidden() };
+            bar.set_message("packing");
+            let report = match shellcrack::scene::lattice_report(&loaded, &|f| bar.set_position((f * 100.0) as u64)) {
+                Ok(r) => r,
+                Err(e) => return fail(2, e),
+            };
+            bar.finish_and_clear();
+            let written = std::fs::write(out.join("lattice.json"), serde_json::to_string_pretty(&report.json).expect("serialises") + "\n")
+                .and_then(|_| shellcrack::output::vtk::write_lattice_vtu(&out.join("lattice.vtu"), &report.geometry.arrangement.centres, &report.geometry.arrangement.radii, &report.geometry.pairs));
+            if let Err(e) = written {
+                return fail(1, format!("cannot write to {}: {e}", out.display()));
+            }
+            println!("{}", report.text);
             ExitCode::SUCCESS
         }
         Command::Check { scene, set } => {

@@ -1,8 +1,15 @@
-//! Geometry: element arrangements (regular test lattices, random bench lattices) and the
-//! neighbour search that turns them into beam pairs. No bevy, no file I/O.
+//! Geometry: domains, dense random packings, Delaunay and neighbour-distance beam rules,
+//! lattice statistics, and regular lattices for tests. No bevy, no file I/O.
 
+pub mod delaunay;
+pub mod domain;
 pub mod lattice;
 pub mod neighbours;
+pub mod packing;
+pub mod stats;
 
+pub use domain::{Domain, shell_thickness};
 pub use lattice::{Arrangement, LatticeKind, jittered_cubic, regular_lattice};
 pub use neighbours::{NeighbourError, neighbour_pairs};
+pub use packing::{Packing, PackingParams, pack};
+pub use stats::{BeamRule, LatticeStats, beam_pairs, lattice_stats};

@@ -1,6 +1,7 @@
 //! Output files: the energy time series (CSV) and the run summary (JSON); the colour map.
 
 pub mod colormap;
+pub mod vtk;
 
 use crate::dem::Energies;
 use serde::Serialize;

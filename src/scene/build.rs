@@ -2,9 +2,9 @@
 //! scaled to the material density, groups and initial velocities.
 
 use super::load::{LoadedScene, SceneError};
-use super::schema::{Geometry, GroupMotion, InitialField, Region, RunLength, Scene};
+use super::schema::{DomainSpec, ElementSize, Geometry, GroupMotion, InitialField, LatticeRule, Region, RunLength, Scene, Shell};
 use crate::dem::{BeamMaterial, BeamSet, ElementSet, Motion, ViscousDamping, World};
-use crate::geometry::{Arrangement, neighbour_pairs, regular_lattice};
+use crate::geometry::{Arrangement, BeamRule, Domain, PackingParams, beam_pairs, neighbour_pairs, pack, regular_lattice, shell_thickness};
 use glam::DVec3;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -36,6 +36,12 @@ pub fn region_contains(r: &Region, x: DVec3) -> bool {
         Region::Box { min, max } => x.cmpge(v3(*min)).all() && x.cmple(v3(*max)).all(),
         Region::Sphere { center, radius } => (x - v3(*center)).length() <= *radius,
         Region::Slab { axis, min, max } => (*min..=*max).contains(&x[axis.index()]),
+        Region::Cylinder { axis, center, radius } => {
+            let mut d = x - v3(*center);
+            d[axis.index()] = 0.0;
+            d.length() <= *radius
+        }
+        Region::Not(inner) => !region_contains(inner, x),
     }
 }
 
@@ -69,25 +75,94 @@ pub fn read_element_file(path: &std::path::Path) -> Result<Arrangement, SceneErr
     Ok(a)
 }
 
+/// The geometry of a scene: elements, beam pairs, and how they were made.
+#[derive(Clone, Debug)]
+pub struct GeometryBuilt {
+    /// element centres and radii, and the domain volume
+    pub arrangement: Arrangement,
+    /// beam pairs `(i, j)`, `i < j`
+    pub pairs: Vec<(usize, usize)>,
+    /// the packed domain (packings only)
+    pub domain: Option<Domain>,
+    /// whether masses are scaled to ρ·V_domain
+    pub scale_mass: bool,
+    /// wall time of the packing [s]
+    pub packing_s: f64,
+    /// wall time of the beam lattice [s]
+    pub lattice_s: f64,
+    /// packing iterations
+    pub packing_iterations: usize,
+    /// largest mutual overlap over the mean radius [-]
+    pub max_overlap: f64,
+}
+
+/// The domain a packing spec describes.
+pub fn domain_of(spec: &DomainSpec) -> Domain {
+    match spec {
+        DomainSpec::Box { size, origin } => Domain::Box { lo: v3(*origin), hi: v3(*origin) + v3(*size) },
+        DomainSpec::Cylinder { radius, length } => Domain::Cylinder { radius: *radius, length: *length },
+        DomainSpec::Disc { radius, thickness } => Domain::Cylinder { radius: *radius, length: *thickness },
+        DomainSpec::Plate { size, thickness } => Domain::Box { lo: DVec3::ZERO, hi: DVec3::new(size[0], size[1], *thickness) },
+        DomainSpec::HollowSphere { outer_radius, shell } => {
+            let e = match shell {
+                Shell::Thickness(e) => *e,
+                Shell::Ratio(rt) => shell_thickness(*outer_radius, *rt),
+            };
+            Domain::HollowSphere { inner: outer_radius - e, outer: *outer_radius }
+        }
+    }
+}
+
+/// Builds the elements and beam pairs of a scene; `progress` gets the packing's progress (0–1).
+pub fn build_geometry(loaded: &LoadedScene, progress: &dyn Fn(f64)) -> Result<GeometryBuilt, SceneError> {
+    let s: &Scene = &loaded.scene;
+    let data_err = |m: String| SceneError::Data { file: loaded.file.clone(), line: None, message: format!("geometry: {m}") };
+    let plain = |arr: Arrangement, gap: f64, scale_mass: bool| -> Result<GeometryBuilt, SceneError> {
+        let t = std::time::Instant::now();
+        let pairs = neighbour_pairs(&arr.centres, &arr.radii, gap).map_err(|e| data_err(e.to_string()))?;
+        Ok(GeometryBuilt { arrangement: arr, pairs, domain: None, scale_mass, packing_s: 0.0, lattice_s: t.elapsed().as_secs_f64(), packing_iterations: 0, max_overlap: 0.0 })
+    };
+    match &s.geometry {
+        Geometry::Lattice { kind, size, spacing, origin } => plain(regular_lattice(*kind, v3(*origin), v3(*size), *spacing), LATTICE_GAP, true),
+        Geometry::ElementFile { path, volume, neighbour_gap } => {
+            let mut arr = read_element_file(&loaded.resolve(path))?;
+            arr.domain_volume = volume.unwrap_or(0.0);
+            plain(arr, *neighbour_gap, volume.is_some())
+        }
+        Geometry::Packing { domain, element, dispersion, seed, solid_fraction, lattice } => {
+            let domain = domain_of(domain);
+            let mean_radius = match element {
+                ElementSize::MeanRadius(r) => *r,
+                ElementSize::ThroughThickness(n) => domain.thickness() / (2.0 * n),
+            };
+            let params = PackingParams { dispersion: *dispersion, seed: *seed, target_fraction: *solid_fraction, ..PackingParams::new(mean_radius) };
+            let t = std::time::Instant::now();
+            let p = pack(&domain, &params, progress);
+            let packing_s = t.elapsed().as_secs_f64();
+            let t = std::time::Instant::now();
+            let rule = match lattice {
+                LatticeRule::Delaunay { gap } => BeamRule::Delaunay { gap: *gap },
+                LatticeRule::Neighbour { gap } => BeamRule::Neighbour { gap: *gap },
+            };
+            let pairs = beam_pairs(&p.centres, &p.radii, rule, Some(&domain)).map_err(|e| data_err(e.to_string()))?;
+            let lattice_s = t.elapsed().as_secs_f64();
+            let arrangement = Arrangement { centres: p.centres, radii: p.radii, domain_volume: domain.volume() };
+            Ok(GeometryBuilt { arrangement, pairs, domain: Some(domain), scale_mass: true, packing_s, lattice_s, packing_iterations: p.iterations, max_overlap: p.max_overlap })
+        }
+    }
+}
+
 /// Builds the world a scene describes.
 pub fn build_scene(loaded: &LoadedScene) -> Result<Built, SceneError> {
+    build_scene_with(loaded, &|_| {})
+}
+
+/// Builds the world a scene describes, reporting the packing's progress (0–1).
+pub fn build_scene_with(loaded: &LoadedScene, progress: &dyn Fn(f64)) -> Result<Built, SceneError> {
     let s: &Scene = &loaded.scene;
-    let (arr, gap, density_volume) = match &s.geometry {
-        Geometry::Lattice { kind, size, spacing, origin } => {
-            let a = regular_lattice(*kind, v3(*origin), v3(*size), *spacing);
-            let vol = a.domain_volume;
-            (a, LATTICE_GAP, Some(vol))
-        }
-        Geometry::ElementFile { path, volume, neighbour_gap } => {
-            let file = loaded.resolve(path);
-            (read_element_file(&file)?, *neighbour_gap, *volume)
-        }
-    };
-    let pairs = neighbour_pairs(&arr.centres, &arr.radii, gap).map_err(|e| SceneError::Data {
-        file: loaded.file.clone(),
-        line: None,
-        message: format!("geometry: {e}"),
-    })?;
+    let g = build_geometry(loaded, progress)?;
+    let density_volume = g.scale_mass.then_some(g.arrangement.domain_volume);
+    let (arr, pairs) = (g.arrangement, g.pairs);
     let sphere_volume: f64 = arr.radii.iter().map(|r| 4.0 / 3.0 * std::f64::consts::PI * r.powi(3)).sum();
     let scale = density_volume.map_or(1.0, |v| v / sphere_volume);
     let rho = s.material.density * scale;
@@ -199,4 +274,55 @@ mod tests {
         assert_eq!(e.velocity[0], DVec3::new(0.0, 2.0, 0.0));
         assert_eq!(e.angular_velocity[0], DVec3::new(0.0, 0.0, 2.0));
     }
+}
+
+/// What `shellcrack build` reports: the geometry, its statistics as JSON, and a summary line.
+#[derive(Clone, Debug)]
+pub struct LatticeReport {
+    /// the built geometry
+    pub geometry: GeometryBuilt,
+    /// the lattice.json content
+    pub json: serde_json::Value,
+    /// a human summary
+    pub text: String,
+}
+
+/// Builds a scene's geometry and its statistics (`lattice.json`).
+pub fn lattice_report(loaded: &LoadedScene, progress: &dyn Fn(f64)) -> Result<LatticeReport, SceneError> {
+    let t = std::time::Instant::now();
+    let g = build_geometry(loaded, progress)?;
+    let build_time_s = t.elapsed().as_secs_f64();
+    let a = &g.arrangement;
+    let volume = if a.domain_volume > 0.0 { a.domain_volume } else { f64::NAN };
+    let stats = crate::geometry::lattice_stats(&a.centres, &a.radii, &g.pairs, volume, g.max_overlap);
+    let mut json = serde_json::to_value(&stats).expect("stats serialise");
+    let m = json.as_object_mut().expect("object");
+    m.insert("build_time_s".into(), build_time_s.into());
+    m.insert("packing_time_s".into(), g.packing_s.into());
+    m.insert("lattice_time_s".into(), g.lattice_s.into());
+    m.insert("packing_iterations".into(), g.packing_iterations.into());
+    let mut extra = String::new();
+    if let Some(d) = &g.domain {
+        let e = d.thickness();
+        let nominal = e / (2.0 * stats.mean_radius);
+        let crossed = crate::geometry::stats::elements_crossed(d, &a.centres, &a.radii, 200, 7);
+        m.insert("thickness_m".into(), e.into());
+        m.insert("elements_through_thickness".into(), nominal.into());
+        m.insert("elements_crossed_through_thickness".into(), crossed.into());
+        extra = format!(", {nominal:.2} elements through the thickness ({crossed:.2} crossed by a line on average)");
+    }
+    let text = format!(
+        "{}: {} elements, {} beams, coordination {:.2} ({} elements below 3 beams), solid fraction {:.3}, max overlap {:.2e} R̄{extra}; built in {:.2} s (packing {:.2} s, lattice {:.2} s)",
+        loaded.file.display(),
+        stats.elements,
+        stats.beams,
+        stats.coordination_mean,
+        stats.elements_below_3_beams,
+        stats.solid_fraction,
+        stats.max_overlap_over_mean_radius,
+        build_time_s,
+        g.packing_s,
+        g.lattice_s
+    );
+    Ok(LatticeReport { geometry: g, json, text })
 }

@@ -224,6 +224,11 @@ fn check_region(field: &str, r: &Region) -> Check {
             finite3(&format!("{field}.center"), center)?;
             positive(&format!("{field}.radius"), *radius)
         }
+        Region::Cylinder { center, radius, .. } => {
+            finite3(&format!("{field}.center"), center)?;
+            positive(&format!("{field}.radius"), *radius)
+        }
+        Region::Not(inner) => check_region(field, inner),
         Region::Slab { min, max, .. } => {
             if min.is_finite() && max.is_finite() && min <= max { Ok(()) } else { Err((format!("{field}.max"), format!("must be finite and ≥ min, got min {min}, max {max}"))) }
         }
@@ -246,6 +251,64 @@ pub fn validate(s: &Scene) -> Check {
                 positive(&format!("geometry.size[{k}]"), *c)?;
             }
             finite3("geometry.origin", origin)?;
+        }
+        Geometry::Packing { domain, element, dispersion, solid_fraction, lattice, .. } => {
+            use super::schema::{DomainSpec, ElementSize, LatticeRule, Shell};
+            match domain {
+                DomainSpec::Box { size, origin } => {
+                    for (k, c) in size.iter().enumerate() {
+                        positive(&format!("geometry.domain.size[{k}]"), *c)?;
+                    }
+                    finite3("geometry.domain.origin", origin)?;
+                }
+                DomainSpec::Cylinder { radius, length } => {
+                    positive("geometry.domain.radius", *radius)?;
+                    positive("geometry.domain.length", *length)?;
+                }
+                DomainSpec::Disc { radius, thickness } => {
+                    positive("geometry.domain.radius", *radius)?;
+                    positive("geometry.domain.thickness", *thickness)?;
+                }
+                DomainSpec::Plate { size, thickness } => {
+                    positive("geometry.domain.size[0]", size[0])?;
+                    positive("geometry.domain.size[1]", size[1])?;
+                    positive("geometry.domain.thickness", *thickness)?;
+                }
+                DomainSpec::HollowSphere { outer_radius, shell } => {
+                    positive("geometry.domain.outer_radius", *outer_radius)?;
+                    match shell {
+                        Shell::Thickness(e) => {
+                            positive("geometry.domain.shell", *e)?;
+                            if *e >= *outer_radius {
+                                return Err(("geometry.domain.shell".into(), format!("thickness {e} must be below the outer radius {outer_radius}")));
+                            }
+                        }
+                        Shell::Ratio(rt) => {
+                            if !(*rt > 0.0 && *rt < 2.0) {
+                                return Err(("geometry.domain.shell".into(), format!("Ratio (e / r_m) must lie in (0, 2), got {rt}")));
+                            }
+                        }
+                    }
+                }
+            }
+            match element {
+                ElementSize::MeanRadius(r) => positive("geometry.element", *r)?,
+                ElementSize::ThroughThickness(n) => {
+                    if !(n.is_finite() && *n >= 1.0) {
+                        return Err(("geometry.element".into(), format!("ThroughThickness must be at least 1, got {n}")));
+                    }
+                }
+            }
+            if !(*dispersion >= 0.0 && *dispersion < 1.0) {
+                return Err(("geometry.dispersion".into(), format!("must lie in [0, 1), got {dispersion}")));
+            }
+            if !(*solid_fraction > 0.0 && *solid_fraction <= 0.7) {
+                return Err(("geometry.solid_fraction".into(), format!("must lie in (0, 0.7] (random close packing is about 0.64), got {solid_fraction}")));
+            }
+            let (LatticeRule::Delaunay { gap } | LatticeRule::Neighbour { gap }) = lattice;
+            if !(gap.is_finite() && *gap >= 0.0) {
+                return Err(("geometry.lattice.gap".into(), format!("must be ≥ 0, got {gap}")));
+            }
         }
         Geometry::ElementFile { path, volume, neighbour_gap } => {
             if path.is_empty() {

@@ -71,6 +71,25 @@ pub enum Geometry {
         #[serde(default)]
         origin: [f64; 3],
     },
+    /// a dense random packing of a domain, with beams by `lattice`
+    Packing {
+        /// the domain
+        domain: DomainSpec,
+        /// element size
+        element: ElementSize,
+        /// radius dispersion: radii uniform in R̄(1 ± dispersion) [-]
+        #[serde(default = "default_dispersion")]
+        dispersion: f64,
+        /// random seed
+        #[serde(default)]
+        seed: u64,
+        /// solid fraction aimed at [-]
+        #[serde(default = "default_fraction")]
+        solid_fraction: f64,
+        /// beam rule
+        #[serde(default)]
+        lattice: LatticeRule,
+    },
     /// elements listed in a text file, one `x y z radius` line each [m], `#` comments
     ElementFile {
         /// path, relative to the scene file
@@ -86,6 +105,101 @@ pub enum Geometry {
 
 fn default_gap() -> f64 {
     0.05
+}
+
+/// A domain to fill with a random packing.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub enum DomainSpec {
+    /// box `[origin, origin + size]` [m]
+    Box {
+        /// edge lengths [m]
+        size: [f64; 3],
+        /// lower corner [m]
+        #[serde(default)]
+        origin: [f64; 3],
+    },
+    /// round bar: cylinder of axis z, `0 ≤ z ≤ length` [m]
+    Cylinder {
+        /// radius [m]
+        radius: f64,
+        /// length [m]
+        length: f64,
+    },
+    /// circular plate of axis z, `0 ≤ z ≤ thickness`, centred on the z axis [m]
+    Disc {
+        /// radius [m]
+        radius: f64,
+        /// thickness [m]
+        thickness: f64,
+    },
+    /// rectangular plate `[0, size.0] × [0, size.1] × [0, thickness]` [m]
+    Plate {
+        /// in-plane edge lengths [m]
+        size: [f64; 2],
+        /// thickness [m]
+        thickness: f64,
+    },
+    /// hollow sphere centred at the origin
+    HollowSphere {
+        /// outer radius r_ext [m]
+        outer_radius: f64,
+        /// the shell wall
+        shell: Shell,
+    },
+}
+
+/// A shell wall given by its thickness or by its thickness ratio.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub enum Shell {
+    /// wall thickness e [m]
+    Thickness(f64),
+    /// thickness ratio Rt = e / r_m [-], r_m = (r_in + r_ext)/2
+    Ratio(f64),
+}
+
+/// Element size of a packing.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub enum ElementSize {
+    /// mean radius R̄ [m]
+    MeanRadius(f64),
+    /// elements through the thickness (shells, plates; the smallest dimension otherwise):
+    /// R̄ = thickness / (2 n) [-]
+    ThroughThickness(f64),
+}
+
+/// How beams are placed in a packing.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub enum LatticeRule {
+    /// Delaunay edges with `|x_i − x_j| ≤ (R_i + R_j)(1 + gap)`
+    Delaunay {
+        /// gap [-]
+        gap: f64,
+    },
+    /// every pair with `|x_i − x_j| ≤ (R_i + R_j)(1 + gap)`
+    Neighbour {
+        /// gap [-]
+        gap: f64,
+    },
+}
+
+impl Default for LatticeRule {
+    fn default() -> Self {
+        LatticeRule::Delaunay { gap: default_delaunay_gap() }
+    }
+}
+
+fn default_delaunay_gap() -> f64 {
+    0.15
+}
+
+fn default_dispersion() -> f64 {
+    0.2
+}
+
+fn default_fraction() -> f64 {
+    0.6
 }
 
 /// Time step control.
@@ -145,6 +259,17 @@ pub enum Region {
         /// radius [m]
         radius: f64,
     },
+    /// infinite circular cylinder around an axis through `center` [m]
+    Cylinder {
+        /// axis direction
+        axis: Axis,
+        /// a point on the axis [m]
+        center: [f64; 3],
+        /// radius [m]
+        radius: f64,
+    },
+    /// every element not in the region
+    Not(Box<Region>),
     /// slab `min ≤ x_axis ≤ max` [m]
     Slab {
         /// axis

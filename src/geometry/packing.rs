@@ -1,0 +1,281 @@
+//! Dense random packings of spheres filling a domain.
+//!
+//! Method: random insertion followed by growth and relaxation. The number of spheres is set
+//! from the target solid fraction; centres are placed uniformly at random inside the domain
+//! with radii drawn uniformly in `R̄(1 ± dispersion)`. The radii are then grown from 80 % to
+//! their full size over 100 iterations while, at every iteration, each overlapping pair is pushed apart along its
+//! line of centres (a Jacobi step: every sphere moves by half of each of its overlaps, scaled
+//! by 0.9) with heavy-ball momentum (0.8 of the previous move), and centres are pushed back
+//! to at least `wall_margin · R` below the domain surface. Relaxation goes on at full size
+//! until the largest overlap is below the tolerance (1 % of R̄ by default). Why this method: it is simple, parallel and
+//! deterministic (the Jacobi step reads only the previous positions), reaches solid fractions
+//! of 0.55–0.62 in a few hundred iterations on tens of thousands of spheres, and its walls
+//! shape the packing directly (no cutting of a larger packing, which leaves open surfaces).
+
+use super::domain::Domain;
+use glam::DVec3;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use rayon::prelude::*;
+
+/// Momentum of the relaxation moves [-].
+const MOMENTUM: f64 = 0.8;
+
+/// How to pack.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PackingParams {
+    /// mean radius R̄ [m]
+    pub mean_radius: f64,
+    /// radius dispersion: radii uniform in R̄(1 ± d) [-]
+    pub dispersion: f64,
+    /// random seed
+    pub seed: u64,
+    /// solid fraction aimed at, Σ V_sphere / V_domain [-]
+    pub target_fraction: f64,
+    /// centres stay at least this many radii below the surface [-]
+    pub wall_margin: f64,
+    /// largest overlap accepted, in units of R̄ [-]
+    pub tolerance: f64,
+    /// iteration limit
+    pub max_iterations: usize,
+}
+
+impl PackingParams {
+    /// Defaults for a mean radius [m]: ±20 % dispersion, φ = 0.60, margin 0.5 R, tolerance 1 %.
+    pub fn new(mean_radius: f64) -> Self {
+        Self { mean_radius, dispersion: 0.2, seed: 1, target_fraction: 0.60, wall_margin: 0.5, tolerance: 0.01, max_iterations: 3000 }
+    }
+}
+
+/// A packing and how it was reached.
+#[derive(Clone, Debug, Default)]
+pub struct Packing {
+    /// centres [m]
+    pub centres: Vec<DVec3>,
+    /// radii [m]
+    pub radii: Vec<f64>,
+    /// iterations used
+    pub iterations: usize,
+    /// largest remaining overlap over R̄ [-]
+    pub max_overlap: f64,
+}
+
+/// Expected sphere volume for radii uniform in R̄(1 ± d): `4/3 π R̄³ (1 + d²)` [m³].
+pub fn mean_sphere_volume(mean_radius: f64, dispersion: f64) -> f64 {
+    4.0 / 3.0 * std::f64::consts::PI * mean_radius.powi(3) * (1.0 + dispersion * dispersion)
+}
+
+/// A uniform grid of cells of edge `cell` over a box, listing the spheres in each cell.
+struct Grid {
+    lo: DVec3,
+    cell: f64,
+    dims: [usize; 3],
+    start: Vec<u32>,
+    items: Vec<u32>,
+}
+
+impl Grid {
+    fn new(lo: DVec3, hi: DVec3, cell: f64, pts: &[DVec3]) -> Self {
+        let dims = [0, 1, 2].map(|k| (((hi[k] - lo[k]) / cell).ceil() as usize).max(1));
+        let mut g = Grid { lo, cell, dims, start: vec![0; dims[0] * dims[1] * dims[2] + 1], items: vec![0; pts.len()] };
+        let keys: Vec<usize> = pts.iter().map(|p| g.key(*p)).collect();
+        for &k in &keys {
+            g.start[k + 1] += 1;
+        }
+        for c in 0..g.start.len() - 1 {
+            g.start[c + 1] += g.start[c];
+        }
+        let mut fill = g.start.clone();
+        for (i, &k) in keys.iter().enumerate() {
+            g.items[fill[k] as usize] = i as u32;
+            fill[k] += 1;
+        }
+        g
+    }
+
+    fn coord(&self, p: DVec3) -> [usize; 3] {
+        [0, 1, 2].map(|k| (((p[k] - self.lo[k]) / self.cell).floor().max(0.0) as usize).min(self.dims[k] - 1))
+    }
+
+    fn key(&self, p: DVec3) -> usize {
+        let c = self.coord(p);
+        (c[2] * self.dims[1] + c[1]) * self.dims[0] + c[0]
+    }
+
+    /// Calls `f` with every sphere in the 27 cells around `p`.
+    fn around(&self, p: DVec3, mut f: impl FnMut(usize)) {
+        let c = self.coord(p);
+        for z in c[2].saturating_sub(1)..=(c[2] + 1).min(self.dims[2] - 1) {
+            for y in c[1].saturating_sub(1)..=(c[1] + 1).min(self.dims[1] - 1) {
+                let row = (z * self.dims[1] + y) * self.dims[0];
+                let (x0, x1) = (c[0].saturating_sub(1), (c[0] + 1).min(self.dims[0] - 1));
+                for k in self.start[row + x0]..self.start[row + x1 + 1] {
+                    f(self.items[k as usize] as usize);
+                }
+            }
+        }
+    }
+}
+
+/// Packs `domain`; `progress` receives the fraction of the work done (0–1).
+pub fn pack(domain: &Domain, p: &PackingParams, progress: &dyn Fn(f64)) -> Packing {
+    let n = (p.target_fraction * domain.volume() / mean_sphere_volume(p.mean_radius, p.dispersion)).round().max(1.0) as usize;
+    let mut rng = ChaCha8Rng::seed_from_u64(p.seed);
+    let radii: Vec<f64> = (0..n).map(|_| p.mean_radius * (1.0 + p.dispersion * rng.random_range(-1.0..1.0))).collect();
+    let (lo, hi) = domain.bounds();
+    let mut x: Vec<DVec3> = Vec::with_capacity(n);
+    while x.len() < n {
+        let c = DVec3::new(rng.random_range(lo.x..hi.x), rng.random_range(lo.y..hi.y), rng.random_range(lo.z..hi.z));
+        let r = radii[x.len()];
+        if domain.depth(c) >= p.wall_margin * r {
+            x.push(c);
+        }
+    }
+    let rmax = radii.iter().cloned().fold(0.0, f64::max);
+    let tol = p.tolerance * p.mean_radius;
+    let grow_iters = 100usize;
+    // Verlet neighbour lists: candidates within 2 R_max + skin, rebuilt once some sphere has
+    // moved by half the skin.
+    let skin = 0.3 * rmax;
+    let mut list = NeighbourList::build(&x, lo - rmax, hi + rmax, 2.0 * rmax + skin);
+    let mut moved = vec![0.0f64; n];
+    // Heavy-ball momentum: each move adds `MOMENTUM` times the previous one, which cuts the
+    // iterations to the 1 % tolerance about fourfold (642 → 174 on the Rt = 0.08 sphere).
+    let beta = MOMENTUM;
+    let mut inertia = vec![DVec3::ZERO; n];
+    let mut it = 0;
+    let mut max_overlap = f64::INFINITY;
+    while it < p.max_iterations {
+        let s = (0.8 + 0.2 * it as f64 / grow_iters as f64).min(1.0);
+        if moved.iter().cloned().fold(0.0, f64::max) > 0.5 * skin {
+            list = NeighbourList::build(&x, lo - rmax, hi + rmax, 2.0 * rmax + skin);
+            moved.iter_mut().for_each(|m| *m = 0.0);
+        }
+        let (moves, worst): (Vec<DVec3>, Vec<f64>) = (0..n)
+            .into_par_iter()
+            .with_min_len(1024)
+            .map(|i| {
+                let (xi, ri) = (x[i], s * radii[i]);
+                let mut push = DVec3::ZERO;
+                let mut worst = 0.0f64;
+                for &j in list.of(i) {
+                    let j = j as usize;
+                    let d = xi - x[j];
+                    let dist = d.length();
+                    let overlap = ri + s * radii[j] - dist;
+                    if overlap > 0.0 {
+                        worst = worst.max(overlap);
+                        let dir = if dist > 0.0 { d / dist } else { DVec3::new(if i < j { 1.0 } else { -1.0 }, 0.0, 0.0) };
+                        push += 0.45 * overlap * dir;
+                    }
+                }
+                (push, worst)
+            })
+            .unzip();
+        max_overlap = worst.iter().cloned().fold(0.0, f64::max);
+        if s >= 1.0 && max_overlap < tol {
+            break;
+        }
+        it += 1;
+        x.par_iter_mut().with_min_len(1024).zip(moved.par_iter_mut()).zip(inertia.par_iter_mut()).zip(&moves).zip(&radii).for_each(|((((xi, mv), vel), m), r)| {
+            let new = domain.push_inside(*xi + *m + beta * *vel, p.wall_margin * r * s);
+            *vel = new - *xi;
+            *mv += vel.length();
+            *xi = new;
+        });
+        if it % 20 == 0 {
+            progress((it as f64 / (3 * grow_iters) as f64).min(0.99));
+        }
+    }
+    progress(1.0);
+    // Number the spheres along a Morton curve: neighbours in space become neighbours in
+    // memory, which the solver's gathers reward (25 % more beam-steps per second on the Rt = 0.08 sphere).
+    let size = (hi - lo).max_element();
+    let mut order: Vec<usize> = (0..n).collect();
+    order.sort_by_key(|&k| super::delaunay::morton(x[k], lo, size));
+    let centres = order.iter().map(|&k| x[k]).collect();
+    let radii = order.iter().map(|&k| radii[k]).collect();
+    Packing { centres, radii, iterations: it, max_overlap: max_overlap / p.mean_radius }
+}
+
+/// For each sphere, the others within a cutoff (compressed rows).
+struct NeighbourList {
+    start: Vec<u32>,
+    items: Vec<u32>,
+}
+
+impl NeighbourList {
+    fn build(x: &[DVec3], lo: DVec3, hi: DVec3, cutoff: f64) -> Self {
+        let grid = Grid::new(lo, hi, cutoff, x);
+        let rows: Vec<Vec<u32>> = (0..x.len())
+            .into_par_iter()
+            .with_min_len(1024)
+            .map(|i| {
+                let mut row = Vec::new();
+                grid.around(x[i], |j| {
+                    if j != i && (x[i] - x[j]).length_squared() <= cutoff * cutoff {
+                        row.push(j as u32);
+                    }
+                });
+                row
+            })
+            .collect();
+        let mut start = Vec::with_capacity(x.len() + 1);
+        start.push(0u32);
+        let mut items = Vec::with_capacity(rows.iter().map(Vec::len).sum());
+        for r in rows {
+            items.extend_from_slice(&r);
+            start.push(items.len() as u32);
+        }
+        Self { start, items }
+    }
+
+    fn of(&self, i: usize) -> &[u32] {
+        &self.items[self.start[i] as usize..self.start[i + 1] as usize]
+    }
+}
+
+/// The largest overlap `R_i + R_j − |x_i − x_j|` of a set of spheres [m] (negative: none).
+pub fn overlap_max(x: &[DVec3], radii: &[f64], lo: DVec3, hi: DVec3, rmax: f64) -> f64 {
+    let grid = Grid::new(lo, hi, 2.0 * rmax, x);
+    (0..x.len())
+        .into_par_iter()
+        .with_min_len(1024)
+        .map(|i| {
+            let mut worst = f64::NEG_INFINITY;
+            grid.around(x[i], |j| {
+                if j != i {
+                    worst = worst.max(radii[i] + radii[j] - (x[i] - x[j]).length());
+                }
+            });
+            worst
+        })
+        .reduce(|| f64::NEG_INFINITY, f64::max)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn mean_volume_by_hand() {
+        // d = 0: a sphere of radius 1.
+        assert!((mean_sphere_volume(1.0, 0.0) - 4.0 / 3.0 * std::f64::consts::PI).abs() < 1e-15);
+        // E[(1 + dU)³] = 1 + d² for U uniform in [−1, 1].
+        assert!((mean_sphere_volume(1.0, 0.5) - 4.0 / 3.0 * std::f64::consts::PI * 1.25).abs() < 1e-15);
+    }
+
+    #[test]
+    fn small_box_packing_is_dense_and_inside() {
+        let d = Domain::Box { lo: DVec3::ZERO, hi: DVec3::splat(6e-3) };
+        let params = PackingParams::new(0.25e-3);
+        let p = pack(&d, &params, &|_| {});
+        let vol: f64 = p.radii.iter().map(|r| 4.0 / 3.0 * std::f64::consts::PI * r.powi(3)).sum();
+        let phi = vol / d.volume();
+        assert!(phi > 0.55, "solid fraction {phi}");
+        assert!(p.max_overlap < 0.01, "overlap {}", p.max_overlap);
+        assert!(p.centres.iter().zip(&p.radii).all(|(c, r)| d.depth(*c) >= 0.5 * r - 1e-15));
+        let again = pack(&d, &params, &|_| {});
+        assert_eq!(p.centres, again.centres, "same seed, same packing");
+    }
+}
