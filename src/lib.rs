@@ -6,6 +6,7 @@
 
 pub mod dem;
 pub mod geometry;
+pub mod material;
 pub mod scene;
 pub mod output;
 pub mod app;

@@ -69,6 +69,18 @@ enum Command {
         #[arg(long)]
         quiet: bool,
     },
+    /// Calibrate beam parameters for a scene's packing recipe by virtual tension tests: print
+    /// E/E_μ and ν against r_μ, and the E_μ, r_μ that give the scene's target E and ν.
+    Calibrate {
+        /// scene file (.ron) with a Packing geometry
+        scene: PathBuf,
+        /// override a scene field (repeatable)
+        #[arg(long = "set", value_name = "PATH=VALUE")]
+        set: Vec<String>,
+        /// also write the table and the result to DIR/calibration.json
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
     /// Validate a scene and print what it builds, without running it.
     Check {
         /// scene file (.ron)
@@ -163,6 +175,7 @@ fn main() -> ExitCode {
             println!("{}", report.text);
             ExitCode::SUCCESS
         }
+        Command::Calibrate { scene, set, out } => calibrate(scene, set, out),
         Command::Check { scene, set } => {
             let loaded = match load_scene(&scene, &set) {
                 Ok(l) => l,
@@ -198,6 +211,59 @@ fn main() -> ExitCode {
         }
         Command::View { scene, set, screenshot, frames } => view(scene, set, screenshot, frames),
     }
+}
+
+fn calibrate(scene: PathBuf, set: Vec<String>, out: Option<PathBuf>) -> ExitCode {
+    use shellcrack::material::calibration::{Recipe, cache_dir, cached_table, invert};
+    use shellcrack::scene::schema::{Geometry, LatticeRule, Material};
+    let loaded = match load_scene(&scene, &set) {
+        Ok(l) => l,
+        Err(e) => return fail(2, e),
+    };
+    let s = &loaded.scene;
+    let Geometry::Packing { dispersion, solid_fraction, lattice, .. } = &s.geometry else {
+        return fail(2, format!("{}: geometry: calibration needs a Packing geometry (it calibrates a packing recipe)", scene.display()));
+    };
+    let (young, poisson, density, beam_poisson) = match &s.material {
+        Material::Calibrated { young, poisson, density, beam_poisson } => (*young, *poisson, *density, *beam_poisson),
+        Material::Beam { poisson, density, .. } => (4.5e9, 0.35, *density, *poisson),
+    };
+    let (delaunay, gap) = match lattice {
+        LatticeRule::Delaunay { gap } => (true, *gap),
+        LatticeRule::Neighbour { gap } => (false, *gap),
+    };
+    let recipe = Recipe { dispersion: *dispersion, solid_fraction: *solid_fraction, delaunay, gap, beam_poisson };
+    let bar = if std::io::stderr().is_terminal() { indicatif::ProgressBar::new(0) } else { indicatif::ProgressBar::hidden() };
+    let (table, cached) = match cached_table(&recipe, &|done, all| {
+        bar.set_length(all as u64);
+        bar.set_position(done as u64);
+    }) {
+        Ok(t) => t,
+        Err(e) => return fail(1, format!("calibration cache {}: {e}", cache_dir().display())),
+    };
+    bar.finish_and_clear();
+    println!("recipe {} ({}; {} seeds per row, cube of {} mean diameters)", recipe.key(), if cached { "from the cache" } else { "computed now, cached" }, table.seeds, table.cells);
+    println!("{:>8} {:>12} {:>10} {:>8} {:>8}", "r_mu", "E/E_mu", "sd", "nu", "sd");
+    for r in &table.rows {
+        println!("{:>8.3} {:>12.4e} {:>10.2e} {:>8.4} {:>8.4}", r.radius_ratio, r.young_ratio, r.young_ratio_sd, r.poisson, r.poisson_sd);
+    }
+    let c = invert(&table, young, poisson);
+    let w = shellcrack::material::wave_speeds(c.young, c.poisson, density);
+    if !c.poisson_reached {
+        println!("target nu = {poisson} is out of reach of this lattice: using the nearest reachable nu = {:.4} (r_mu = {:.3})", c.poisson, c.radius_ratio);
+    }
+    println!("for E = {:.4e} Pa, nu = {:.4}: E_mu = {:.4e} Pa, r_mu = {:.4}", c.young, c.poisson, c.beam_young, c.radius_ratio);
+    println!(
+        "wave speeds [m/s]: c_d = {:.1} (plane stress {:.1}), c_s = {:.1}, c_R = {:.1} (plane stress {:.1}), bar {:.1}",
+        w.c_d, w.c_d_plane_stress, w.c_s, w.c_r, w.c_r_plane_stress, w.c_bar
+    );
+    if let Some(dir) = out {
+        let json = serde_json::json!({ "table": table, "calibrated": c, "wave_speeds": w });
+        if let Err(e) = std::fs::create_dir_all(&dir).and_then(|_| std::fs::write(dir.join("calibration.json"), serde_json::to_string_pretty(&json).expect("serialises"))) {
+            return fail(1, format!("cannot write {}: {e}", dir.display()));
+        }
+    }
+    ExitCode::SUCCESS
 }
 
 #[cfg(feature = "gui")]

@@ -39,7 +39,7 @@ fn bar_in_its_first_bending_mode_conserves_energy() {
     // A cantilever of 12 × 2 × 2 elements, 1 mm, clamped at x = 0.
     let mut w = world_from(
         r#"(version: 1,
-            material: (young: 4.5e9, poisson: 0.3, radius_ratio: 0.6, density: 2150.0),
+            material: Beam(young: 4.5e9, poisson: 0.3, radius_ratio: 0.6, density: 2150.0),
             geometry: Lattice(kind: SimpleCubic, size: (12e-3, 2e-3, 2e-3), spacing: 1e-3),
             groups: [(region: Slab(axis: X, min: -1.0, max: 1e-3), motion: Fixed)],
             run: Steps(1))"#,
@@ -83,7 +83,7 @@ fn bar_in_its_first_bending_mode_conserves_energy() {
 fn random_velocities_stay_bounded_without_drift() {
     let mut w = world_from(
         r#"(version: 1,
-            material: (young: 4.5e9, poisson: 0.3, radius_ratio: 0.6, density: 2150.0),
+            material: Beam(young: 4.5e9, poisson: 0.3, radius_ratio: 0.6, density: 2150.0),
             geometry: Lattice(kind: SimpleCubic, size: (4e-3, 3e-3, 3e-3), spacing: 1e-3),
             initial: [Random(region: All, amplitude: 1e-3, seed: 11)],
             run: Steps(1))"#,

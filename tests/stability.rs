@@ -95,7 +95,7 @@ fn element_without_beams_flies_freely() {
 
 fn lattice() -> World {
     let text = r#"(version: 1,
-        material: (young: 4.5e9, poisson: 0.3, radius_ratio: 0.6, density: 2150.0),
+        material: Beam(young: 4.5e9, poisson: 0.3, radius_ratio: 0.6, density: 2150.0),
         geometry: Lattice(kind: Fcc, size: (3e-3, 3e-3, 3e-3), spacing: 1e-3),
         initial: [Random(region: All, amplitude: 1e-3, seed: 2)],
         run: Steps(1))"#;
@@ -142,7 +142,7 @@ fn explosion_is_detected_within_a_step() {
 #[test]
 fn large_rigid_rotation_creates_no_strain() {
     let text = r#"(version: 1,
-        material: (young: 4.5e9, poisson: 0.3, radius_ratio: 0.6, density: 2150.0),
+        material: Beam(young: 4.5e9, poisson: 0.3, radius_ratio: 0.6, density: 2150.0),
         geometry: Lattice(kind: SimpleCubic, size: (3e-3, 3e-3, 3e-3), spacing: 1e-3),
         initial: [Spin(region: All, center: (1.5e-3, 1.5e-3, 1.5e-3), omega: (0.0, 3000.0, 4000.0))],
         run: Steps(1))"#;

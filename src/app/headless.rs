@@ -71,7 +71,8 @@ pub fn run_headless(built: Built, opts: &HeadlessOptions) -> RunOutcome {
     }
     bar.finish_and_clear();
     let sim = app.world_mut().remove_resource::<Simulation>().expect("simulation resource");
-    let summary = summarise(&built.name, &sim);
+    let mut summary = summarise(&built.name, &sim);
+    summary.material = built.calibration.as_ref().map(|c| serde_json::to_value(c).expect("serialises"));
     RunOutcome { sim, summary }
 }
 
@@ -101,5 +102,6 @@ pub fn summarise(name: &str, sim: &Simulation) -> Summary {
         energy_balance_error: sim.balance.relative_error(),
         status,
         message,
+        material: None,
     }
 }

@@ -16,6 +16,14 @@ pub enum Motion {
     Fixed,
     /// translates at a prescribed velocity [m/s], orientation held
     Prescribed(DVec3),
+    /// slides: the velocity component along `axis` (0, 1, 2) is prescribed [m/s], the other
+    /// components and the rotation are free (a frictionless grip)
+    Slide {
+        /// axis index
+        axis: u8,
+        /// prescribed velocity along it [m/s]
+        velocity: f64,
+    },
 }
 
 /// All elements. Every vector has one entry per element.

@@ -13,4 +13,4 @@ pub use beam_law::{BeamLoad, BeamStiffness, StrainEnergy, beam_load};
 pub use beams::{BeamId, BeamMaterial, BeamSet};
 pub use elements::{ElementId, ElementSet, Motion};
 pub use energy::{BalanceTracker, Energies, Flows};
-pub use world::{Blowup, Status, ViscousDamping, World};
+pub use world::{Blowup, Relaxation, Status, ViscousDamping, World};

@@ -160,6 +160,12 @@ impl World {
                         self.driven.push(k as u32);
                     }
                 }
+                Motion::Slide { axis, velocity } => {
+                    e.velocity[k][axis as usize] = velocity;
+                    if velocity != 0.0 {
+                        self.driven.push(k as u32);
+                    }
+                }
             }
         }
     }
@@ -190,11 +196,16 @@ impl World {
         let old_driven: Vec<DVec3> = self.driven.iter().map(|&k| self.elements.force[k as usize]).collect();
         self.compute_beam_loads();
         let (d2, bad) = self.gather_kick_check(Some((dt, decay)));
-        // External work of prescribed motions: the agent supplies −F_internal (trapezoid rule).
+        // External work of prescribed motions: the agent supplies the force that cancels the
+        // internal one along the prescribed directions (trapezoid rule).
         for (n, &k) in self.driven.iter().enumerate() {
             let k = k as usize;
             let f_avg = 0.5 * (old_driven[n] + self.elements.force[k]);
-            self.flows.external_work -= f_avg.dot(self.elements.velocity[k]) * dt;
+            let power = match self.elements.motion[k] {
+                Motion::Slide { axis, velocity } => f_avg[axis as usize] * velocity,
+                _ => f_avg.dot(self.elements.velocity[k]),
+            };
+            self.flows.external_work -= power * dt;
         }
         damped += d2;
         self.flows.damping += damped;
@@ -237,6 +248,19 @@ impl World {
                                 lost += decay_energy(v, w, m, i, c);
                             }
                             *v = half_kick(*v, e.force[g], 1.0 / m, dt);
+                            *w = half_kick(*w, e.torque[g], 1.0 / i, dt);
+                            *x = drift(*x, *v, dt);
+                            *q = rotate(*q, *w, dt);
+                        }
+                        Motion::Slide { axis, velocity } => {
+                            let (m, i, a) = (e.mass[g], e.inertia[g], axis as usize);
+                            // The prescribed component neither damps nor kicks.
+                            v[a] = 0.0;
+                            if let Some(c) = decay {
+                                lost += decay_energy(v, w, m, i, c);
+                            }
+                            *v = half_kick(*v, e.force[g], 1.0 / m, dt);
+                            v[a] = velocity;
                             *w = half_kick(*w, e.torque[g], 1.0 / i, dt);
                             *x = drift(*x, *v, dt);
                             *q = rotate(*q, *w, dt);
@@ -311,13 +335,27 @@ impl World {
                     ts[k] = t;
                     let Some((dt, decay)) = kick else { continue };
                     let (v, w) = (&mut vs[k], &mut ws[k]);
-                    if e.motion[g] == Motion::Free {
-                        let (m, i) = (e.mass[g], e.inertia[g]);
-                        *v = half_kick(*v, f, 1.0 / m, dt);
-                        *w = half_kick(*w, t, 1.0 / i, dt);
-                        if let Some(c) = decay {
-                            lost += decay_energy(v, w, m, i, c);
+                    match e.motion[g] {
+                        Motion::Free => {
+                            let (m, i) = (e.mass[g], e.inertia[g]);
+                            *v = half_kick(*v, f, 1.0 / m, dt);
+                            *w = half_kick(*w, t, 1.0 / i, dt);
+                            if let Some(c) = decay {
+                                lost += decay_energy(v, w, m, i, c);
+                            }
                         }
+                        Motion::Slide { axis, velocity } => {
+                            let (m, i, a) = (e.mass[g], e.inertia[g], axis as usize);
+                            v[a] = 0.0;
+                            *v = half_kick(*v, f, 1.0 / m, dt);
+                            v[a] = 0.0;
+                            *w = half_kick(*w, t, 1.0 / i, dt);
+                            if let Some(c) = decay {
+                                lost += decay_energy(v, w, m, i, c);
+                            }
+                            v[a] = velocity;
+                        }
+                        _ => {}
                     }
                     if let Some((rank, q, val)) = check(e.position[g], *v, *w, f, t, e.radius[g], dt)
                         && bad.is_none_or(|(r, ..)| rank < r)
@@ -409,6 +447,56 @@ impl World {
     }
 }
 
+/// How a static relaxation ended.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Relaxation {
+    /// steps taken
+    pub steps: u64,
+    /// largest unbalanced force on a free element over the largest reaction on a held one [-]
+    pub residual: f64,
+    /// residual below the tolerance
+    pub converged: bool,
+}
+
+impl World {
+    /// The unbalanced-force ratio: the largest |F| on a free element (the free components of
+    /// a sliding one) over the largest |F| on a held element [-].
+    pub fn residual(&self) -> f64 {
+        let e = &self.elements;
+        let (mut free, mut held) = (0.0f64, 0.0f64);
+        for k in 0..e.len() {
+            let f = e.force[k];
+            match e.motion[k] {
+                Motion::Free => free = free.max(f.length()),
+                Motion::Slide { axis, .. } => {
+                    let mut g = f;
+                    g[axis as usize] = 0.0;
+                    free = free.max(g.length());
+                    held = held.max(f[axis as usize].abs());
+                }
+                _ => held = held.max(f.length()),
+            }
+        }
+        if held > 0.0 { free / held } else { free }
+    }
+
+    /// Static equilibrium by damped dynamics: runs with viscous damping `rate` [1/s] until the
+    /// residual is below `tol`, checking every 50 steps, at most `max_steps` steps. The
+    /// damping's dissipation is recorded; the damping setting is restored afterwards.
+    pub fn relax(&mut self, rate: f64, tol: f64, max_steps: u64) -> Relaxation {
+        let saved = self.damping;
+        self.damping = Some(ViscousDamping { rate });
+        let start = self.step;
+        let mut residual = self.residual();
+        while residual >= tol && self.step - start < max_steps && self.status == Status::Running {
+            self.run(50);
+            residual = self.residual();
+        }
+        self.damping = saved;
+        Relaxation { steps: self.step - start, residual, converged: residual < tol }
+    }
+}
+
 /// Applies the decay factor `c` to `v` and `ω`; returns the kinetic energy removed [J].
 #[inline]
 fn decay_energy(v: &mut DVec3, w: &mut DVec3, m: f64, i: f64, c: f64) -> f64 {
@@ -463,6 +551,38 @@ mod tests {
         let e = w.energies();
         assert!(e.damping > 0.5 * e0, "damping took {} of {}", e.damping, e0);
         assert!((e.balance() - e0).abs() < 1e-3 * e0);
+    }
+
+    #[test]
+    fn sliding_grip_work_is_recorded_and_lateral_motion_free() {
+        let mut w = two_elements();
+        w.elements.motion[0] = Motion::Fixed;
+        w.elements.motion[1] = Motion::Slide { axis: 0, velocity: 1e-3 };
+        // A sideways push: the grip leaves y free.
+        w.elements.velocity[1].y = 1e-3;
+        w.refresh_motions();
+        w.run(1000);
+        let e = w.energies();
+        assert!(w.elements.velocity[1].x == 1e-3);
+        assert!(w.elements.position[1].y != 0.0, "y is free");
+        assert!(e.external_work > 0.0);
+        let b0 = 0.5 * w.elements.mass[1] * (1e-6 + 1e-6);
+        assert!((e.balance() - b0).abs() < 1e-4 * e.external_work, "{} vs {}", e.balance(), b0);
+    }
+
+    #[test]
+    fn relaxation_reaches_static_equilibrium() {
+        let mut w = two_elements();
+        w.elements.motion[0] = Motion::Fixed;
+        w.elements.position[1].x += 1e-7;
+        w.elements.motion[1] = Motion::Slide { axis: 0, velocity: 0.0 };
+        w.elements.position[1].y += 1e-8;
+        w.refresh_motions();
+        w.compute_forces();
+        let r = w.relax(1e6, 1e-9, 200_000);
+        assert!(r.converged, "{r:?}");
+        assert!(w.elements.position[1].y.abs() < 1e-11, "the bent beam straightened: y = {}", w.elements.position[1].y);
+        assert!(w.energies().damping > 0.0);
     }
 
     #[test]

@@ -85,6 +85,9 @@ pub struct Summary {
     pub status: String,
     /// what went wrong, when it did
     pub message: Option<String>,
+    /// the calibrated material (beam E_μ [Pa], r_μ, the lattice's E [Pa] and ν, wave speeds
+    /// [m/s]); null for scenes that give beam parameters directly
+    pub material: Option<serde_json::Value>,
 }
 
 /// Writes the summary as pretty JSON.

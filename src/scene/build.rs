@@ -2,7 +2,9 @@
 //! scaled to the material density, groups and initial velocities.
 
 use super::load::{LoadedScene, SceneError};
-use super::schema::{DomainSpec, ElementSize, Geometry, GroupMotion, InitialField, LatticeRule, Region, RunLength, Scene, Shell};
+use super::schema::{DomainSpec, ElementSize, Geometry, GroupMotion, InitialField, LatticeRule, Material, Region, RunLength, Scene, Shell};
+use crate::material::calibration::{Calibrated, Recipe, cache_dir, cached_table, invert};
+use crate::material::{WaveSpeeds, wave_speeds};
 use crate::dem::{BeamMaterial, BeamSet, ElementSet, Motion, ViscousDamping, World};
 use crate::geometry::{Arrangement, BeamRule, Domain, PackingParams, beam_pairs, neighbour_pairs, pack, regular_lattice, shell_thickness};
 use glam::DVec3;
@@ -23,6 +25,45 @@ pub struct Built {
     pub record_every: u64,
     /// scene name
     pub name: String,
+    /// the calibration, for a `Calibrated` material
+    pub calibration: Option<MaterialReport>,
+}
+
+/// The calibrated material of a run: beam parameters, the lattice's E and ν, wave speeds.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct MaterialReport {
+    /// the inversion result
+    #[serde(flatten)]
+    pub calibrated: Calibrated,
+    /// wave speeds from the lattice's E, ν and ρ [m/s]
+    pub wave_speeds: WaveSpeeds,
+}
+
+/// The beam material a scene asks for: given, or calibrated (cached per packing recipe).
+pub fn beam_material(loaded: &LoadedScene) -> Result<(BeamMaterial, Option<MaterialReport>), SceneError> {
+    let s = &loaded.scene;
+    match &s.material {
+        Material::Beam { young, poisson, radius_ratio, .. } => Ok((BeamMaterial { young: *young, poisson: *poisson, radius_ratio: *radius_ratio }, None)),
+        Material::Calibrated { young, poisson, density, beam_poisson } => {
+            let Geometry::Packing { dispersion, solid_fraction, lattice, .. } = &s.geometry else {
+                unreachable!("validated: Calibrated needs a Packing")
+            };
+            let (delaunay, gap) = match lattice {
+                LatticeRule::Delaunay { gap } => (true, *gap),
+                LatticeRule::Neighbour { gap } => (false, *gap),
+            };
+            let recipe = Recipe { dispersion: *dispersion, solid_fraction: *solid_fraction, delaunay, gap, beam_poisson: *beam_poisson };
+            let (table, _) = cached_table(&recipe, &|done, all| {
+                if done == 1 {
+                    eprintln!("calibrating the packing recipe {} ({all} tension tests; cached in {})", recipe.key(), cache_dir().display());
+                }
+            })
+            .map_err(|source| SceneError::Io { file: cache_dir(), source })?;
+            let c = invert(&table, *young, *poisson);
+            let wave_speeds = wave_speeds(c.young, c.poisson, *density);
+            Ok((BeamMaterial { young: c.beam_young, poisson: *beam_poisson, radius_ratio: c.radius_ratio }, Some(MaterialReport { calibrated: c, wave_speeds })))
+        }
+    }
 }
 
 fn v3(a: [f64; 3]) -> DVec3 {
@@ -165,12 +206,12 @@ pub fn build_scene_with(loaded: &LoadedScene, progress: &dyn Fn(f64)) -> Result<
     let (arr, pairs) = (g.arrangement, g.pairs);
     let sphere_volume: f64 = arr.radii.iter().map(|r| 4.0 / 3.0 * std::f64::consts::PI * r.powi(3)).sum();
     let scale = density_volume.map_or(1.0, |v| v / sphere_volume);
-    let rho = s.material.density * scale;
+    let rho = s.material.density() * scale;
     let mut elements = ElementSet::default();
     for (x, r) in arr.centres.iter().zip(&arr.radii) {
         elements.push(*x, *r, rho * 4.0 / 3.0 * std::f64::consts::PI * r.powi(3));
     }
-    let mat = BeamMaterial { young: s.material.young, poisson: s.material.poisson, radius_ratio: s.material.radius_ratio };
+    let (mat, calibration) = beam_material(loaded)?;
     let mut beams = BeamSet::default();
     for (i, j) in pairs {
         beams.connect(&elements, i, j, &mat);
@@ -205,7 +246,7 @@ pub fn build_scene_with(loaded: &LoadedScene, progress: &dyn Fn(f64)) -> Result<
             message: "the lattice has no beams, so there is no time scale: bring elements closer or raise neighbour_gap".into(),
         });
     }
-    Ok(Built { world, steps, record_every: s.record.every, name: s.name.clone() })
+    Ok(Built { world, steps, record_every: s.record.every, name: s.name.clone(), calibration })
 }
 
 /// Adds the initial velocity fields to the elements.

@@ -1,7 +1,7 @@
 //! Reading scenes: RON parsing, command-line overrides (`--set path=value`) and validation,
 //! with errors that name the file, the line and the field.
 
-use super::schema::{Damping, Geometry, InitialField, Region, RunLength, SCENE_VERSION, Scene};
+use super::schema::{Damping, Geometry, InitialField, Material, Region, RunLength, SCENE_VERSION, Scene};
 use std::path::{Path, PathBuf};
 
 /// Why a scene cannot be used.
@@ -208,6 +208,10 @@ fn positive(field: &str, v: f64) -> Check {
     if v.is_finite() && v > 0.0 { Ok(()) } else { Err((field.into(), format!("must be positive and finite, got {v}"))) }
 }
 
+fn check_poisson(field: &str, nu: f64) -> Check {
+    if nu > -1.0 && nu < 0.5 { Ok(()) } else { Err((field.into(), format!("must lie in (−1, 0.5), got {nu}"))) }
+}
+
 fn finite3(field: &str, v: &[f64; 3]) -> Check {
     if v.iter().all(|c| c.is_finite()) { Ok(()) } else { Err((field.into(), format!("must be finite, got {v:?}"))) }
 }
@@ -237,13 +241,23 @@ fn check_region(field: &str, r: &Region) -> Check {
 
 /// Checks every value against its physical range; returns the first problem as (field, message).
 pub fn validate(s: &Scene) -> Check {
-    let m = &s.material;
-    positive("material.young", m.young)?;
-    if !(m.poisson > -1.0 && m.poisson < 0.5) {
-        return Err(("material.poisson".into(), format!("must lie in (−1, 0.5), got {}", m.poisson)));
+    match &s.material {
+        Material::Beam { young, poisson, radius_ratio, density } => {
+            positive("material.young", *young)?;
+            check_poisson("material.poisson", *poisson)?;
+            positive("material.radius_ratio", *radius_ratio)?;
+            positive("material.density", *density)?;
+        }
+        Material::Calibrated { young, poisson, density, beam_poisson } => {
+            positive("material.young", *young)?;
+            check_poisson("material.poisson", *poisson)?;
+            positive("material.density", *density)?;
+            check_poisson("material.beam_poisson", *beam_poisson)?;
+            if !matches!(s.geometry, Geometry::Packing { .. }) {
+                return Err(("material".into(), "Calibrated needs a Packing geometry (the calibration is per packing recipe)".into()));
+            }
+        }
     }
-    positive("material.radius_ratio", m.radius_ratio)?;
-    positive("material.density", m.density)?;
     match &s.geometry {
         Geometry::Lattice { size, spacing, origin, .. } => {
             positive("geometry.spacing", *spacing)?;
@@ -385,7 +399,7 @@ mod tests {
 
     const MINIMAL: &str = r#"(
         version: 1,
-        material: (young: 1e9, poisson: 0.3, radius_ratio: 0.5, density: 1000.0),
+        material: Beam(young: 1e9, poisson: 0.3, radius_ratio: 0.5, density: 1000.0),
         geometry: Lattice(kind: SimpleCubic, size: (3e-3, 1e-3, 1e-3), spacing: 1e-3),
         run: Steps(10),
     )"#;

@@ -41,18 +41,48 @@ pub struct Scene {
     pub record: Record,
 }
 
-/// Beam micro-parameters and the material density.
+/// The material: beam micro-parameters given directly, or macroscopic targets that a
+/// calibration turns into beam parameters.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct Material {
-    /// beam Young's modulus `E_μ` [Pa]
-    pub young: f64,
-    /// beam Poisson ratio `ν_μ` [-], in (−1, 0.5)
-    pub poisson: f64,
-    /// beam radius over the mean element radius `r_μ` [-]
-    pub radius_ratio: f64,
-    /// material density ρ [kg/m³]; element masses are scaled so that the total is ρ·V_domain
-    pub density: f64,
+pub enum Material {
+    /// beam parameters as given
+    Beam {
+        /// beam Young's modulus `E_μ` [Pa]
+        young: f64,
+        /// beam Poisson ratio `ν_μ` [-], in (−1, 0.5)
+        poisson: f64,
+        /// beam radius over the mean element radius `r_μ` [-]
+        radius_ratio: f64,
+        /// material density ρ [kg/m³]; element masses are scaled so that the total is ρ·V_domain
+        density: f64,
+    },
+    /// macroscopic targets: E_μ and r_μ come from the calibration of the packing recipe
+    /// (cached; `shellcrack calibrate` shows the table). Needs a `Packing` geometry.
+    Calibrated {
+        /// target macroscopic Young's modulus E [Pa]
+        young: f64,
+        /// target macroscopic Poisson ratio ν [-] (the nearest reachable one is used, and said)
+        poisson: f64,
+        /// material density ρ [kg/m³]
+        density: f64,
+        /// beam Poisson ratio ν_μ [-] (sets the beams' shear modulus)
+        #[serde(default = "default_beam_poisson")]
+        beam_poisson: f64,
+    },
+}
+
+fn default_beam_poisson() -> f64 {
+    0.3
+}
+
+impl Material {
+    /// Density ρ [kg/m³].
+    pub fn density(&self) -> f64 {
+        match self {
+            Material::Beam { density, .. } | Material::Calibrated { density, .. } => *density,
+        }
+    }
 }
 
 /// Element sources.

@@ -1,0 +1,316 @@
+//! Calibration of the beam micro-parameters (E_μ, r_μ) against target macroscopic E and ν by
+//! virtual tension tests (physics.md §6).
+//!
+//! The test: a cube of side `cells` mean diameters, packed with the scene's recipe (dispersion,
+//! solid fraction, lattice rule, seed), is stretched affinely by ε = 1e-4 along z; elements
+//! within one mean radius of the z faces become frictionless grips (z held, x, y and rotations
+//! free); the rest relaxes to static equilibrium under damping (residual force below 1e-4 of
+//! the largest grip reaction). E = σ_zz/ε_zz with σ_zz the top grips' reaction over the
+//! cross-section and ε_zz, ε_xx, ε_yy least-squares slopes of the displacement of the central
+//! elements (beyond 2 mean radii from every face); ν = −(ε_xx + ε_yy)/(2 ε_zz).
+//!
+//! The lattice's E is proportional to E_μ and both E/E_μ and ν are independent of the element
+//! size, so a recipe is calibrated once: ν(r_μ) and E/E_μ(r_μ) are tabulated over a range of
+//! r_μ (averaged over seeds), r_μ is interpolated for the target ν (or the nearest reachable ν
+//! is taken, and said), and E_μ is scaled for the target E.
+
+use crate::dem::{BeamMaterial, BeamSet, ElementSet, Motion, World};
+use crate::geometry::{BeamRule, Domain, PackingParams, beam_pairs, pack};
+use glam::DVec3;
+use serde::{Deserialize, Serialize};
+
+/// What defines a lattice, apart from its element size and beam stiffness.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Recipe {
+    /// radius dispersion [-]
+    pub dispersion: f64,
+    /// target solid fraction [-]
+    pub solid_fraction: f64,
+    /// Delaunay (true) or neighbour rule
+    pub delaunay: bool,
+    /// beam rule gap [-]
+    pub gap: f64,
+    /// beam Poisson ratio ν_μ [-]
+    pub beam_poisson: f64,
+}
+
+impl Recipe {
+    /// A stable file-name key for the cache.
+    pub fn key(&self) -> String {
+        format!(
+            "d{:.4}-phi{:.4}-{}{:.4}-nu{:.4}",
+            self.dispersion,
+            self.solid_fraction,
+            if self.delaunay { "delaunay" } else { "neighbour" },
+            self.gap,
+            self.beam_poisson
+        )
+    }
+
+    fn rule(&self) -> BeamRule {
+        if self.delaunay { BeamRule::Delaunay { gap: self.gap } } else { BeamRule::Neighbour { gap: self.gap } }
+    }
+}
+
+/// The result of one tension test.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Tension {
+    /// macroscopic Young's modulus over E_μ [-]
+    pub young_ratio: f64,
+    /// macroscopic Poisson ratio [-]
+    pub poisson: f64,
+    /// relaxation steps
+    pub steps: u64,
+    /// final residual [-]
+    pub residual: f64,
+    /// elements in the sample
+    pub elements: usize,
+}
+
+/// Least-squares slope of `u` against `x`.
+pub fn slope(x: &[f64], u: &[f64]) -> f64 {
+    let n = x.len() as f64;
+    let (mx, mu) = (x.iter().sum::<f64>() / n, u.iter().sum::<f64>() / n);
+    let sxx: f64 = x.iter().map(|a| (a - mx) * (a - mx)).sum();
+    let sxu: f64 = x.iter().zip(u).map(|(a, b)| (a - mx) * (b - mu)).sum();
+    sxu / sxx
+}
+
+/// One virtual tension test of a packed cube `cells` mean diameters wide, radius ratio `r_mu`.
+pub fn tension_test(recipe: &Recipe, r_mu: f64, cells: f64, seed: u64) -> Tension {
+    let r = 1e-3; // any size: the results are size-independent
+    let side = cells * 2.0 * r;
+    let domain = Domain::Box { lo: DVec3::ZERO, hi: DVec3::splat(side) };
+    let params = PackingParams { dispersion: recipe.dispersion, seed, target_fraction: recipe.solid_fraction, ..PackingParams::new(r) };
+    let p = pack(&domain, &params, &|_| {});
+    let pairs = beam_pairs(&p.centres, &p.radii, recipe.rule(), Some(&domain)).expect("packings have no coincident centres");
+    let mat = BeamMaterial { young: 1e9, poisson: recipe.beam_poisson, radius_ratio: r_mu };
+    tension_on(&p.centres, &p.radii, &pairs, &mat, side, r)
+}
+
+/// The tension test on given elements filling the cube `[0, side]³`, with grips one mean
+/// radius `r` [m] deep. Returns E over the beams' E_μ, and ν.
+pub fn tension_on(centres: &[DVec3], radii: &[f64], pairs: &[(usize, usize)], mat: &BeamMaterial, side: f64, r: f64) -> Tension {
+    let mut elements = ElementSet::default();
+    for (x, rad) in centres.iter().zip(radii) {
+        elements.push(*x, *rad, 1000.0 * 4.0 / 3.0 * std::f64::consts::PI * rad.powi(3));
+    }
+    let mut beams = BeamSet::default();
+    for &(i, j) in pairs {
+        beams.connect(&elements, i, j, mat);
+    }
+    let strain = 1e-4;
+    for k in 0..elements.len() {
+        let z = elements.position[k].z;
+        elements.position[k].z = z * (1.0 + strain);
+        if z <= r || z >= side - r {
+            elements.motion[k] = Motion::Slide { axis: 2, velocity: 0.0 };
+        }
+    }
+    let mut w = World::new(elements, beams, 0.3);
+    // About critical damping of the slowest mode: ω₁ ≈ ω_max π / (2 n), n elements across.
+    let cells = side / (2.0 * r);
+    let omega1 = (2.0 / w.dt_critical) * std::f64::consts::PI / (2.0 * cells);
+    let relax = w.relax(2.0 * omega1, 1e-4, 200_000);
+    let e = &w.elements;
+    let top: f64 = (0..e.len()).filter(|&k| e.reference[k].z >= side - r).map(|k| -e.force[k].z).sum();
+    let sigma = top / (side * side);
+    let domain = Domain::Box { lo: DVec3::ZERO, hi: DVec3::splat(side) };
+    let central: Vec<usize> = (0..e.len()).filter(|&k| domain.depth(e.reference[k]) > 2.0 * r).collect();
+    let axis_slope = |a: usize| {
+        let x: Vec<f64> = central.iter().map(|&k| e.reference[k][a]).collect();
+        let u: Vec<f64> = central.iter().map(|&k| e.position[k][a] - e.reference[k][a]).collect();
+        slope(&x, &u)
+    };
+    let (exx, eyy, ezz) = (axis_slope(0), axis_slope(1), axis_slope(2));
+    Tension { young_ratio: sigma / ezz / mat.young, poisson: -(exx + eyy) / (2.0 * ezz), steps: relax.steps, residual: relax.residual, elements: e.len() }
+}
+
+/// One row of a calibration table: the seed-averaged response at one r_μ.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct TableRow {
+    /// radius ratio [-]
+    pub radius_ratio: f64,
+    /// mean E/E_μ over seeds [-]
+    pub young_ratio: f64,
+    /// sample standard deviation of E/E_μ over seeds [-]
+    pub young_ratio_sd: f64,
+    /// mean ν over seeds [-]
+    pub poisson: f64,
+    /// sample standard deviation of ν over seeds [-]
+    pub poisson_sd: f64,
+}
+
+/// A calibration table for one recipe.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Table {
+    /// the recipe
+    pub recipe: Recipe,
+    /// sample size in mean diameters
+    pub cells: f64,
+    /// seeds per radius ratio
+    pub seeds: u64,
+    /// rows by increasing r_μ
+    pub rows: Vec<TableRow>,
+}
+
+/// Tabulates the lattice response over `ratios`, averaging `seeds` samples each; `progress`
+/// gets (tests done, tests in all).
+pub fn tabulate(recipe: &Recipe, ratios: &[f64], cells: f64, seeds: u64, progress: &dyn Fn(usize, usize)) -> Table {
+    let total = ratios.len() * seeds as usize;
+    let mut done = 0;
+    let rows = ratios
+        .iter()
+        .map(|&rm| {
+            let tests: Vec<Tension> = (1..=seeds)
+                .map(|s| {
+                    let t = tension_test(recipe, rm, cells, s);
+                    done += 1;
+                    progress(done, total);
+                    t
+                })
+                .collect();
+            let (m_e, s_e) = mean_sd(&tests.iter().map(|t| t.young_ratio).collect::<Vec<_>>());
+            let (m_n, s_n) = mean_sd(&tests.iter().map(|t| t.poisson).collect::<Vec<_>>());
+            TableRow { radius_ratio: rm, young_ratio: m_e, young_ratio_sd: s_e, poisson: m_n, poisson_sd: s_n }
+        })
+        .collect();
+    Table { recipe: recipe.clone(), cells, seeds, rows }
+}
+
+/// Mean and sample standard deviation.
+pub fn mean_sd(v: &[f64]) -> (f64, f64) {
+    let n = v.len() as f64;
+    let m = v.iter().sum::<f64>() / n;
+    let var = if v.len() > 1 { v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (n - 1.0) } else { 0.0 };
+    (m, var.sqrt())
+}
+
+/// Beam parameters that give the target E and ν, and what the lattice then has.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Calibrated {
+    /// beam Young's modulus E_μ [Pa]
+    pub beam_young: f64,
+    /// radius ratio r_μ [-]
+    pub radius_ratio: f64,
+    /// the lattice's E [Pa] (the target, by construction of E_μ)
+    pub young: f64,
+    /// the lattice's ν at r_μ [-] (the target when reachable)
+    pub poisson: f64,
+    /// false when the target ν lies outside the tabulated range
+    pub poisson_reached: bool,
+}
+
+/// Inverts a table: r_μ for ν by linear interpolation (ν is monotone in r_μ over the table,
+/// or the nearest tabulated value is used), then E_μ = E / (E/E_μ)(r_μ).
+pub fn invert(table: &Table, young: f64, poisson: f64) -> Calibrated {
+    let rows = &table.rows;
+    let mut best: Option<(f64, f64, f64)> = None; // (r_μ, E/E_μ, ν)
+    for w in rows.windows(2) {
+        let (a, b) = (&w[0], &w[1]);
+        let (lo, hi) = (a.poisson.min(b.poisson), a.poisson.max(b.poisson));
+        if (lo..=hi).contains(&poisson) && hi > lo {
+            let t = (poisson - a.poisson) / (b.poisson - a.poisson);
+            best = Some((a.radius_ratio + t * (b.radius_ratio - a.radius_ratio), a.young_ratio + t * (b.young_ratio - a.young_ratio), poisson));
+            break;
+        }
+    }
+    let reached = best.is_some();
+    let (rm, er, nu) = best.unwrap_or_else(|| {
+        let r = rows.iter().min_by(|a, b| (a.poisson - poisson).abs().total_cmp(&(b.poisson - poisson).abs())).expect("table has rows");
+        (r.radius_ratio, r.young_ratio, r.poisson)
+    });
+    Calibrated { beam_young: young / er, radius_ratio: rm, young, poisson: nu, poisson_reached: reached }
+}
+
+/// Radius ratios of a default calibration table.
+pub const DEFAULT_RATIOS: [f64; 7] = [0.1, 0.2, 0.3, 0.45, 0.6, 0.8, 1.0];
+/// Sample size of a default calibration, in mean diameters.
+pub const DEFAULT_CELLS: f64 = 10.0;
+/// Seeds per radius ratio of a default calibration.
+pub const DEFAULT_SEEDS: u64 = 3;
+
+/// The calibration cache folder: `$SHELLCRACK_CACHE`, else `$HOME/.cache/shellcrack/calibration`.
+pub fn cache_dir() -> std::path::PathBuf {
+    if let Some(d) = std::env::var_os("SHELLCRACK_CACHE") {
+        return d.into();
+    }
+    let home = std::env::var_os("HOME").map(std::path::PathBuf::from).unwrap_or_else(std::env::temp_dir);
+    home.join(".cache/shellcrack/calibration")
+}
+
+/// The default table for `recipe`, from the cache or tabulated (and cached). Returns the
+/// table and whether it came from the cache.
+pub fn cached_table(recipe: &Recipe, progress: &dyn Fn(usize, usize)) -> std::io::Result<(Table, bool)> {
+    let dir = cache_dir();
+    let file = dir.join(format!("{}-c{}-s{}.json", recipe.key(), DEFAULT_CELLS, DEFAULT_SEEDS));
+    if let Ok(text) = std::fs::read_to_string(&file)
+        && let Ok(t) = serde_json::from_str::<Table>(&text)
+        && t.recipe == *recipe
+    {
+        return Ok((t, true));
+    }
+    let t = tabulate(recipe, &DEFAULT_RATIOS, DEFAULT_CELLS, DEFAULT_SEEDS, progress);
+    std::fs::create_dir_all(&dir)?;
+    std::fs::write(&file, serde_json::to_string_pretty(&t).expect("table serialises"))?;
+    Ok((t, false))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn slope_by_hand() {
+        assert!((slope(&[0.0, 1.0, 2.0], &[1.0, 3.0, 5.0]) - 2.0).abs() < 1e-15);
+        let (m, s) = mean_sd(&[1.0, 2.0, 3.0]);
+        assert!((m - 2.0).abs() < 1e-15 && (s - 1.0).abs() < 1e-15);
+    }
+
+    #[test]
+    fn simple_cubic_lattice_by_hand() {
+        // Touching spheres of radius R on a simple cubic lattice, beams along the axes only:
+        // under uniaxial stress the axial beams alone carry it, E = E_μ π r_b² / (2R)², and
+        // the lateral ones feel nothing, ν = 0.
+        let r = 1e-3;
+        // Centres at R, 3R, …, 15R: each fills its 2R cell of the cube [0, 16R].
+        let a = crate::geometry::regular_lattice(crate::geometry::LatticeKind::SimpleCubic, DVec3::splat(0.5 * r), DVec3::splat(16.0 * r), 2.0 * r);
+        let pairs = crate::geometry::neighbour_pairs(&a.centres, &a.radii, 0.05).unwrap();
+        let mat = BeamMaterial { young: 1e9, poisson: 0.3, radius_ratio: 0.5 };
+        let t = tension_on(&a.centres, &a.radii, &pairs, &mat, 16.0 * r, r);
+        let expect = std::f64::consts::PI * 0.25 / 4.0;
+        assert!((t.young_ratio - expect).abs() < 2e-3 * expect, "E/E_μ {} vs {expect}", t.young_ratio);
+        assert!(t.poisson.abs() < 1e-3, "ν {}", t.poisson);
+    }
+
+    #[test]
+    fn lattice_modulus_is_linear_in_the_beam_modulus() {
+        let rec = Recipe { dispersion: 0.2, solid_fraction: 0.6, delaunay: true, gap: 0.15, beam_poisson: 0.3 };
+        let r = 1e-3;
+        let side = 6.0 * 2.0 * r;
+        let d = Domain::Box { lo: DVec3::ZERO, hi: DVec3::splat(side) };
+        let p = pack(&d, &PackingParams::new(r), &|_| {});
+        let pairs = beam_pairs(&p.centres, &p.radii, rec.rule(), Some(&d)).unwrap();
+        let t1 = tension_on(&p.centres, &p.radii, &pairs, &BeamMaterial { young: 1e9, poisson: 0.3, radius_ratio: 0.6 }, side, r);
+        let t3 = tension_on(&p.centres, &p.radii, &pairs, &BeamMaterial { young: 3e9, poisson: 0.3, radius_ratio: 0.6 }, side, r);
+        // E/E_μ and ν are the same for both: E is proportional to E_μ (to the relaxation tolerance).
+        assert!((t1.young_ratio - t3.young_ratio).abs() < 2e-3 * t1.young_ratio, "{} vs {}", t1.young_ratio, t3.young_ratio);
+        assert!((t1.poisson - t3.poisson).abs() < 2e-3);
+    }
+
+    #[test]
+    fn inversion_interpolates_and_reports_unreachable_targets() {
+        let row = |r: f64, e: f64, n: f64| TableRow { radius_ratio: r, young_ratio: e, young_ratio_sd: 0.0, poisson: n, poisson_sd: 0.0 };
+        let t = Table {
+            recipe: Recipe { dispersion: 0.2, solid_fraction: 0.6, delaunay: true, gap: 0.15, beam_poisson: 0.3 },
+            cells: 8.0,
+            seeds: 1,
+            rows: vec![row(0.2, 0.1, 0.3), row(0.6, 0.5, 0.2), row(1.0, 0.9, 0.1)],
+        };
+        let c = invert(&t, 4.5e9, 0.25);
+        assert!((c.radius_ratio - 0.4).abs() < 1e-12 && c.poisson_reached);
+        assert!((c.beam_young - 4.5e9 / 0.3).abs() < 1e-3);
+        let c = invert(&t, 4.5e9, 0.45);
+        assert!(!c.poisson_reached && c.radius_ratio == 0.2 && c.poisson == 0.3);
+    }
+}

@@ -1,0 +1,7 @@
+//! Material: wave speeds from elastic constants, and the calibration of beam parameters
+//! against target macroscopic E and ν.
+
+pub mod calibration;
+pub mod wave;
+
+pub use wave::{WaveSpeeds, rayleigh_ratio, viktorov_ratio, wave_speeds};
