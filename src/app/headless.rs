@@ -3,7 +3,7 @@
 
 use super::sim::{SimPlugin, Simulation};
 use crate::dem::Status;
-use crate::output::{Summary, write_energies, write_summary};
+use crate::output::{Summary, write_energies, write_platens, write_summary};
 use crate::scene::Built;
 use bevy::prelude::*;
 use bevy::time::TimeUpdateStrategy;
@@ -34,6 +34,9 @@ impl RunOutcome {
     /// Writes `energies.csv` and `summary.json` into `dir`.
     pub fn write(&self, dir: &Path) -> std::io::Result<()> {
         write_energies(&dir.join("energies.csv"), &self.sim.rows)?;
+        if !self.sim.world.platens.is_empty() {
+            write_platens(&dir.join("platens.csv"), &self.sim.rows)?;
+        }
         write_summary(&dir.join("summary.json"), &self.summary)
     }
 }

@@ -68,7 +68,9 @@ impl Simulation {
     pub fn record(&mut self) {
         let energies = self.world.energies();
         self.balance.record(&energies);
-        self.rows.push(EnergyRow { step: self.world.step, time: self.world.time, energies, balance_error: self.balance.current_relative_error() });
+        let w = &self.world;
+        let platens = w.platens.iter().zip(&w.platen_force).map(|(p, f)| (p.advance(w.time), f.dot(p.normal))).collect();
+        self.rows.push(EnergyRow { step: w.step, time: w.time, energies, balance_error: self.balance.current_relative_error(), platens });
     }
 
     /// Runs up to `n` steps, recording at every multiple of `record_every`.

@@ -1,6 +1,6 @@
 //! `Energies`: the state energies and the cumulative energy flows of a run, and the balance.
 //!
-//! Balance: `T + U + D_crack + D_damping − W_ext` is constant for an exact integration; its
+//! Balance: `T + U + U_contact + D_crack + D_damping − W_ext` is constant for an exact integration; its
 //! drift from the start, over the run's largest `T + U`, is the balance error.
 
 use super::beam_law::StrainEnergy;
@@ -30,6 +30,8 @@ pub struct Energies {
     pub strain_bending: f64,
     /// [J]
     pub strain_torsion: f64,
+    /// platen contact (penalty) energy [J]
+    pub contact: f64,
     /// cumulative external work [J]
     pub external_work: f64,
     /// cumulative damping dissipation [J]
@@ -47,6 +49,7 @@ impl Energies {
             strain_axial: strain.axial,
             strain_bending: strain.bending,
             strain_torsion: strain.torsion,
+            contact: 0.0,
             external_work: flows.external_work,
             damping: flows.damping,
             crack: flows.crack,
@@ -63,9 +66,9 @@ impl Energies {
         self.strain_axial + self.strain_bending + self.strain_torsion
     }
 
-    /// `T + U + D_crack + D_damping − W_ext` [J]: constant for an exact integration.
+    /// `T + U + U_contact + D_crack + D_damping − W_ext` [J]: constant for an exact integration.
     pub fn balance(&self) -> f64 {
-        self.kinetic() + self.strain() + self.crack + self.damping - self.external_work
+        self.kinetic() + self.strain() + self.contact + self.crack + self.damping - self.external_work
     }
 }
 
@@ -86,7 +89,7 @@ impl BalanceTracker {
     pub fn record(&mut self, e: &Energies) {
         let b = e.balance();
         let b0 = *self.initial.get_or_insert(b);
-        self.scale = self.scale.max(e.kinetic() + e.strain()).max(e.external_work.abs());
+        self.scale = self.scale.max(e.kinetic() + e.strain() + e.contact).max(e.external_work.abs());
         self.last_drift = (b - b0).abs();
         self.max_drift = self.max_drift.max(self.last_drift);
     }

@@ -6,6 +6,7 @@ pub mod beams;
 pub mod elements;
 pub mod energy;
 pub mod integrator;
+pub mod platens;
 pub mod timestep;
 pub mod world;
 
@@ -13,4 +14,5 @@ pub use beam_law::{BeamLoad, BeamStiffness, StrainEnergy, beam_load};
 pub use beams::{BeamId, BeamMaterial, BeamSet};
 pub use elements::{ElementId, ElementSet, Motion};
 pub use energy::{BalanceTracker, Energies, Flows};
+pub use platens::Platen;
 pub use world::{Blowup, Relaxation, Status, ViscousDamping, World};

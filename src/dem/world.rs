@@ -11,6 +11,7 @@ use super::beams::{Adjacency, BeamSet};
 use super::elements::{ElementSet, Motion};
 use super::energy::{Energies, Flows};
 use super::integrator::{drift, half_kick, rotate};
+use super::platens::Platen;
 use super::timestep::critical_dt;
 use glam::{DQuat, DVec3};
 use rayon::prelude::*;
@@ -110,8 +111,16 @@ pub struct World {
     pub flows: Flows,
     /// elements that move at a prescribed non-zero velocity
     driven: Vec<u32>,
+    /// rigid platens
+    pub platens: Vec<Platen>,
+    /// force of each platen on the specimen in the current step [N]
+    pub platen_force: Vec<DVec3>,
+    /// the time-step safety factor [-]
+    pub safety: f64,
     status: Status,
     snapshot: Option<Snapshot>,
+    /// the time the platens are placed at for the force computation [s]
+    contact_time: f64,
 }
 
 impl World {
@@ -132,8 +141,12 @@ impl World {
             damping: None,
             flows: Flows::default(),
             driven: Vec::new(),
+            platens: Vec::new(),
+            platen_force: Vec::new(),
+            safety,
             status: Status::Running,
             snapshot: None,
+            contact_time: 0.0,
         };
         w.refresh_motions();
         w.compute_forces();
@@ -170,6 +183,36 @@ impl World {
         }
     }
 
+    /// Adds rigid platens and shortens the time step for their contact stiffness: a wall
+    /// spring adds `k/m` to an element's translational row, so `ω_max² ≤ ω_beams² + k_max/m_min`.
+    pub fn set_platens(&mut self, platens: Vec<Platen>) {
+        let kmax = platens.iter().map(|p| p.stiffness).fold(0.0, f64::max);
+        let mmin = self.elements.mass.iter().cloned().fold(f64::INFINITY, f64::min);
+        let wb = if self.dt_critical.is_finite() { 2.0 / self.dt_critical } else { 0.0 };
+        let w = (wb * wb + if mmin.is_finite() { kmax / mmin } else { 0.0 }).sqrt();
+        if w > 0.0 {
+            self.dt_critical = 2.0 / w;
+            self.dt = self.safety * self.dt_critical;
+        }
+        self.platen_force = vec![DVec3::ZERO; platens.len()];
+        self.platens = platens;
+        self.compute_forces();
+        self.take_snapshot();
+    }
+
+    /// Platen contact energy now [J].
+    pub fn contact_energy(&self) -> f64 {
+        let e = &self.elements;
+        let mut u = 0.0;
+        for p in &self.platens {
+            let pt = p.point(self.time);
+            for k in 0..e.len() {
+                u += super::platens::contact(e.position[k], e.radius[k], pt, p).1;
+            }
+        }
+        u
+    }
+
     /// Health of the run.
     pub fn status(&self) -> &Status {
         &self.status
@@ -194,6 +237,8 @@ impl World {
         let decay = self.damping.map(|d| (-0.5 * d.rate * dt).exp());
         let mut damped = self.kick_drift(dt, decay);
         let old_driven: Vec<DVec3> = self.driven.iter().map(|&k| self.elements.force[k as usize]).collect();
+        let old_platen = self.platen_force.clone();
+        self.contact_time = self.time + dt;
         self.compute_beam_loads();
         let (d2, bad) = self.gather_kick_check(Some((dt, decay)));
         // External work of prescribed motions: the agent supplies the force that cancels the
@@ -209,6 +254,9 @@ impl World {
         }
         damped += d2;
         self.flows.damping += damped;
+        for (n, p) in self.platens.iter().enumerate() {
+            self.flows.external_work += 0.5 * (old_platen[n] + self.platen_force[n]).dot(p.velocity) * dt;
+        }
         self.step += 1;
         self.time += dt;
         if let Some((element, quantity, value)) = bad {
@@ -305,9 +353,11 @@ impl World {
     pub fn gather_kick_check(&mut self, kick: Option<(f64, Option<f64>)>) -> (f64, Option<(usize, &'static str, f64)>) {
         let loads = &self.loads;
         let adj = &self.adjacency;
+        let platens = &self.platens;
+        let points: Vec<DVec3> = platens.iter().map(|p| p.point(self.contact_time)).collect();
         let e = &mut self.elements;
         type Bad = Option<(u8, usize, &'static str, f64)>;
-        let results: Vec<(f64, Bad)> = e
+        let results: Vec<(f64, Bad, Vec<DVec3>)> = e
             .force
             .par_chunks_mut(SUM_CHUNK)
             .zip(e.torque.par_chunks_mut(SUM_CHUNK))
@@ -318,9 +368,15 @@ impl World {
                 let base = c * SUM_CHUNK;
                 let mut lost = 0.0;
                 let mut bad: Bad = None;
+                let mut on_platens = vec![DVec3::ZERO; platens.len()];
                 for k in 0..fs.len() {
                     let g = base + k;
                     let (mut f, mut t) = (DVec3::ZERO, DVec3::ZERO);
+                    for (n, p) in platens.iter().enumerate() {
+                        let (fc, _) = super::platens::contact(e.position[g], e.radius[g], points[n], p);
+                        f += fc;
+                        on_platens[n] += fc;
+                    }
                     for inc in adj.of(g) {
                         let l = &loads[inc.beam as usize];
                         if inc.is_i {
@@ -363,9 +419,12 @@ impl World {
                         bad = Some((rank, g, q, val));
                     }
                 }
-                (lost, bad)
+                (lost, bad, on_platens)
             })
             .collect();
+        for (n, pf) in self.platen_force.iter_mut().enumerate() {
+            *pf = results.iter().map(|r| r.2[n]).fold(DVec3::ZERO, |a, b| a + b);
+        }
         let lost = results.iter().map(|r| r.0).sum();
         // The most basic quantity first (a NaN position is where a NaN started), then the
         // lowest index.
@@ -391,6 +450,7 @@ impl World {
     fn restore(&mut self, s: Snapshot) {
         self.step = s.step;
         self.time = s.time;
+        self.contact_time = s.time;
         self.flows = s.flows;
         let e = &mut self.elements;
         e.position = s.position;
@@ -443,7 +503,9 @@ impl World {
 
     /// All energies now [J].
     pub fn energies(&self) -> Energies {
-        Energies::new(self.kinetic_energy(), self.strain_energy(), self.flows)
+        let mut e = Energies::new(self.kinetic_energy(), self.strain_energy(), self.flows);
+        e.contact = self.contact_energy();
+        e
     }
 }
 
@@ -531,6 +593,7 @@ fn check(x: DVec3, v: DVec3, w: DVec3, f: DVec3, t: DVec3, r: f64, dt: f64) -> O
 mod tests {
     use super::*;
     use crate::dem::beams::BeamMaterial;
+    use crate::dem::platens::Platen;
 
     fn two_elements() -> World {
         let mut e = ElementSet::default();
@@ -583,6 +646,44 @@ mod tests {
         assert!(r.converged, "{r:?}");
         assert!(w.elements.position[1].y.abs() < 1e-11, "the bent beam straightened: y = {}", w.elements.position[1].y);
         assert!(w.energies().damping > 0.0);
+    }
+
+    #[test]
+    fn element_bounces_off_a_platen_elastically() {
+        // A lone element flying at a wall. A contact lasts π/ω; at safety 0.05 that is about
+        // 30 steps, so that entering and leaving it costs little energy.
+        let mut e = ElementSet::default();
+        e.push(DVec3::new(0.0, 0.0, 0.6e-3), 0.5e-3, 1e-6);
+        e.velocity[0] = DVec3::new(0.0, 0.0, -0.1);
+        let mut w = World::new(e, BeamSet::default(), 0.05);
+        w.dt = f64::INFINITY;
+        w.dt_critical = f64::INFINITY;
+        w.set_platens(vec![Platen { origin: DVec3::ZERO, normal: DVec3::Z, velocity: DVec3::ZERO, stiffness: 1e4 }]);
+        // Only the contact sets the step: 2√(m/k) · 0.05.
+        assert!((w.dt - 0.05 * 2.0 * (1e-6f64 / 1e4).sqrt()).abs() < 1e-15);
+        let e0 = w.energies().balance();
+        w.run(3000);
+        let v = w.elements.velocity[0].z;
+        // Within 0.3 %: the non-smooth onset and end of a contact is where Verlet loses order.
+        assert!((v - 0.1).abs() < 3e-3 * 0.1, "rebound {v}");
+        assert!((w.energies().balance() - e0).abs() < 6e-3 * e0);
+    }
+
+    #[test]
+    fn moving_platen_work_is_recorded() {
+        let mut w = two_elements();
+        w.elements.motion[0] = Motion::Fixed;
+        w.refresh_motions();
+        // A platen approaching element 1 (at x = 1 mm, radius 0.5 mm) from +x at 1 mm/s.
+        w.set_platens(vec![Platen { origin: DVec3::new(1.5e-3, 0.0, 0.0), normal: DVec3::NEG_X, velocity: DVec3::new(-1e-3, 0.0, 0.0), stiffness: 1e5 }]);
+        w.damping = None;
+        w.run(20_000);
+        let e = w.energies();
+        assert!(e.external_work > 0.0 && e.contact > 0.0 && e.strain() > 0.0);
+        // Started at rest with nothing stored: the balance stays at zero.
+        assert!(e.balance().abs() < 1e-4 * e.external_work, "balance {} of work {}", e.balance(), e.external_work);
+        // The platen pushes: its force on the specimen points along its normal.
+        assert!(w.platen_force[0].x < 0.0);
     }
 
     #[test]

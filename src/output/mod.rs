@@ -9,7 +9,7 @@ use std::io::Write;
 use std::path::Path;
 
 /// One recorded row of the energy time series.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct EnergyRow {
     /// step number
     pub step: u64,
@@ -19,10 +19,12 @@ pub struct EnergyRow {
     pub energies: Energies,
     /// relative balance error at this row [-]
     pub balance_error: f64,
+    /// per platen: (advance along its normal [m], normal force on the specimen [N])
+    pub platens: Vec<(f64, f64)>,
 }
 
 /// Header of `energies.csv`; each column's unit follows its last underscore.
-pub const ENERGY_HEADER: &str = "step,time_s,kinetic_translational_J,kinetic_rotational_J,strain_axial_J,strain_bending_J,strain_torsion_J,external_work_J,damping_J,crack_J,balance_J,balance_error_rel";
+pub const ENERGY_HEADER: &str = "step,time_s,kinetic_translational_J,kinetic_rotational_J,strain_axial_J,strain_bending_J,strain_torsion_J,contact_J,external_work_J,damping_J,crack_J,balance_J,balance_error_rel";
 
 /// Writes the energy time series.
 pub fn write_energies(path: &Path, rows: &[EnergyRow]) -> std::io::Result<()> {
@@ -32,7 +34,7 @@ pub fn write_energies(path: &Path, rows: &[EnergyRow]) -> std::io::Result<()> {
         let e = &r.energies;
         writeln!(
             f,
-            "{},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.3e}",
+            "{},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.3e}",
             r.step,
             r.time,
             e.kinetic_translational,
@@ -40,12 +42,33 @@ pub fn write_energies(path: &Path, rows: &[EnergyRow]) -> std::io::Result<()> {
             e.strain_axial,
             e.strain_bending,
             e.strain_torsion,
+            e.contact,
             e.external_work,
             e.damping,
             e.crack,
             e.balance(),
             r.balance_error
         )?;
+    }
+    f.flush()
+}
+
+/// Writes the platen force–displacement series: per platen its advance along its normal [m]
+/// and the normal force it exerts on the specimen [N] (compression positive).
+pub fn write_platens(path: &Path, rows: &[EnergyRow]) -> std::io::Result<()> {
+    let mut f = std::io::BufWriter::new(std::fs::File::create(path)?);
+    let n = rows.first().map_or(0, |r| r.platens.len());
+    let mut header = String::from("step,time_s");
+    for k in 0..n {
+        header += &format!(",platen{k}_advance_m,platen{k}_force_N");
+    }
+    writeln!(f, "{header}")?;
+    for r in rows {
+        write!(f, "{},{:.9e}", r.step, r.time)?;
+        for (d, force) in &r.platens {
+            write!(f, ",{d:.9e},{force:.9e}")?;
+        }
+        writeln!(f)?;
     }
     f.flush()
 }
@@ -119,8 +142,8 @@ mod tests {
         let dir = std::env::temp_dir().join(format!("shellcrack-csv-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
         let p = dir.join("e.csv");
-        let row = EnergyRow { step: 3, time: 1e-6, energies: Energies { kinetic_translational: 1.0, ..Default::default() }, balance_error: 0.0 };
-        write_energies(&p, &[row, row]).unwrap();
+        let row = EnergyRow { step: 3, time: 1e-6, energies: Energies { kinetic_translational: 1.0, ..Default::default() }, balance_error: 0.0, platens: vec![] };
+        write_energies(&p, &[row.clone(), row]).unwrap();
         let text = std::fs::read_to_string(&p).unwrap();
         let lines: Vec<&str> = text.lines().collect();
         assert_eq!(lines.len(), 3);

@@ -5,7 +5,7 @@ use super::load::{LoadedScene, SceneError};
 use super::schema::{DomainSpec, ElementSize, Geometry, GroupMotion, InitialField, LatticeRule, Material, Region, RunLength, Scene, Shell};
 use crate::material::calibration::{Calibrated, Recipe, cache_dir, cached_table, invert};
 use crate::material::{WaveSpeeds, wave_speeds};
-use crate::dem::{BeamMaterial, BeamSet, ElementSet, Motion, ViscousDamping, World};
+use crate::dem::{BeamMaterial, BeamSet, ElementSet, Motion, Platen, ViscousDamping, World};
 use crate::geometry::{Arrangement, BeamRule, Domain, PackingParams, beam_pairs, neighbour_pairs, pack, regular_lattice, shell_thickness};
 use glam::DVec3;
 use rand::{Rng, SeedableRng};
@@ -229,6 +229,24 @@ pub fn build_scene_with(loaded: &LoadedScene, progress: &dyn Fn(f64)) -> Result<
         }
     }
     let mut world = World::new(elements, beams, s.time_step.safety);
+    if !s.platens.is_empty() {
+        world.set_platens(
+            s.platens
+                .iter()
+                .map(|p| {
+                    let normal = v3(p.normal).normalize();
+                    let mut origin = v3(p.point);
+                    if p.touch {
+                        // The plane through the element surface point furthest against the normal.
+                        let e = &world.elements;
+                        let lowest = (0..e.len()).map(|k| (e.position[k] - origin).dot(normal) - e.radius[k]).fold(f64::INFINITY, f64::min);
+                        origin += lowest * normal;
+                    }
+                    Platen { origin, normal, velocity: v3(p.velocity), stiffness: p.stiffness }
+                })
+                .collect(),
+        );
+    }
     world.damping = s.damping.as_ref().map(|d| match d {
         super::schema::Damping::Viscous { rate } => ViscousDamping { rate: *rate },
     });

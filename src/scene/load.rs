@@ -377,6 +377,15 @@ pub fn validate(s: &Scene) -> Check {
             finite3(&format!("groups[{n}].motion"), v)?;
         }
     }
+    for (n, p) in s.platens.iter().enumerate() {
+        finite3(&format!("platens[{n}].point"), &p.point)?;
+        finite3(&format!("platens[{n}].normal"), &p.normal)?;
+        finite3(&format!("platens[{n}].velocity"), &p.velocity)?;
+        if p.normal.iter().all(|c| *c == 0.0) {
+            return Err((format!("platens[{n}].normal"), "must not be zero".into()));
+        }
+        positive(&format!("platens[{n}].stiffness"), p.stiffness)?;
+    }
     if let Some(Damping::Viscous { rate }) = &s.damping
         && !(rate.is_finite() && *rate >= 0.0)
     {

@@ -31,6 +31,9 @@ pub struct Scene {
     /// fixed or driven element groups, applied in order (a later group wins)
     #[serde(default)]
     pub groups: Vec<Group>,
+    /// rigid platens with penalty contact
+    #[serde(default)]
+    pub platens: Vec<PlatenSpec>,
     /// optional damping (quasi-static stages only; its dissipation is recorded)
     #[serde(default)]
     pub damping: Option<Damping>,
@@ -375,6 +378,25 @@ pub enum GroupMotion {
     Fixed,
     /// translating at a constant velocity [m/s], orientation held
     Velocity([f64; 3]),
+}
+
+/// A rigid platen: a plane through `point` with unit `normal` towards the specimen, moving
+/// at `velocity`, pushing elements with a linear frictionless penalty spring.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PlatenSpec {
+    /// a point of the plane at t = 0 [m]
+    pub point: [f64; 3],
+    /// normal towards the specimen (normalised on reading)
+    pub normal: [f64; 3],
+    /// velocity [m/s]
+    #[serde(default)]
+    pub velocity: [f64; 3],
+    /// penalty stiffness [N/m]
+    pub stiffness: f64,
+    /// move the plane along its normal, at t = 0, until it just touches the specimen
+    #[serde(default)]
+    pub touch: bool,
 }
 
 /// Damping models.
