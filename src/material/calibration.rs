@@ -202,7 +202,8 @@ pub struct Calibrated {
 }
 
 /// Inverts a table: r_μ for ν by linear interpolation (ν is monotone in r_μ over the table,
-/// or the nearest tabulated value is used), then E_μ = E / (E/E_μ)(r_μ).
+/// or the nearest tabulated value is used), then E_μ = E / (E/E_μ)(r_μ) with E/E_μ
+/// interpolated log–log.
 pub fn invert(table: &Table, young: f64, poisson: f64) -> Calibrated {
     let rows = &table.rows;
     let mut best: Option<(f64, f64, f64)> = None; // (r_μ, E/E_μ, ν)
@@ -211,7 +212,11 @@ pub fn invert(table: &Table, young: f64, poisson: f64) -> Calibrated {
         let (lo, hi) = (a.poisson.min(b.poisson), a.poisson.max(b.poisson));
         if (lo..=hi).contains(&poisson) && hi > lo {
             let t = (poisson - a.poisson) / (b.poisson - a.poisson);
-            best = Some((a.radius_ratio + t * (b.radius_ratio - a.radius_ratio), a.young_ratio + t * (b.young_ratio - a.young_ratio), poisson));
+            let rm = a.radius_ratio + t * (b.radius_ratio - a.radius_ratio);
+            // E/E_μ grows like a power of r_μ (between r_μ² and r_μ⁴): interpolate it log–log.
+            let s = (rm / a.radius_ratio).ln() / (b.radius_ratio / a.radius_ratio).ln();
+            let er = (a.young_ratio.ln() + s * (b.young_ratio.ln() - a.young_ratio.ln())).exp();
+            best = Some((rm, er, poisson));
             break;
         }
     }
@@ -309,7 +314,9 @@ mod tests {
         };
         let c = invert(&t, 4.5e9, 0.25);
         assert!((c.radius_ratio - 0.4).abs() < 1e-12 && c.poisson_reached);
-        assert!((c.beam_young - 4.5e9 / 0.3).abs() < 1e-3);
+        // log–log between (0.2, 0.1) and (0.6, 0.5) at 0.4: 0.1 · 5^(ln 2 / ln 3)
+        let er = 0.1 * 5f64.powf(2f64.ln() / 3f64.ln());
+        assert!((c.beam_young - 4.5e9 / er).abs() < 1e-3 * c.beam_young);
         let c = invert(&t, 4.5e9, 0.45);
         assert!(!c.poisson_reached && c.radius_ratio == 0.2 && c.poisson == 0.3);
     }
