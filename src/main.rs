@@ -16,6 +16,25 @@ struct Cli {
     command: Option<Command>,
 }
 
+/// A scene in, results out: the arguments `run` and `build` share.
+#[derive(clap::Args)]
+struct SceneIo {
+    /// scene file (.ron)
+    scene: PathBuf,
+    /// output directory
+    #[arg(long)]
+    out: PathBuf,
+    /// overwrite a non-empty output directory
+    #[arg(long)]
+    force: bool,
+    /// override a scene field, e.g. --set time_step.safety=0.2 (repeatable)
+    #[arg(long = "set", value_name = "PATH=VALUE")]
+    set: Vec<String>,
+    /// no progress bar
+    #[arg(long)]
+    quiet: bool,
+}
+
 #[derive(Subcommand)]
 enum Command {
     /// Open the interactive visualiser (the default command).
@@ -34,40 +53,16 @@ enum Command {
     },
     /// Run a scene headless and write energies.csv and summary.json.
     Run {
-        /// scene file (.ron)
-        scene: PathBuf,
-        /// output directory
-        #[arg(long)]
-        out: PathBuf,
-        /// overwrite a non-empty output directory
-        #[arg(long)]
-        force: bool,
-        /// override a scene field, e.g. --set time_step.safety=0.2 (repeatable)
-        #[arg(long = "set", value_name = "PATH=VALUE")]
-        set: Vec<String>,
+        #[command(flatten)]
+        io: SceneIo,
         /// solver threads (default: all cores)
         #[arg(long)]
         threads: Option<usize>,
-        /// no progress bar
-        #[arg(long)]
-        quiet: bool,
     },
     /// Build a scene's geometry only: write lattice.json (statistics) and lattice.vtu (ParaView).
     Build {
-        /// scene file (.ron)
-        scene: PathBuf,
-        /// output directory
-        #[arg(long)]
-        out: PathBuf,
-        /// overwrite a non-empty output directory
-        #[arg(long)]
-        force: bool,
-        /// override a scene field (repeatable)
-        #[arg(long = "set", value_name = "PATH=VALUE")]
-        set: Vec<String>,
-        /// no progress bar
-        #[arg(long)]
-        quiet: bool,
+        #[command(flatten)]
+        io: SceneIo,
     },
     /// Calibrate beam parameters for a scene's packing recipe by virtual tension tests: print
     /// E/E_μ and ν against r_μ, and the E_μ, r_μ that give the scene's target E and ν.
@@ -112,7 +107,7 @@ fn fail(code: u8, msg: impl std::fmt::Display) -> ExitCode {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     match cli.command.unwrap_or(Command::View { scene: None, set: vec![], screenshot: None, frames: 60 }) {
-        Command::Run { scene, out, force, set, threads, quiet } => {
+        Command::Run { io: SceneIo { scene, out, force, set, quiet }, threads } => {
             if let Some(t) = threads
                 && let Err(e) = rayon::ThreadPoolBuilder::new().num_threads(t).build_global()
             {
@@ -152,7 +147,7 @@ fn main() -> ExitCode {
             );
             ExitCode::SUCCESS
         }
-        Command::Build { scene, out, force, set, quiet } => {
+        Command::Build { io: SceneIo { scene, out, force, set, quiet } } => {
             let loaded = match load_scene(&scene, &set) {
                 Ok(l) => l,
                 Err(e) => return fail(2, e),

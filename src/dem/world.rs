@@ -289,27 +289,10 @@ impl World {
                 for k in 0..xs.len() {
                     let g = base + k;
                     let (x, v, q, w) = (&mut xs[k], &mut vs[k], &mut qs[k], &mut ws[k]);
-                    match e.motion[g] {
-                        Motion::Free => {
-                            let (m, i) = (e.mass[g], e.inertia[g]);
-                            if let Some(c) = decay {
-                                lost += decay_energy(v, w, m, i, c);
-                            }
-                            *v = half_kick(*v, e.force[g], 1.0 / m, dt);
-                            *w = half_kick(*w, e.torque[g], 1.0 / i, dt);
-                            *x = drift(*x, *v, dt);
-                            *q = rotate(*q, *w, dt);
-                        }
-                        Motion::Slide { axis, velocity } => {
-                            let (m, i, a) = (e.mass[g], e.inertia[g], axis as usize);
-                            // The prescribed component neither damps nor kicks.
-                            v[a] = 0.0;
-                            if let Some(c) = decay {
-                                lost += decay_energy(v, w, m, i, c);
-                            }
-                            *v = half_kick(*v, e.force[g], 1.0 / m, dt);
-                            v[a] = velocity;
-                            *w = half_kick(*w, e.torque[g], 1.0 / i, dt);
+                    let motion = e.motion[g];
+                    lost += half_kick_element(motion, v, w, e.force[g], e.torque[g], e.mass[g], e.inertia[g], dt, decay, true);
+                    match motion {
+                        Motion::Free | Motion::Slide { .. } => {
                             *x = drift(*x, *v, dt);
                             *q = rotate(*q, *w, dt);
                         }
@@ -391,28 +374,7 @@ impl World {
                     ts[k] = t;
                     let Some((dt, decay)) = kick else { continue };
                     let (v, w) = (&mut vs[k], &mut ws[k]);
-                    match e.motion[g] {
-                        Motion::Free => {
-                            let (m, i) = (e.mass[g], e.inertia[g]);
-                            *v = half_kick(*v, f, 1.0 / m, dt);
-                            *w = half_kick(*w, t, 1.0 / i, dt);
-                            if let Some(c) = decay {
-                                lost += decay_energy(v, w, m, i, c);
-                            }
-                        }
-                        Motion::Slide { axis, velocity } => {
-                            let (m, i, a) = (e.mass[g], e.inertia[g], axis as usize);
-                            v[a] = 0.0;
-                            *v = half_kick(*v, f, 1.0 / m, dt);
-                            v[a] = 0.0;
-                            *w = half_kick(*w, t, 1.0 / i, dt);
-                            if let Some(c) = decay {
-                                lost += decay_energy(v, w, m, i, c);
-                            }
-                            v[a] = velocity;
-                        }
-                        _ => {}
-                    }
+                    lost += half_kick_element(e.motion[g], v, w, f, t, e.mass[g], e.inertia[g], dt, decay, false);
                     if let Some((rank, q, val)) = check(e.position[g], *v, *w, f, t, e.radius[g], dt)
                         && bad.is_none_or(|(r, ..)| rank < r)
                     {
@@ -557,6 +519,40 @@ impl World {
         self.damping = saved;
         Relaxation { steps: self.step - start, residual, converged: residual < tol }
     }
+}
+
+/// The half kick of one element as its motion allows (free elements fully, sliding ones but
+/// for their prescribed component, held and driven ones not at all), with the damping decay
+/// before the kick (`damp_before`, first half) or after it (second half). Returns the kinetic
+/// energy the decay removed [J].
+#[allow(clippy::too_many_arguments)]
+#[inline]
+fn half_kick_element(motion: Motion, v: &mut DVec3, w: &mut DVec3, f: DVec3, t: DVec3, m: f64, i: f64, dt: f64, decay: Option<f64>, damp_before: bool) -> f64 {
+    let slide = match motion {
+        Motion::Free => None,
+        Motion::Slide { axis, velocity } => Some((axis as usize, velocity)),
+        Motion::Fixed | Motion::Prescribed(_) => return 0.0,
+    };
+    // The prescribed component neither damps nor kicks.
+    if let Some((a, _)) = slide {
+        v[a] = 0.0;
+    }
+    let mut lost = 0.0;
+    if damp_before && let Some(c) = decay {
+        lost += decay_energy(v, w, m, i, c);
+    }
+    *v = half_kick(*v, f, 1.0 / m, dt);
+    *w = half_kick(*w, t, 1.0 / i, dt);
+    if let Some((a, _)) = slide {
+        v[a] = 0.0;
+    }
+    if !damp_before && let Some(c) = decay {
+        lost += decay_energy(v, w, m, i, c);
+    }
+    if let Some((a, velocity)) = slide {
+        v[a] = velocity;
+    }
+    lost
 }
 
 /// Applies the decay factor `c` to `v` and `ω`; returns the kinetic energy removed [J].
