@@ -111,6 +111,13 @@ struct ScreenshotPlan {
     done: bool,
 }
 
+/// CPU time of the main-world systems outside the DEM step (element and beam sync, UI) [s].
+#[derive(Resource, Default)]
+struct SyncTimer {
+    seconds: f64,
+    frames: u32,
+}
+
 #[derive(Resource, Default)]
 struct FrameStats {
     frame_ms: f32,
@@ -195,6 +202,7 @@ pub fn run_viewer(scene: Option<PathBuf>, overrides: Vec<String>, screenshot: Op
         .insert_resource(ViewOptions::default())
         .insert_resource(ScreenshotPlan { path: screenshot, frames, ..default() })
         .insert_resource(FrameStats::default())
+        .insert_resource(SyncTimer::default())
         .add_systems(Startup, setup)
         .add_systems(Update, (keyboard, orbit_camera, sync_elements, sync_beams, frame_stats, screenshot_plan))
         .add_systems(EguiPrimaryContextPass, panel)
@@ -291,7 +299,10 @@ fn sync_elements(
     palette: Res<Palette>,
     mut state: ResMut<SceneState>,
     mut q: Query<(&ElementView, &mut Transform, &mut MeshMaterial3d<StandardMaterial>, &mut Visibility)>,
+    mut timer: ResMut<SyncTimer>,
 ) {
+    let start = std::time::Instant::now();
+    timer.frames += 1;
     let top = colour_top(&sim, &opts);
     state.colour_max = top;
     let e = &sim.world.elements;
@@ -322,9 +333,18 @@ fn sync_elements(
             mat.0 = palette.0[b].clone();
         }
     }
+    timer.seconds += start.elapsed().as_secs_f64();
 }
 
-fn sync_beams(sim: Res<Simulation>, opts: Res<ViewOptions>, shapes: Res<Shapes>, mut meshes: ResMut<Assets<Mesh>>, mut q: Query<&mut Visibility, With<BeamView>>) {
+fn sync_beams(
+    sim: Res<Simulation>,
+    opts: Res<ViewOptions>,
+    shapes: Res<Shapes>,
+    mut meshes: ResMut<Assets<Mesh>>,
+    mut q: Query<&mut Visibility, With<BeamView>>,
+    mut timer: ResMut<SyncTimer>,
+) {
+    let start = std::time::Instant::now();
     for mut v in &mut q {
         let want = if opts.show_beams { Visibility::Inherited } else { Visibility::Hidden };
         if *v != want {
@@ -339,6 +359,7 @@ fn sync_beams(sim: Res<Simulation>, opts: Res<ViewOptions>, shapes: Res<Shapes>,
         mesh.insert_attribute(Mesh::ATTRIBUTE_POSITION, pos);
         mesh.insert_attribute(Mesh::ATTRIBUTE_COLOR, col);
     }
+    timer.seconds += start.elapsed().as_secs_f64();
 }
 
 /// Line-list vertices (two per beam) and their colours, for colour range `[0, top]`.
@@ -464,7 +485,7 @@ fn frame_stats(time: Res<Time>, sim: Res<Simulation>, mut stats: ResMut<FrameSta
 #[derive(Resource, Default)]
 struct Captured(bool);
 
-fn screenshot_plan(mut commands: Commands, mut plan: ResMut<ScreenshotPlan>, captured: Option<Res<Captured>>, mut exit: MessageWriter<AppExit>) {
+fn screenshot_plan(mut commands: Commands, mut plan: ResMut<ScreenshotPlan>, captured: Option<Res<Captured>>, timer: Res<SyncTimer>, mut exit: MessageWriter<AppExit>) {
     let Some(path) = plan.path.clone() else { return };
     plan.frame += 1;
     if plan.frame.is_multiple_of(10) {
@@ -477,6 +498,8 @@ fn screenshot_plan(mut commands: Commands, mut plan: ResMut<ScreenshotPlan>, cap
     }
     if plan.taken && !plan.done && captured.is_some_and(|c| c.0) && path.exists() {
         plan.done = true;
+        let (n, ms) = (timer.frames.max(1), 1e3 * timer.seconds / timer.frames.max(1) as f64);
+        println!("CPU time per frame outside the DEM step (element and beam sync, UI; main world only): {ms:.2} ms, mean over {n} frames");
         exit.write(AppExit::Success);
     }
 }
@@ -504,7 +527,9 @@ fn panel(
     palette: Res<Palette>,
     views: Query<Entity, ViewEntities>,
     mut cams: Query<&mut OrbitCamera>,
+    mut timer: ResMut<SyncTimer>,
 ) -> Result {
+    let start = std::time::Instant::now();
     let ctx = contexts.ctx_mut()?;
     let mut reload: Option<Option<PathBuf>> = None;
     egui::Window::new("shellcrack").default_pos([10.0, 10.0]).default_width(330.0).show(ctx, |ui| {
@@ -631,6 +656,7 @@ fn panel(
             Err(e) => state.error = Some(e),
         }
     }
+    timer.seconds += start.elapsed().as_secs_f64();
     Ok(())
 }
 
