@@ -120,3 +120,20 @@ fn check_reports_counts() {
     assert!(o.status.success(), "{}", text(&o));
     assert!(text(&o).contains("216 elements"), "{}", text(&o));
 }
+
+#[cfg(feature = "gui")]
+#[test]
+fn view_without_a_display_says_what_to_do() {
+    let o = bin().arg("view").env_remove("DISPLAY").env_remove("WAYLAND_DISPLAY").output().unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    let t = text(&o);
+    assert!(t.contains("no display found") && t.contains("shellcrack run"), "{t}");
+}
+
+#[cfg(not(feature = "gui"))]
+#[test]
+fn view_without_the_gui_feature_says_what_to_do() {
+    let o = bin().arg("view").output().unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(text(&o).contains("without the `gui` feature"), "{}", text(&o));
+}
