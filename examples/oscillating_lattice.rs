@@ -4,24 +4,19 @@
 //! Run with `cargo run --release --no-default-features --example oscillating_lattice`.
 
 use glam::DVec3;
-use shellcrack::dem::{BeamMaterial, BeamSet, ElementSet, Motion, World};
+use shellcrack::dem::{BeamMaterial, BeamSet, ElementSet, Motion, World, sphere_volume};
 use shellcrack::geometry::{LatticeKind, neighbour_pairs, regular_lattice};
 
 fn main() {
     // 10 × 3 × 3 touching spheres of 1 mm on a simple cubic lattice.
     let a = regular_lattice(LatticeKind::SimpleCubic, DVec3::ZERO, DVec3::new(10e-3, 3e-3, 3e-3), 1e-3);
     // Density 2150 kg/m³ spread over the domain volume (physics.md §2).
-    let scale = a.domain_volume / a.radii.iter().map(|r| 4.0 / 3.0 * std::f64::consts::PI * r.powi(3)).sum::<f64>();
-    let mut elements = ElementSet::default();
-    for (x, r) in a.centres.iter().zip(&a.radii) {
-        elements.push(*x, *r, 2150.0 * scale * 4.0 / 3.0 * std::f64::consts::PI * r.powi(3));
-    }
+    let scale = a.domain_volume / a.radii.iter().map(|r| sphere_volume(*r)).sum::<f64>();
+    let mut elements = ElementSet::from_spheres(&a.centres, &a.radii, 2150.0 * scale);
     // Beams between touching neighbours: E_μ = 4.5 GPa, ν_μ = 0.3, r_μ = 0.6.
     let material = BeamMaterial { young: 4.5e9, poisson: 0.3, radius_ratio: 0.6 };
-    let mut beams = BeamSet::default();
-    for (i, j) in neighbour_pairs(&a.centres, &a.radii, 0.05).expect("no coincident elements") {
-        beams.connect(&elements, i, j, &material);
-    }
+    let pairs = neighbour_pairs(&a.centres, &a.radii, 0.05).expect("no coincident elements");
+    let beams = BeamSet::from_pairs(&elements, &pairs, &material);
     // Clamp the x = 0 face, and give the free end an upward kick.
     for k in 0..elements.len() {
         let x = elements.position[k].x;

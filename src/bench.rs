@@ -34,12 +34,8 @@ pub fn bench_world(n: usize) -> World {
     let a = 1e-3;
     let arr = jittered_cubic(n, a, 0.1, 0.2, 42);
     let side = (n as f64).cbrt().round().max(1.0) as usize;
-    let mut e = ElementSet::default();
-    let rho = 2150.0 * a * a * a;
-    for (x, r) in arr.centres.iter().zip(&arr.radii) {
-        let vol = 4.0 / 3.0 * std::f64::consts::PI * r.powi(3);
-        e.push(*x, *r, rho * vol / (4.0 / 3.0 * std::f64::consts::PI * (0.5 * a).powi(3)));
-    }
+    // Each site stands for a cube a³ of density 2150 kg/m³; a sphere of mean radius a/2 gets its mass.
+    let mut e = ElementSet::from_spheres(&arr.centres, &arr.radii, 2150.0 * a * a * a / crate::dem::sphere_volume(0.5 * a));
     let m = BeamMaterial { young: 4.5e9, poisson: 0.3, radius_ratio: 0.6 };
     let mut b = BeamSet::default();
     let len = e.len();

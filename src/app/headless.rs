@@ -26,11 +26,6 @@ pub struct RunOutcome {
 }
 
 impl RunOutcome {
-    /// True when the run blew up.
-    pub fn blew_up(&self) -> bool {
-        self.sim.world.status() != &Status::Running
-    }
-
     /// Writes `energies.csv` and `summary.json` into `dir`.
     pub fn write(&self, dir: &Path) -> std::io::Result<()> {
         write_energies(&dir.join("energies.csv"), &self.sim.rows)?;

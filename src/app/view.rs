@@ -72,6 +72,8 @@ struct SceneState {
     recording_from: Option<usize>,
     last_saved: Option<String>,
     colour_max: f64,
+    /// centre and diagonal of the elements' reference positions, in view units
+    bounds: (Vec3, f32),
 }
 
 #[derive(Resource)]
@@ -184,6 +186,7 @@ pub fn run_viewer(scene: Option<PathBuf>, overrides: Vec<String>, screenshot: Op
         recording_from: None,
         last_saved: None,
         colour_max: 0.0,
+        bounds: bounds(&sim),
     };
     App::new()
         .add_plugins(DefaultPlugins.set(WindowPlugin {
@@ -204,7 +207,8 @@ pub fn run_viewer(scene: Option<PathBuf>, overrides: Vec<String>, screenshot: Op
         .insert_resource(FrameStats::default())
         .insert_resource(SyncTimer::default())
         .add_systems(Startup, setup)
-        .add_systems(Update, (keyboard, orbit_camera, sync_elements, sync_beams, frame_stats, screenshot_plan))
+        // sync_beams uses the colour range that sync_elements finds.
+        .add_systems(Update, (keyboard, orbit_camera, (sync_elements, sync_beams).chain(), frame_stats, screenshot_plan))
         .add_systems(EguiPrimaryContextPass, panel)
         .run();
     Ok(())
@@ -216,6 +220,7 @@ fn setup(
     mut materials: ResMut<Assets<StandardMaterial>>,
     sim: Res<Simulation>,
     plan: Res<ScreenshotPlan>,
+    state: Res<SceneState>,
 ) {
     let palette: Vec<Handle<StandardMaterial>> = (0..BINS)
         .map(|k| {
@@ -235,7 +240,7 @@ fn setup(
     spawn_views(&mut commands, &sim, &shapes, &palette);
     commands.insert_resource(GlobalAmbientLight { brightness: 400.0, ..default() });
     commands.spawn((DirectionalLight { illuminance: 6000.0, ..default() }, Transform::from_xyz(1.0, -2.0, 3.0).looking_at(Vec3::ZERO, Vec3::Z)));
-    let (centre, size) = bounds(&sim);
+    let (centre, size) = state.bounds;
     let home = (centre, 1.6 * size);
     let mut cam = OrbitCamera { target: centre, distance: home.1, yaw: -0.6, pitch: 0.6, home };
     let t = camera_transform(&mut cam);
@@ -306,11 +311,8 @@ fn sync_elements(
     let top = colour_top(&sim, &opts);
     state.colour_max = top;
     let e = &sim.world.elements;
-    let (_, size) = bounds(&sim);
-    let clip_y = {
-        let (c, _) = bounds(&sim);
-        c.y + (opts.clip - 0.5) * size
-    };
+    let (centre, size) = state.bounds;
+    let clip_y = centre.y + (opts.clip - 0.5) * size;
     for (view, mut t, mut mat, mut vis) in &mut q {
         let k = view.0;
         if k >= e.len() {
@@ -339,6 +341,7 @@ fn sync_elements(
 fn sync_beams(
     sim: Res<Simulation>,
     opts: Res<ViewOptions>,
+    state: Res<SceneState>,
     shapes: Res<Shapes>,
     mut meshes: ResMut<Assets<Mesh>>,
     mut q: Query<&mut Visibility, With<BeamView>>,
@@ -354,7 +357,7 @@ fn sync_beams(
     if !opts.show_beams {
         return;
     }
-    let (pos, col) = beam_vertices(&sim, &opts, colour_top(&sim, &opts));
+    let (pos, col) = beam_vertices(&sim, &opts, state.colour_max);
     if let Some(mut mesh) = meshes.get_mut(&shapes.beams) {
         mesh.insert_attribute(Mesh::ATTRIBUTE_POSITION, pos);
         mesh.insert_attribute(Mesh::ATTRIBUTE_COLOR, col);
@@ -646,7 +649,8 @@ fn panel(
                 state.error = None;
                 state.recording_from = None;
                 spawn_views(&mut commands, &sim, &shapes, &palette.0);
-                let (centre, size) = bounds(&sim);
+                state.bounds = bounds(&sim);
+                let (centre, size) = state.bounds;
                 for mut c in &mut cams {
                     c.home = (centre, 1.6 * size);
                     c.target = centre;

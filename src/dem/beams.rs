@@ -88,6 +88,15 @@ impl BeamSet {
         id
     }
 
+    /// Beams for every pair `(i, j)` of `elements` in their current configuration.
+    pub fn from_pairs(elements: &ElementSet, pairs: &[(usize, usize)], m: &BeamMaterial) -> Self {
+        let mut b = Self::default();
+        for &(i, j) in pairs {
+            b.connect(elements, i, j, m);
+        }
+        b
+    }
+
     /// Builds the per-element adjacency for `n` elements.
     pub fn adjacency(&self, n: usize) -> Adjacency {
         let mut count = vec![0u32; n + 1];

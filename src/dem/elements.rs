@@ -81,10 +81,25 @@ impl ElementSet {
         id
     }
 
+    /// Free elements at rest, spheres of centres [m] and radii [m] with mass `density` × volume
+    /// (`density` [kg/m³]).
+    pub fn from_spheres(centres: &[DVec3], radii: &[f64], density: f64) -> Self {
+        let mut e = Self::default();
+        for (x, r) in centres.iter().zip(radii) {
+            e.push(*x, *r, density * sphere_volume(*r));
+        }
+        e
+    }
+
     /// Displacement from the reference position [m].
     pub fn displacement(&self, i: usize) -> DVec3 {
         self.position[i] - self.reference[i]
     }
+}
+
+/// Volume of a sphere of radius `r` [m]: `4/3 π r³` [m³].
+pub fn sphere_volume(r: f64) -> f64 {
+    4.0 / 3.0 * std::f64::consts::PI * r * r * r
 }
 
 /// Moment of inertia of a solid sphere of mass `m` [kg] and radius `r` [m]: `2/5 m r²` [kg·m²].
@@ -100,6 +115,15 @@ mod tests {
     fn inertia_of_a_sphere() {
         // 2 kg, 0.5 m: 0.4 · 2 · 0.25 = 0.2 kg·m²
         assert!((sphere_inertia(2.0, 0.5) - 0.2).abs() < 1e-15);
+    }
+
+    #[test]
+    fn spheres_get_density_times_volume() {
+        // r = 0.5 m: V = π/6 m³; ρ = 6/π kg/m³ gives 1 kg.
+        assert!((sphere_volume(0.5) - std::f64::consts::PI / 6.0).abs() < 1e-15);
+        let e = ElementSet::from_spheres(&[DVec3::ZERO, DVec3::X], &[0.5, 0.5], 6.0 / std::f64::consts::PI);
+        assert_eq!(e.len(), 2);
+        assert!((e.mass[1] - 1.0).abs() < 1e-15);
     }
 
     #[test]

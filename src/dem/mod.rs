@@ -12,7 +12,7 @@ pub mod world;
 
 pub use beam_law::{BeamLoad, BeamStiffness, StrainEnergy, beam_load};
 pub use beams::{BeamId, BeamMaterial, BeamSet};
-pub use elements::{ElementId, ElementSet, Motion};
+pub use elements::{ElementId, ElementSet, Motion, sphere_volume};
 pub use energy::{BalanceTracker, Energies, Flows};
 pub use platens::Platen;
 pub use world::{Blowup, Relaxation, Status, ViscousDamping, World};

@@ -119,8 +119,6 @@ pub struct World {
     pub safety: f64,
     status: Status,
     snapshot: Option<Snapshot>,
-    /// the time the platens are placed at for the force computation [s]
-    contact_time: f64,
 }
 
 impl World {
@@ -146,7 +144,6 @@ impl World {
             safety,
             status: Status::Running,
             snapshot: None,
-            contact_time: 0.0,
         };
         w.refresh_motions();
         w.compute_forces();
@@ -238,7 +235,6 @@ impl World {
         let mut damped = self.kick_drift(dt, decay);
         let old_driven: Vec<DVec3> = self.driven.iter().map(|&k| self.elements.force[k as usize]).collect();
         let old_platen = self.platen_force.clone();
-        self.contact_time = self.time + dt;
         self.compute_beam_loads();
         let (d2, bad) = self.gather_kick_check(Some((dt, decay)));
         // External work of prescribed motions: the agent supplies the force that cancels the
@@ -317,14 +313,7 @@ impl World {
         let e = &self.elements;
         let b = &self.beams;
         self.loads.par_iter_mut().with_min_len(MIN_LEN).enumerate().for_each(|(k, out)| {
-            let (i, j) = (b.i[k] as usize, b.j[k] as usize);
-            let l = beam_load(
-                e.position[i],
-                e.position[j],
-                e.orientation[i] * b.rest_i[k],
-                e.orientation[j] * b.rest_j[k],
-                &b.stiffness[k],
-            );
+            let l = beam_load_at(e, b, k);
             *out = Load3 { f: l.force_i, ti: l.torque_i, tj: l.torque_j };
         });
     }
@@ -337,7 +326,9 @@ impl World {
         let loads = &self.loads;
         let adj = &self.adjacency;
         let platens = &self.platens;
-        let points: Vec<DVec3> = platens.iter().map(|p| p.point(self.contact_time)).collect();
+        // Forces belong to the end of the step: time + dt while kicking, now otherwise.
+        let at = self.time + kick.map_or(0.0, |(dt, _)| dt);
+        let points: Vec<DVec3> = platens.iter().map(|p| p.point(at)).collect();
         let e = &mut self.elements;
         type Bad = Option<(u8, usize, &'static str, f64)>;
         let results: Vec<(f64, Bad, Vec<DVec3>)> = e
@@ -412,7 +403,6 @@ impl World {
     fn restore(&mut self, s: Snapshot) {
         self.step = s.step;
         self.time = s.time;
-        self.contact_time = s.time;
         self.flows = s.flows;
         let e = &mut self.elements;
         e.position = s.position;
@@ -458,9 +448,7 @@ impl World {
 
     /// The current load of beam `k`.
     pub fn beam_load(&self, k: usize) -> BeamLoad {
-        let (e, b) = (&self.elements, &self.beams);
-        let (i, j) = (b.i[k] as usize, b.j[k] as usize);
-        beam_load(e.position[i], e.position[j], e.orientation[i] * b.rest_i[k], e.orientation[j] * b.rest_j[k], &b.stiffness[k])
+        beam_load_at(&self.elements, &self.beams, k)
     }
 
     /// All energies now [J].
@@ -553,6 +541,13 @@ fn half_kick_element(motion: Motion, v: &mut DVec3, w: &mut DVec3, f: DVec3, t: 
         v[a] = velocity;
     }
     lost
+}
+
+/// The load of beam `k` in the elements' current state.
+#[inline]
+fn beam_load_at(e: &ElementSet, b: &BeamSet, k: usize) -> BeamLoad {
+    let (i, j) = (b.i[k] as usize, b.j[k] as usize);
+    beam_load(e.position[i], e.position[j], e.orientation[i] * b.rest_i[k], e.orientation[j] * b.rest_j[k], &b.stiffness[k])
 }
 
 /// Applies the decay factor `c` to `v` and `ω`; returns the kinetic energy removed [J].

@@ -62,7 +62,7 @@ pub struct Packing {
 
 /// Expected sphere volume for radii uniform in R̄(1 ± d): `4/3 π R̄³ (1 + d²)` [m³].
 pub fn mean_sphere_volume(mean_radius: f64, dispersion: f64) -> f64 {
-    4.0 / 3.0 * std::f64::consts::PI * mean_radius.powi(3) * (1.0 + dispersion * dispersion)
+    crate::dem::sphere_volume(mean_radius) * (1.0 + dispersion * dispersion)
 }
 
 /// A uniform grid of cells of edge `cell` over a box, listing the spheres in each cell.
@@ -233,24 +233,6 @@ impl NeighbourList {
     fn of(&self, i: usize) -> &[u32] {
         &self.items[self.start[i] as usize..self.start[i + 1] as usize]
     }
-}
-
-/// The largest overlap `R_i + R_j − |x_i − x_j|` of a set of spheres [m] (negative: none).
-pub fn overlap_max(x: &[DVec3], radii: &[f64], lo: DVec3, hi: DVec3, rmax: f64) -> f64 {
-    let grid = Grid::new(lo, hi, 2.0 * rmax, x);
-    (0..x.len())
-        .into_par_iter()
-        .with_min_len(1024)
-        .map(|i| {
-            let mut worst = f64::NEG_INFINITY;
-            grid.around(x[i], |j| {
-                if j != i {
-                    worst = worst.max(radii[i] + radii[j] - (x[i] - x[j]).length());
-                }
-            });
-            worst
-        })
-        .reduce(|| f64::NEG_INFINITY, f64::max)
 }
 
 #[cfg(test)]

@@ -91,7 +91,7 @@ pub fn lattice_stats(centres: &[DVec3], radii: &[f64], pairs: &[(usize, usize)],
     for &c in &count {
         hist[c] += 1;
     }
-    let vs: f64 = radii.iter().map(|r| 4.0 / 3.0 * std::f64::consts::PI * r.powi(3)).sum();
+    let vs: f64 = radii.iter().map(|r| crate::dem::sphere_volume(*r)).sum();
     LatticeStats {
         elements: n,
         beams: pairs.len(),

@@ -91,14 +91,9 @@ pub fn tension_test(recipe: &Recipe, r_mu: f64, cells: f64, seed: u64) -> Tensio
 /// The tension test on given elements filling the cube `[0, side]³`, with grips one mean
 /// radius `r` [m] deep. Returns E over the beams' E_μ, and ν.
 pub fn tension_on(centres: &[DVec3], radii: &[f64], pairs: &[(usize, usize)], mat: &BeamMaterial, side: f64, r: f64) -> Tension {
-    let mut elements = ElementSet::default();
-    for (x, rad) in centres.iter().zip(radii) {
-        elements.push(*x, *rad, 1000.0 * 4.0 / 3.0 * std::f64::consts::PI * rad.powi(3));
-    }
-    let mut beams = BeamSet::default();
-    for &(i, j) in pairs {
-        beams.connect(&elements, i, j, mat);
-    }
+    // Any density: the static result does not depend on the masses.
+    let mut elements = ElementSet::from_spheres(centres, radii, 1000.0);
+    let beams = BeamSet::from_pairs(&elements, pairs, mat);
     let strain = 1e-4;
     for k in 0..elements.len() {
         let z = elements.position[k].z;

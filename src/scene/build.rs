@@ -5,7 +5,7 @@ use super::load::{LoadedScene, SceneError};
 use super::schema::{DomainSpec, ElementSize, Geometry, GroupMotion, InitialField, LatticeRule, Material, Region, RunLength, Scene, Shell};
 use crate::material::calibration::{Calibrated, Recipe, cache_dir, cached_table, invert};
 use crate::material::{WaveSpeeds, wave_speeds};
-use crate::dem::{BeamMaterial, BeamSet, ElementSet, Motion, Platen, ViscousDamping, World};
+use crate::dem::{BeamMaterial, BeamSet, ElementSet, Motion, Platen, ViscousDamping, World, sphere_volume};
 use crate::geometry::{Arrangement, BeamRule, Domain, PackingParams, beam_pairs, neighbour_pairs, pack, regular_lattice, shell_thickness};
 use glam::DVec3;
 use rand::{Rng, SeedableRng};
@@ -204,18 +204,11 @@ pub fn build_scene_with(loaded: &LoadedScene, progress: &dyn Fn(f64)) -> Result<
     let g = build_geometry(loaded, progress)?;
     let density_volume = g.scale_mass.then_some(g.arrangement.domain_volume);
     let (arr, pairs) = (g.arrangement, g.pairs);
-    let sphere_volume: f64 = arr.radii.iter().map(|r| 4.0 / 3.0 * std::f64::consts::PI * r.powi(3)).sum();
-    let scale = density_volume.map_or(1.0, |v| v / sphere_volume);
-    let rho = s.material.density() * scale;
-    let mut elements = ElementSet::default();
-    for (x, r) in arr.centres.iter().zip(&arr.radii) {
-        elements.push(*x, *r, rho * 4.0 / 3.0 * std::f64::consts::PI * r.powi(3));
-    }
+    let solid: f64 = arr.radii.iter().map(|r| sphere_volume(*r)).sum();
+    let scale = density_volume.map_or(1.0, |v| v / solid);
+    let mut elements = ElementSet::from_spheres(&arr.centres, &arr.radii, s.material.density() * scale);
     let (mat, calibration) = beam_material(loaded)?;
-    let mut beams = BeamSet::default();
-    for (i, j) in pairs {
-        beams.connect(&elements, i, j, &mat);
-    }
+    let beams = BeamSet::from_pairs(&elements, &pairs, &mat);
     apply_initial(&s.initial, &mut elements);
     for g in &s.groups {
         let motion = match g.motion {
