@@ -209,25 +209,20 @@ fn main() -> ExitCode {
 }
 
 fn calibrate(scene: PathBuf, set: Vec<String>, out: Option<PathBuf>) -> ExitCode {
-    use shellcrack::material::calibration::{Recipe, cache_dir, cached_table, invert};
-    use shellcrack::scene::schema::{Geometry, LatticeRule, Material};
+    use shellcrack::material::calibration::{cache_dir, cached_table, invert};
+    use shellcrack::scene::schema::Material;
     let loaded = match load_scene(&scene, &set) {
         Ok(l) => l,
         Err(e) => return fail(2, e),
     };
     let s = &loaded.scene;
-    let Geometry::Packing { dispersion, solid_fraction, lattice, .. } = &s.geometry else {
-        return fail(2, format!("{}: geometry: calibration needs a Packing geometry (it calibrates a packing recipe)", scene.display()));
-    };
     let (young, poisson, density, beam_poisson) = match &s.material {
         Material::Calibrated { young, poisson, density, beam_poisson } => (*young, *poisson, *density, *beam_poisson),
         Material::Beam { poisson, density, .. } => (4.5e9, 0.35, *density, *poisson),
     };
-    let (delaunay, gap) = match lattice {
-        LatticeRule::Delaunay { gap } => (true, *gap),
-        LatticeRule::Neighbour { gap } => (false, *gap),
+    let Some(recipe) = shellcrack::scene::build::packing_recipe(s, beam_poisson) else {
+        return fail(2, format!("{}: geometry: calibration needs a Packing geometry (it calibrates a packing recipe)", scene.display()));
     };
-    let recipe = Recipe { dispersion: *dispersion, solid_fraction: *solid_fraction, delaunay, gap, beam_poisson };
     let bar = if std::io::stderr().is_terminal() { indicatif::ProgressBar::new(0) } else { indicatif::ProgressBar::hidden() };
     let (table, cached) = match cached_table(&recipe, &|done, all| {
         bar.set_length(all as u64);

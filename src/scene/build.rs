@@ -39,20 +39,23 @@ pub struct MaterialReport {
     pub wave_speeds: WaveSpeeds,
 }
 
+/// The packing recipe a calibration is keyed by, for a scene with a `Packing` geometry.
+pub fn packing_recipe(s: &Scene, beam_poisson: f64) -> Option<Recipe> {
+    let Geometry::Packing { dispersion, solid_fraction, lattice, .. } = &s.geometry else { return None };
+    let (delaunay, gap) = match lattice {
+        LatticeRule::Delaunay { gap } => (true, *gap),
+        LatticeRule::Neighbour { gap } => (false, *gap),
+    };
+    Some(Recipe { dispersion: *dispersion, solid_fraction: *solid_fraction, delaunay, gap, beam_poisson })
+}
+
 /// The beam material a scene asks for: given, or calibrated (cached per packing recipe).
 pub fn beam_material(loaded: &LoadedScene) -> Result<(BeamMaterial, Option<MaterialReport>), SceneError> {
     let s = &loaded.scene;
     match &s.material {
         Material::Beam { young, poisson, radius_ratio, .. } => Ok((BeamMaterial { young: *young, poisson: *poisson, radius_ratio: *radius_ratio }, None)),
         Material::Calibrated { young, poisson, density, beam_poisson } => {
-            let Geometry::Packing { dispersion, solid_fraction, lattice, .. } = &s.geometry else {
-                unreachable!("validated: Calibrated needs a Packing")
-            };
-            let (delaunay, gap) = match lattice {
-                LatticeRule::Delaunay { gap } => (true, *gap),
-                LatticeRule::Neighbour { gap } => (false, *gap),
-            };
-            let recipe = Recipe { dispersion: *dispersion, solid_fraction: *solid_fraction, delaunay, gap, beam_poisson: *beam_poisson };
+            let recipe = packing_recipe(s, *beam_poisson).expect("validated: Calibrated needs a Packing");
             let (table, _) = cached_table(&recipe, &|done, all| {
                 if done == 1 {
                     eprintln!("calibrating the packing recipe {} ({all} tension tests; cached in {})", recipe.key(), cache_dir().display());
