@@ -99,6 +99,13 @@ pub struct BeamLoad {
     pub energy: StrainEnergy,
 }
 
+impl BeamLoad {
+    /// The load and energy times `s` (a partly released beam).
+    pub fn scaled(self, s: f64) -> Self {
+        Self { force_i: s * self.force_i, torque_i: s * self.torque_i, torque_j: s * self.torque_j, energy: self.energy.scaled(s) }
+    }
+}
+
 /// The small-rotation vector of a unit quaternion, `2 vec(q)` taken in the hemisphere w ≥ 0 [rad].
 #[inline]
 pub fn small_rotation(q: DQuat) -> DVec3 {

@@ -33,6 +33,8 @@ pub struct BeamSet {
     pub rest_j: Vec<DQuat>,
     /// stiffness constants
     pub stiffness: Vec<BeamStiffness>,
+    /// release factor λ ∈ [0, 1] multiplying the beam's load and energy (1: intact, 0: released)
+    pub factor: Vec<f64>,
 }
 
 /// One entry of an element's beam list: the beam and which end the element is.
@@ -85,6 +87,7 @@ impl BeamSet {
         self.rest_i.push(elements.orientation[a].conjugate() * frame);
         self.rest_j.push(elements.orientation[b].conjugate() * frame);
         self.stiffness.push(BeamStiffness::circular(m.young, m.poisson, r_b, l0));
+        self.factor.push(1.0);
         id
     }
 

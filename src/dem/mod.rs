@@ -3,16 +3,20 @@
 
 pub mod beam_law;
 pub mod beams;
+pub mod crack;
 pub mod elements;
 pub mod energy;
 pub mod integrator;
 pub mod platens;
+pub mod statics;
 pub mod timestep;
 pub mod world;
 
 pub use beam_law::{BeamLoad, BeamStiffness, StrainEnergy, beam_load};
 pub use beams::{BeamId, BeamMaterial, BeamSet};
 pub use elements::{ElementId, ElementSet, Motion, sphere_volume};
+pub use crack::{Crack, CrackPath, Fronts, release_factor};
 pub use energy::{BalanceTracker, Energies, Flows};
 pub use platens::Platen;
+pub use statics::StaticSolve;
 pub use world::{Blowup, Relaxation, Status, ViscousDamping, World};

@@ -8,6 +8,7 @@
 
 use super::beam_law::{BeamLoad, StrainEnergy, beam_load};
 use super::beams::{Adjacency, BeamSet};
+use super::crack::Crack;
 use super::elements::{ElementSet, Motion};
 use super::energy::{Energies, Flows};
 use super::integrator::{drift, half_kick, rotate};
@@ -86,6 +87,8 @@ struct Snapshot {
     angular_velocity: Vec<DVec3>,
     force: Vec<DVec3>,
     torque: Vec<DVec3>,
+    /// crack length and the path beams' release factors
+    crack: Option<(f64, Vec<f64>)>,
 }
 
 /// The simulated system and its time stepping.
@@ -117,6 +120,8 @@ pub struct World {
     pub platen_force: Vec<DVec3>,
     /// the time-step safety factor [-]
     pub safety: f64,
+    /// the imposed crack, if any
+    pub crack: Option<Crack>,
     status: Status,
     snapshot: Option<Snapshot>,
 }
@@ -142,6 +147,7 @@ impl World {
             platens: Vec::new(),
             platen_force: Vec::new(),
             safety,
+            crack: None,
             status: Status::Running,
             snapshot: None,
         };
@@ -233,6 +239,7 @@ impl World {
         let dt = self.dt;
         let decay = self.damping.map(|d| (-0.5 * d.rate * dt).exp());
         let mut damped = self.kick_drift(dt, decay);
+        self.advance_crack(dt);
         let old_driven: Vec<DVec3> = self.driven.iter().map(|&k| self.elements.force[k as usize]).collect();
         let old_platen = self.platen_force.clone();
         self.compute_beam_loads();
@@ -397,6 +404,7 @@ impl World {
             angular_velocity: e.angular_velocity.clone(),
             force: e.force.clone(),
             torque: e.torque.clone(),
+            crack: self.crack.as_ref().map(|c| (c.length, c.beams.iter().map(|&b| self.beams.factor[b as usize]).collect())),
         });
     }
 
@@ -411,6 +419,13 @@ impl World {
         e.angular_velocity = s.angular_velocity;
         e.force = s.force;
         e.torque = s.torque;
+        if let (Some(c), Some((length, factors))) = (self.crack.as_mut(), s.crack) {
+            c.length = length;
+            for (&b, f) in c.beams.iter().zip(factors) {
+                self.beams.factor[b as usize] = f;
+            }
+            c.history.retain(|h| h.0 <= s.time);
+        }
     }
 
     /// Translational and rotational kinetic energy [J].
@@ -457,6 +472,57 @@ impl World {
         e.contact = self.contact_energy();
         e
     }
+}
+
+impl World {
+    /// Installs a crack (its path beams found in the current configuration).
+    pub fn set_crack(&mut self, crack: Crack) {
+        self.crack = Some(crack);
+        self.take_snapshot();
+    }
+
+    /// Moves the crack front to length `a` [m] at once, releasing the path beams by the
+    /// release law in the current configuration, and records the energy removed in the crack
+    /// energy D. Forces are recomputed.
+    pub fn set_crack_length(&mut self, a: f64) {
+        let Some(c) = self.crack.as_mut() else { return };
+        let (lo, hi) = (c.length.min(a), c.length.max(a));
+        c.length = a;
+        let range = c.affected(lo, hi);
+        self.flows.crack += release_to(c, &mut self.beams, &self.elements, range);
+        self.compute_forces();
+    }
+
+    /// The crack's part of a step (after the drift, before the forces): a running front
+    /// advances by `v dt`; the path beams it passes lose factor, and their energy at the new
+    /// positions, `−Σ U_b Δλ_b`, goes to the crack energy D.
+    fn advance_crack(&mut self, dt: f64) {
+        let Some(c) = self.crack.as_mut() else { return };
+        if !c.running {
+            return;
+        }
+        let a0 = c.length;
+        c.length += c.speed * dt;
+        let range = c.affected(a0.min(c.length), a0.max(c.length));
+        self.flows.crack += release_to(c, &mut self.beams, &self.elements, range);
+        c.history.push((self.time + dt, c.length, self.flows.crack));
+    }
+}
+
+/// Sets the factor of the path beams at positions `range` to the release law at the crack's
+/// length; returns the energy removed, `Σ U_b (λ_old − λ_new)` [J].
+fn release_to(c: &Crack, beams: &mut BeamSet, e: &ElementSet, range: std::ops::Range<usize>) -> f64 {
+    let mut removed = 0.0;
+    for n in range {
+        let b = c.beams[n] as usize;
+        let new = c.factor(n, c.length);
+        let old = beams.factor[b];
+        if new != old {
+            removed += intact_load_at(e, beams, b).energy.total() * (old - new);
+            beams.factor[b] = new;
+        }
+    }
+    removed
 }
 
 /// How a static relaxation ended.
@@ -543,9 +609,20 @@ fn half_kick_element(motion: Motion, v: &mut DVec3, w: &mut DVec3, f: DVec3, t: 
     lost
 }
 
-/// The load of beam `k` in the elements' current state.
+/// The load of beam `k` in the elements' current state, scaled by its release factor.
 #[inline]
 fn beam_load_at(e: &ElementSet, b: &BeamSet, k: usize) -> BeamLoad {
+    let f = b.factor[k];
+    if f == 0.0 {
+        return BeamLoad::default();
+    }
+    let l = intact_load_at(e, b, k);
+    if f == 1.0 { l } else { l.scaled(f) }
+}
+
+/// The load of beam `k` as if it were intact (release factor 1).
+#[inline]
+fn intact_load_at(e: &ElementSet, b: &BeamSet, k: usize) -> BeamLoad {
     let (i, j) = (b.i[k] as usize, b.j[k] as usize);
     beam_load(e.position[i], e.position[j], e.orientation[i] * b.rest_i[k], e.orientation[j] * b.rest_j[k], &b.stiffness[k])
 }

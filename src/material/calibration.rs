@@ -4,8 +4,8 @@
 //! The test: a cube of side `cells` mean diameters, packed with the scene's recipe (dispersion,
 //! solid fraction, lattice rule, seed), is stretched affinely by ε = 1e-4 along z; elements
 //! within one mean radius of the z faces become frictionless grips (z held, x, y and rotations
-//! free); the rest relaxes to static equilibrium under damping (residual force below 1e-4 of
-//! the largest grip reaction). E = σ_zz/ε_zz with σ_zz the top grips' reaction over the
+//! free); the rest is brought to static equilibrium (`World::solve_static`, Newton–CG, residual
+//! below 1e-9 of the beam forces). E = σ_zz/ε_zz with σ_zz the top grips' reaction over the
 //! cross-section and ε_zz, ε_xx, ε_yy least-squares slopes of the displacement of the central
 //! elements (beyond 2 mean radii from every face); ν = −(ε_xx + ε_yy)/(2 ε_zz).
 //!
@@ -59,7 +59,7 @@ pub struct Tension {
     pub young_ratio: f64,
     /// macroscopic Poisson ratio [-]
     pub poisson: f64,
-    /// relaxation steps
+    /// force evaluations of the static solve
     pub steps: u64,
     /// final residual [-]
     pub residual: f64,
@@ -103,10 +103,7 @@ pub fn tension_on(centres: &[DVec3], radii: &[f64], pairs: &[(usize, usize)], ma
         }
     }
     let mut w = World::new(elements, beams, 0.3);
-    // About critical damping of the slowest mode: ω₁ ≈ ω_max π / (2 n), n elements across.
-    let cells = side / (2.0 * r);
-    let omega1 = (2.0 / w.dt_critical) * std::f64::consts::PI / (2.0 * cells);
-    let relax = w.relax(2.0 * omega1, 1e-4, 200_000);
+    let solve = w.solve_static(1e-9, 100_000);
     let e = &w.elements;
     let top: f64 = (0..e.len()).filter(|&k| e.reference[k].z >= side - r).map(|k| -e.force[k].z).sum();
     let sigma = top / (side * side);
@@ -118,7 +115,7 @@ pub fn tension_on(centres: &[DVec3], radii: &[f64], pairs: &[(usize, usize)], ma
         slope(&x, &u)
     };
     let (exx, eyy, ezz) = (axis_slope(0), axis_slope(1), axis_slope(2));
-    Tension { young_ratio: sigma / ezz / mat.young, poisson: -(exx + eyy) / (2.0 * ezz), steps: relax.steps, residual: relax.residual, elements: e.len() }
+    Tension { young_ratio: sigma / ezz / mat.young, poisson: -(exx + eyy) / (2.0 * ezz), steps: solve.evaluations as u64, residual: solve.residual, elements: e.len() }
 }
 
 /// One row of a calibration table: the seed-averaged response at one r_μ.

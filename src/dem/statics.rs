@@ -1,0 +1,288 @@
+//! Static equilibrium by Newton steps with a preconditioned conjugate-gradient inner solve.
+//!
+//! The stiffness is never assembled: `K p` is the directional derivative of the force field,
+//! `K p ≈ −(F(x + h p) − F(x)) / h`, one force evaluation per CG iteration (beams with their
+//! release factors, platen contacts, everything the dynamic step sees). The preconditioner is
+//! block-Jacobi: per element, the 3×3 translational and rotational diagonal blocks of the beam
+//! frame stiffnesses (`k_a d dᵀ + 12EI/L³ (I − d dᵀ)` and `GJ/L d dᵀ + 4EI/L (I − d dᵀ)`) and
+//! the platen springs. Each Newton step corrects with the true nonlinear residual, so the
+//! finite-difference error only slows convergence, it does not bias the result.
+//!
+//! Degrees of freedom: translation and rotation of free elements, all but the prescribed axis
+//! of sliding ones; held and driven elements stay where they are.
+
+use super::elements::Motion;
+use super::integrator::rotate;
+use super::world::World;
+use glam::{DMat3, DVec3};
+
+/// How a static solve ended.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StaticSolve {
+    /// force evaluations used (CG iterations and Newton residuals)
+    pub evaluations: usize,
+    /// Newton steps taken
+    pub newton_steps: usize,
+    /// final ‖unbalanced load‖ / ‖beam forces‖ [-]
+    pub residual: f64,
+    /// residual below the tolerance
+    pub converged: bool,
+    /// elastic energy released by the solve (strain + contact, before − after) [J]
+    pub released: f64,
+}
+
+/// One generalised vector: a translation and a rotation per element.
+type Dofs = Vec<[DVec3; 2]>;
+
+fn dot(a: &Dofs, b: &Dofs) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x[0].dot(y[0]) + x[1].dot(y[1])).sum()
+}
+
+impl World {
+    /// Free-dof masks of each element: (translation, rotation), 1 for free, 0 for held.
+    fn dof_masks(&self) -> Vec<[DVec3; 2]> {
+        self.elements
+            .motion
+            .iter()
+            .map(|m| match *m {
+                Motion::Free => [DVec3::ONE, DVec3::ONE],
+                Motion::Slide { axis, .. } => {
+                    let mut t = DVec3::ONE;
+                    t[axis as usize] = 0.0;
+                    [t, DVec3::ONE]
+                }
+                Motion::Fixed | Motion::Prescribed(_) => [DVec3::ZERO, DVec3::ZERO],
+            })
+            .collect()
+    }
+
+    /// The unbalanced loads on the free dofs (forces must be current).
+    fn masked_loads(&self, mask: &Dofs) -> Dofs {
+        let e = &self.elements;
+        mask.iter().enumerate().map(|(k, m)| [e.force[k] * m[0], e.torque[k] * m[1]]).collect()
+    }
+
+    /// Block-Jacobi inverse: per element the inverse 3×3 translational and rotational blocks
+    /// of the stiffness (zero where an element has no stiffness).
+    fn block_preconditioner(&self) -> Vec<[DMat3; 2]> {
+        let (e, b) = (&self.elements, &self.beams);
+        let mut blocks = vec![[DMat3::ZERO; 2]; e.len()];
+        for k in 0..b.len() {
+            let f = b.factor[k];
+            if f == 0.0 {
+                continue;
+            }
+            let (i, j) = (b.i[k] as usize, b.j[k] as usize);
+            let d = (e.position[j] - e.position[i]).normalize_or_zero();
+            let dd = DMat3::from_cols(d * d.x, d * d.y, d * d.z);
+            let perp = DMat3::IDENTITY - dd;
+            let s = &b.stiffness[k];
+            let (l, ei) = (s.l0, s.ei());
+            let kt = dd * s.k_axial + perp * (12.0 * ei / (l * l * l));
+            let kr = dd * s.k_torsion + perp * (4.0 * ei / l);
+            for n in [i, j] {
+                blocks[n][0] += kt * f;
+                blocks[n][1] += kr * f;
+            }
+        }
+        for p in &self.platens {
+            let pt = p.point(self.time);
+            let nn = DMat3::from_cols(p.normal * p.normal.x, p.normal * p.normal.y, p.normal * p.normal.z);
+            for (n, block) in blocks.iter_mut().enumerate() {
+                if super::platens::overlap(e.position[n], e.radius[n], pt, p.normal) > 0.0 {
+                    block[0] += nn * p.stiffness;
+                }
+            }
+        }
+        let mask = self.dof_masks();
+        blocks
+            .iter()
+            .zip(&mask)
+            .map(|(bl, m)| {
+                [0, 1].map(|r| {
+                    // Held components: identity rows and columns, so the inverse leaves them at 0.
+                    let dm = DMat3::from_diagonal(m[r]);
+                    let a = dm * bl[r] * dm + DMat3::from_diagonal(DVec3::ONE - m[r]);
+                    let det = a.determinant();
+                    let scale = a.x_axis.x.abs() + a.y_axis.y.abs() + a.z_axis.z.abs();
+                    if det.abs() > 1e-12 * scale.powi(3) && bl[r] != DMat3::ZERO { dm * a.inverse() * dm } else { DMat3::ZERO }
+                })
+            })
+            .collect()
+    }
+
+    /// `−(F(x + h p) − F(x))/h` on the free dofs; `base` holds F(x). The state is restored.
+    fn stiffness_times(&mut self, p: &Dofs, base: &Dofs, mask: &Dofs, length_scale: f64) -> Dofs {
+        let pu = p.iter().map(|v| v[0].abs().max_element()).fold(0.0, f64::max);
+        let pr = p.iter().map(|v| v[1].abs().max_element()).fold(0.0, f64::max);
+        let big = pu.max(pr * length_scale);
+        if big == 0.0 {
+            return vec![[DVec3::ZERO; 2]; p.len()];
+        }
+        let h = 1e-7 * length_scale / big;
+        let saved_x = self.elements.position.clone();
+        let saved_q = self.elements.orientation.clone();
+        for (k, v) in p.iter().enumerate() {
+            self.elements.position[k] += h * v[0];
+            self.elements.orientation[k] = rotate(self.elements.orientation[k], v[1], h);
+        }
+        self.compute_forces();
+        let moved = self.masked_loads(mask);
+        self.elements.position = saved_x;
+        self.elements.orientation = saved_q;
+        moved.iter().zip(base).map(|(m, b)| [(b[0] - m[0]) / h, (b[1] - m[1]) / h]).collect()
+    }
+
+    /// Root-sum-square of the beam forces [N]: the scale of the residual.
+    fn force_scale(&self) -> f64 {
+        let s: f64 = (0..self.beams.len()).map(|k| self.beam_load(k).force_i.length_squared()).sum();
+        let p: f64 = self.platen_force.iter().map(|f| f.length_squared()).sum();
+        (s + p).sqrt()
+    }
+
+    /// Brings the free elements to static equilibrium with the supports where they are now:
+    /// Newton steps until ‖unbalanced load‖ ≤ `tol` · ‖beam forces‖, at most `max_evaluations`
+    /// force evaluations. Velocities of free elements are set to zero. The elastic energy the
+    /// solve releases is booked as damping, so the ledger stays balanced (a static solve is the
+    /// limit of heavy damping).
+    pub fn solve_static(&mut self, tol: f64, max_evaluations: usize) -> StaticSolve {
+        let mask = self.dof_masks();
+        for (k, m) in mask.iter().enumerate() {
+            self.elements.velocity[k] *= DVec3::ONE - m[0];
+            self.elements.angular_velocity[k] *= DVec3::ONE - m[1];
+        }
+        let before = self.elastic_energy();
+        let n = self.elements.len();
+        let length_scale = if n > 0 { self.elements.radius.iter().sum::<f64>() / n as f64 } else { 1.0 };
+        self.compute_forces();
+        let mut evaluations = 1;
+        let mut newton_steps = 0;
+        let mut r = self.masked_loads(&mask);
+        let mut scale = self.force_scale();
+        let mut res = dot(&r, &r).sqrt();
+        while res > tol * scale && evaluations < max_evaluations && scale > 0.0 {
+            let pre = self.block_preconditioner();
+            let precondition = |r: &Dofs| -> Dofs { r.iter().zip(&pre).map(|(v, m)| [m[0] * v[0], m[1] * v[1]]).collect() };
+            // PCG on K d = r, to a tenth of a thousandth of the present residual.
+            let goal = (1e-4 * res).max(0.3 * tol * scale);
+            let base = r.clone();
+            let mut d: Dofs = vec![[DVec3::ZERO; 2]; n];
+            let mut z = precondition(&r);
+            let mut p = z.clone();
+            let mut rz = dot(&r, &z);
+            let mut ri = r.clone();
+            while evaluations < max_evaluations {
+                let q = self.stiffness_times(&p, &base, &mask, length_scale);
+                evaluations += 1;
+                let pq = dot(&p, &q);
+                if pq <= 0.0 {
+                    break;
+                }
+                let alpha = rz / pq;
+                for k in 0..n {
+                    for c in 0..2 {
+                        d[k][c] += alpha * p[k][c];
+                        ri[k][c] -= alpha * q[k][c];
+                    }
+                }
+                if dot(&ri, &ri).sqrt() <= goal {
+                    break;
+                }
+                z = precondition(&ri);
+                let rz_new = dot(&ri, &z);
+                let beta = rz_new / rz;
+                rz = rz_new;
+                for k in 0..n {
+                    for c in 0..2 {
+                        p[k][c] = z[k][c] + beta * p[k][c];
+                    }
+                }
+            }
+            for (k, v) in d.iter().enumerate() {
+                self.elements.position[k] += v[0];
+                self.elements.orientation[k] = rotate(self.elements.orientation[k], v[1], 1.0);
+            }
+            self.compute_forces();
+            evaluations += 1;
+            newton_steps += 1;
+            r = self.masked_loads(&mask);
+            let new_res = dot(&r, &r).sqrt();
+            scale = self.force_scale();
+            if new_res >= res && newton_steps > 1 {
+                res = new_res;
+                break;
+            }
+            res = new_res;
+        }
+        let released = before - self.elastic_energy();
+        self.flows.damping += released;
+        let residual = if scale > 0.0 { res / scale } else { 0.0 };
+        StaticSolve { evaluations, newton_steps, residual, converged: residual <= tol, released }
+    }
+
+    /// Strain plus contact energy [J].
+    pub fn elastic_energy(&self) -> f64 {
+        self.strain_energy().total() + self.contact_energy()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::dem::{BeamMaterial, BeamSet, ElementSet};
+
+    /// A cantilever of 11 elements along x, clamped at x = 0, tip pushed down by a platen.
+    fn cantilever() -> World {
+        let mut e = ElementSet::default();
+        for k in 0..11 {
+            e.push(DVec3::new(k as f64 * 1e-3, 0.0, 0.0), 0.5e-3, 1e-6);
+        }
+        e.motion[0] = Motion::Fixed;
+        let pairs: Vec<(usize, usize)> = (0..10).map(|k| (k, k + 1)).collect();
+        let b = BeamSet::from_pairs(&e, &pairs, &BeamMaterial { young: 1e9, poisson: 0.3, radius_ratio: 0.5 });
+        World::new(e, b, 0.3)
+    }
+
+    #[test]
+    fn cantilever_tip_deflection_matches_beam_theory() {
+        // Tip element pulled down by a held tip displacement: clamp the tip at δ and compare the
+        // clamping force with 3EI δ / L³ (no rotation constraint at the tip: a free rotation).
+        let mut w = cantilever();
+        let delta = 1e-5;
+        w.elements.position[10].z -= delta;
+        w.elements.motion[10] = Motion::Slide { axis: 2, velocity: 0.0 };
+        w.refresh_motions();
+        let s = w.solve_static(1e-9, 2000);
+        assert!(s.converged, "{s:?}");
+        let k = &w.beams.stiffness[0];
+        let l = 10e-3;
+        let expected = 3.0 * k.ei() * delta / (l * l * l);
+        let got = w.elements.force[10].z;
+        assert!((got - expected).abs() < 1e-4 * expected, "reaction {got} vs 3EIδ/L³ = {expected}");
+        // Tip slope of a tip-loaded cantilever: θ = PL²/(2EI) = 3δ/(2L).
+        let slope = (w.elements.orientation[10] * DVec3::X).z;
+        assert!((slope + 1.5 * delta / l).abs() < 1e-3 * 1.5 * delta / l, "slope {slope}");
+        // The solve released energy, booked as damping.
+        assert!(s.released > 0.0 && (w.flows.damping - s.released).abs() < 1e-30);
+    }
+
+    #[test]
+    fn spring_against_a_platen_by_hand() {
+        // Element 1 on an axial beam above the fixed element 0, pressed down by a platen that
+        // overlaps it by o: equilibrium k_a u = k_p (o − u), u = k_p o / (k_a + k_p).
+        let mut e = ElementSet::default();
+        e.push(DVec3::ZERO, 0.5e-3, 1e-6);
+        e.push(DVec3::new(0.0, 0.0, 1e-3), 0.5e-3, 1e-6);
+        e.motion[0] = Motion::Fixed;
+        let b = BeamSet::from_pairs(&e, &[(0, 1)], &BeamMaterial { young: 1e9, poisson: 0.3, radius_ratio: 0.5 });
+        let mut w = World::new(e, b, 0.3);
+        let (o, kp) = (1e-7, 2e5);
+        w.set_platens(vec![crate::dem::Platen { origin: DVec3::new(0.0, 0.0, 1.5e-3 - o), normal: DVec3::NEG_Z, velocity: DVec3::ZERO, stiffness: kp }]);
+        let s = w.solve_static(1e-10, 200);
+        assert!(s.converged, "{s:?}");
+        let ka = w.beams.stiffness[0].k_axial;
+        let u = 1e-3 - w.elements.position[1].z;
+        let expected = kp * o / (ka + kp);
+        assert!((u - expected).abs() < 1e-6 * expected, "u = {u}, expected {expected}");
+    }
+}
