@@ -5,6 +5,7 @@
 //! [`app`] runs the solver inside a bevy ECS app, headless or (feature `gui`) with a window.
 
 pub mod dem;
+pub mod fracture;
 pub mod geometry;
 pub mod material;
 pub mod scene;

@@ -3,6 +3,7 @@
 
 use super::sim::{SimPlugin, Simulation};
 use crate::dem::Status;
+use crate::fracture::{AnalysisSettings, Fracture, analyse, write_fracture};
 use crate::output::{Summary, write_energies, write_platens, write_summary};
 use crate::scene::Built;
 use bevy::prelude::*;
@@ -23,6 +24,8 @@ pub struct RunOutcome {
     pub sim: Simulation,
     /// the summary written to summary.json
     pub summary: Summary,
+    /// the fracture analysis of a crack scene
+    pub fracture: Option<Fracture>,
 }
 
 impl RunOutcome {
@@ -31,6 +34,9 @@ impl RunOutcome {
         write_energies(&dir.join("energies.csv"), &self.sim.rows)?;
         if !self.sim.world.platens.is_empty() {
             write_platens(&dir.join("platens.csv"), &self.sim.rows)?;
+        }
+        if let Some(f) = &self.fracture {
+            write_fracture(&dir.join("fracture.csv"), f)?;
         }
         write_summary(&dir.join("summary.json"), &self.summary)
     }
@@ -50,7 +56,7 @@ pub fn headless_app(sim: Simulation) -> App {
 pub fn run_headless(built: Built, opts: &HeadlessOptions) -> RunOutcome {
     let beams = built.world.beams.len().max(1) as u64;
     let total = built.steps;
-    let mut sim = Simulation::new(built.world, built.record_every, Some(total));
+    let mut sim = Simulation::new(built.world, built.record_every, Some(built.program));
     // About 2 million beam-steps per tick keeps the progress bar lively at little overhead.
     sim.playback.steps_per_tick = (2_000_000 / beams).clamp(1, 100_000);
     let mut app = headless_app(sim);
@@ -71,7 +77,22 @@ pub fn run_headless(built: Built, opts: &HeadlessOptions) -> RunOutcome {
     let sim = app.world_mut().remove_resource::<Simulation>().expect("simulation resource");
     let mut summary = summarise(&built.name, &sim);
     summary.material = built.calibration.as_ref().map(|c| serde_json::to_value(c).expect("serialises"));
-    RunOutcome { sim, summary }
+    let fracture = match (&built.fracture, &sim.program.crack_start) {
+        (Some(f), Some(start)) if sim.world.status() == &Status::Running => {
+            let settings = AnalysisSettings { c_r: f.c_r, c_r_variant: f.c_r_variant.to_string(), window: f.window, increments: f.static_increments, tolerance: f.static_tolerance };
+            let bar = if opts.progress { indicatif::ProgressBar::new(0) } else { indicatif::ProgressBar::hidden() };
+            bar.set_style(indicatif::ProgressStyle::with_template("{spinner} [{elapsed_precise}] G_I0: quasi-static growth {pos}/{len} equilibria").expect("valid template"));
+            let r = analyse(start, &sim.world, &sim.rows, &settings, &|done, all| {
+                bar.set_length(all as u64);
+                bar.set_position(done as u64);
+            });
+            bar.finish_and_clear();
+            r
+        }
+        _ => None,
+    };
+    summary.fracture = fracture.as_ref().map(|f| serde_json::to_value(f).expect("serialises"));
+    RunOutcome { sim, summary, fracture }
 }
 
 /// The summary of a simulation's state.
@@ -101,5 +122,7 @@ pub fn summarise(name: &str, sim: &Simulation) -> Summary {
         status,
         message,
         material: None,
+        stages: sim.program.log.clone(),
+        fracture: None,
     }
 }

@@ -1,9 +1,10 @@
 //! `SimPlugin` and the `Simulation` resource: the DEM world inside the ECS, stepped by a
 //! `FixedUpdate` system under playback control (pause, single step, steps per tick), with the
 //! energy recorder. The physical time step is the world's; playback only says how many
-//! steps run per fixed tick.
+//! steps run per fixed tick. The scene's loading programme (`dem::Program`) decides the
+//! stages.
 
-use crate::dem::{BalanceTracker, Status, World};
+use crate::dem::{BalanceTracker, Program, Status, World};
 use crate::output::EnergyRow;
 use bevy::prelude::*;
 
@@ -31,7 +32,11 @@ pub struct Simulation {
     pub world: World,
     /// playback controls
     pub playback: Playback,
-    /// stop after this many steps (None: run until paused)
+    /// the loading programme
+    pub program: Program,
+    /// keep stepping (undamped... with the scene's damping) after the programme ends
+    pub open_ended: bool,
+    /// stop after this many steps (None: the programme decides)
     pub target_steps: Option<u64>,
     /// record energies every this many steps
     pub record_every: u64,
@@ -44,12 +49,16 @@ pub struct Simulation {
 }
 
 impl Simulation {
-    /// Wraps a world; records its initial energies.
-    pub fn new(world: World, record_every: u64, target_steps: Option<u64>) -> Self {
+    /// Wraps a world and its programme (None: an open-ended free run); records the initial
+    /// energies.
+    pub fn new(world: World, record_every: u64, program: Option<Program>) -> Self {
+        let open_ended = program.is_none();
         let mut s = Self {
+            program: program.unwrap_or_else(|| Program::new(Vec::new(), world.damping)),
             world,
+            open_ended,
             playback: Playback::default(),
-            target_steps,
+            target_steps: None,
             record_every: record_every.max(1),
             rows: Vec::new(),
             balance: BalanceTracker::default(),
@@ -61,7 +70,7 @@ impl Simulation {
 
     /// True when the target step count is reached or the run blew up.
     pub fn finished(&self) -> bool {
-        self.world.status() != &Status::Running || self.target_steps.is_some_and(|t| self.world.step >= t)
+        self.world.status() != &Status::Running || self.target_steps.is_some_and(|t| self.world.step >= t) || (self.program.finished() && !self.open_ended)
     }
 
     /// Records the current energies.
@@ -80,8 +89,19 @@ impl Simulation {
         }
         let start = std::time::Instant::now();
         while n > 0 && self.world.status() == &Status::Running {
+            let stage = self.program.current;
+            let want = self.program.prepare(&mut self.world);
+            if self.program.current != stage {
+                // A stage ended or an instantaneous one ran: a row marks it.
+                self.record();
+            }
+            let want = match want {
+                Some(k) => k,
+                None if self.program.finished() && self.open_ended => u64::MAX,
+                None => break,
+            };
             let to_boundary = self.record_every - self.world.step % self.record_every;
-            let k = n.min(to_boundary);
+            let k = n.min(to_boundary).min(want);
             let before = self.world.step;
             self.world.run(k);
             let done = self.world.step.saturating_sub(before);
@@ -89,7 +109,15 @@ impl Simulation {
                 break;
             }
             n -= done;
-            if self.world.step.is_multiple_of(self.record_every) || self.target_steps == Some(self.world.step) {
+            if self.world.step.is_multiple_of(self.record_every) || self.target_steps == Some(self.world.step) || k == want {
+                self.record();
+            }
+        }
+        // Instantaneous stages at the end of the programme.
+        if self.world.status() == &Status::Running && !self.program.finished() {
+            let stage = self.program.current;
+            self.program.prepare(&mut self.world);
+            if self.program.current != stage {
                 self.record();
             }
         }

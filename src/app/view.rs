@@ -162,7 +162,8 @@ fn scene_files() -> Vec<PathBuf> {
 }
 
 fn new_simulation(built: &Built) -> Simulation {
-    let mut sim = Simulation::new(built.world.clone(), built.record_every, None);
+    let mut sim = Simulation::new(built.world.clone(), built.record_every, Some(built.program.clone()));
+    sim.open_ended = true;
     // Keep the DEM within about 12 ms of a frame at ~15 million beam-steps/s.
     sim.playback.steps_per_tick = (180_000 / built.world.beams.len().max(1) as u64).clamp(1, 1000);
     sim.playback.paused = false;

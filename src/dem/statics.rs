@@ -119,7 +119,7 @@ impl World {
         if big == 0.0 {
             return vec![[DVec3::ZERO; 2]; p.len()];
         }
-        let h = 1e-7 * length_scale / big;
+        let h = std::env::var("SC_H").ok().and_then(|v| v.parse().ok()).unwrap_or(1e-7) * length_scale / big;
         let saved_x = self.elements.position.clone();
         let saved_q = self.elements.orientation.clone();
         for (k, v) in p.iter().enumerate() {
@@ -160,6 +160,9 @@ impl World {
         let mut r = self.masked_loads(&mask);
         let mut scale = self.force_scale();
         let mut res = dot(&r, &r).sqrt();
+        if std::env::var_os("SHELLCRACK_DEBUG_STATIC").is_some() {
+            eprintln!("static: start at step {} crack {:?}: residual {res:.3e} of {scale:.3e}, U {:.4e}", self.step, self.crack.as_ref().map(|c| c.length), self.elastic_energy());
+        }
         while res > tol * scale && evaluations < max_evaluations && scale > 0.0 {
             let pre = self.block_preconditioner();
             let precondition = |r: &Dofs| -> Dofs { r.iter().zip(&pre).map(|(v, m)| [m[0] * v[0], m[1] * v[1]]).collect() };
@@ -211,6 +214,9 @@ impl World {
             if new_res >= res && newton_steps > 1 {
                 res = new_res;
                 break;
+            }
+            if std::env::var_os("SHELLCRACK_DEBUG_STATIC").is_some() {
+                eprintln!("static: Newton step {newton_steps}: residual {:.3e} -> {:.3e} of {scale:.3e}, {evaluations} evaluations", res, new_res);
             }
             res = new_res;
         }

@@ -489,13 +489,15 @@ impl World {
         let (lo, hi) = (c.length.min(a), c.length.max(a));
         c.length = a;
         let range = c.affected(lo, hi);
-        self.flows.crack += release_to(c, &mut self.beams, &self.elements, range);
+        self.flows.crack += release_to(c, &mut self.beams, &self.elements, range, 0.0);
         self.compute_forces();
     }
 
     /// The crack's part of a step (after the drift, before the forces): a running front
-    /// advances by `v dt`; the path beams it passes lose factor, and their energy at the new
-    /// positions, `−Σ U_b Δλ_b`, goes to the crack energy D.
+    /// advances by `v dt`; the path beams it passes lose factor, and their energy at the
+    /// drift's midpoint, `−Σ U_b(x_{n+½}) Δλ_b`, goes to the crack energy D. Taking the energy
+    /// at the midpoint keeps the scheme time-symmetric, so the ledger error stays of second
+    /// order in dt (at the end of the drift it would be of first order).
     fn advance_crack(&mut self, dt: f64) {
         let Some(c) = self.crack.as_mut() else { return };
         if !c.running {
@@ -504,21 +506,26 @@ impl World {
         let a0 = c.length;
         c.length += c.speed * dt;
         let range = c.affected(a0.min(c.length), a0.max(c.length));
-        self.flows.crack += release_to(c, &mut self.beams, &self.elements, range);
+        self.flows.crack += release_to(c, &mut self.beams, &self.elements, range, 0.5 * dt);
         c.history.push((self.time + dt, c.length, self.flows.crack));
     }
 }
 
 /// Sets the factor of the path beams at positions `range` to the release law at the crack's
-/// length; returns the energy removed, `Σ U_b (λ_old − λ_new)` [J].
-fn release_to(c: &Crack, beams: &mut BeamSet, e: &ElementSet, range: std::ops::Range<usize>) -> f64 {
+/// length; returns the energy removed, `Σ U_b (λ_old − λ_new)` [J], `U_b` taken `back` [s]
+/// before the current state along the current velocities (0: the current state).
+fn release_to(c: &Crack, beams: &mut BeamSet, e: &ElementSet, range: std::ops::Range<usize>, back: f64) -> f64 {
     let mut removed = 0.0;
     for n in range {
         let b = c.beams[n] as usize;
         let new = c.factor(n, c.length);
         let old = beams.factor[b];
         if new != old {
-            removed += intact_load_at(e, beams, b).energy.total() * (old - new);
+            let (i, j) = (beams.i[b] as usize, beams.j[b] as usize);
+            let at = |k: usize| (e.position[k] - back * e.velocity[k], rotate(e.orientation[k], e.angular_velocity[k], -back));
+            let ((xi, qi), (xj, qj)) = (at(i), at(j));
+            let u = beam_load(xi, xj, qi * beams.rest_i[b], qj * beams.rest_j[b], &beams.stiffness[b]).energy.total();
+            removed += u * (old - new);
             beams.factor[b] = new;
         }
     }

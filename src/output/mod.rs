@@ -111,6 +111,11 @@ pub struct Summary {
     /// the calibrated material (beam E_μ [Pa], r_μ, the lattice's E [Pa] and ν, wave speeds
     /// [m/s]); null for scenes that give beam parameters directly
     pub material: Option<serde_json::Value>,
+    /// what each stage of the loading programme did
+    pub stages: Vec<String>,
+    /// crack scenes: G_ID, G_I0 and their ratio over the window, c_R, the speed (see
+    /// `fracture::Fracture`); null otherwise
+    pub fracture: Option<serde_json::Value>,
 }
 
 /// Writes the summary as pretty JSON.

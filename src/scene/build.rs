@@ -5,7 +5,8 @@ use super::load::{LoadedScene, SceneError};
 use super::schema::{DomainSpec, ElementSize, Geometry, GroupMotion, InitialField, LatticeRule, Material, Region, RunLength, Scene, Shell};
 use crate::material::calibration::{Calibrated, Recipe, cache_dir, cached_table, invert};
 use crate::material::{WaveSpeeds, wave_speeds};
-use crate::dem::{BeamMaterial, BeamSet, ElementSet, Motion, Platen, ViscousDamping, World, sphere_volume};
+use crate::dem::{Action, BeamMaterial, BeamSet, Crack, CrackPath, ElementSet, Fronts, Motion, Platen, Program, ViscousDamping, World, sphere_volume};
+use super::schema::{CrackPathSpec, CrackSpec, FrontsSpec, RayleighVariant, Speed, Stage};
 use crate::geometry::{Arrangement, BeamRule, Domain, PackingParams, beam_pairs, neighbour_pairs, pack, regular_lattice, shell_thickness};
 use glam::DVec3;
 use rand::{Rng, SeedableRng};
@@ -25,8 +26,30 @@ pub struct Built {
     pub record_every: u64,
     /// scene name
     pub name: String,
-    /// the calibration, for a `Calibrated` material
+    /// the calibration, for a `Calibrated` material (or the measured lattice moduli of a
+    /// `Beam` material in a crack scene)
     pub calibration: Option<MaterialReport>,
+    /// the loading programme
+    pub program: Program,
+    /// the crack's reference speeds and analysis settings
+    pub fracture: Option<FractureSetup>,
+}
+
+/// What the fracture analysis of a crack scene needs besides the run.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FractureSetup {
+    /// the Rayleigh speed the crack speed refers to [m/s] (None: not known, the speed was given in m/s)
+    pub c_r: Option<f64>,
+    /// "plane_stress" or "3d"
+    pub c_r_variant: &'static str,
+    /// front speed [m/s]
+    pub speed: f64,
+    /// averaging window [a1, a2] per front [m], None for the default
+    pub window: Option<[f64; 2]>,
+    /// increments of the quasi-static growth
+    pub static_increments: u32,
+    /// static tolerance [-]
+    pub static_tolerance: f64,
 }
 
 /// The calibrated material of a run: beam parameters, the lattice's E and ν, wave speeds.
@@ -53,7 +76,15 @@ pub fn packing_recipe(s: &Scene, beam_poisson: f64) -> Option<Recipe> {
 pub fn beam_material(loaded: &LoadedScene) -> Result<(BeamMaterial, Option<MaterialReport>), SceneError> {
     let s = &loaded.scene;
     match &s.material {
-        Material::Beam { young, poisson, radius_ratio, .. } => Ok((BeamMaterial { young: *young, poisson: *poisson, radius_ratio: *radius_ratio }, None)),
+        Material::Beam { young, poisson, radius_ratio, density } => {
+            let m = BeamMaterial { young: *young, poisson: *poisson, radius_ratio: *radius_ratio };
+            // A crack scene needs the lattice's wave speeds: measure E and ν by tension tests.
+            let report = match (s.crack.is_some(), packing_recipe(s, *poisson)) {
+                (true, Some(recipe)) => Some(measured_material(&recipe, &m, *density)),
+                _ => None,
+            };
+            Ok((m, report))
+        }
         Material::Calibrated { young, poisson, density, beam_poisson } => {
             let recipe = packing_recipe(s, *beam_poisson).expect("validated: Calibrated needs a Packing");
             let (table, _) = cached_table(&recipe, &|done, all| {
@@ -67,6 +98,20 @@ pub fn beam_material(loaded: &LoadedScene) -> Result<(BeamMaterial, Option<Mater
             Ok((BeamMaterial { young: c.beam_young, poisson: *beam_poisson, radius_ratio: c.radius_ratio }, Some(MaterialReport { calibrated: c, wave_speeds })))
         }
     }
+}
+
+/// Seeds of the tension tests that measure a `Beam` material's lattice moduli.
+const MEASURE_SEEDS: u64 = 2;
+
+/// The lattice's E and ν for beam parameters `m` on `recipe` (tension tests on two seeds,
+/// about a second), and the wave speeds at density `rho` [kg/m³].
+pub fn measured_material(recipe: &Recipe, m: &BeamMaterial, rho: f64) -> MaterialReport {
+    let tests: Vec<_> = (1..=MEASURE_SEEDS).map(|seed| crate::material::calibration::tension_test(recipe, m.radius_ratio, crate::material::calibration::DEFAULT_CELLS, seed)).collect();
+    let n = tests.len() as f64;
+    let young = m.young * tests.iter().map(|t| t.young_ratio).sum::<f64>() / n;
+    let poisson = tests.iter().map(|t| t.poisson).sum::<f64>() / n;
+    let calibrated = Calibrated { beam_young: m.young, radius_ratio: m.radius_ratio, young, poisson, poisson_reached: true };
+    MaterialReport { calibrated, wave_speeds: wave_speeds(young, poisson, rho) }
 }
 
 fn v3(a: [f64; 3]) -> DVec3 {
@@ -206,12 +251,13 @@ pub fn build_scene_with(loaded: &LoadedScene, progress: &dyn Fn(f64)) -> Result<
     let s: &Scene = &loaded.scene;
     let g = build_geometry(loaded, progress)?;
     let density_volume = g.scale_mass.then_some(g.arrangement.domain_volume);
-    let (arr, pairs) = (g.arrangement, g.pairs);
+    let (arr, pairs) = (&g.arrangement, &g.pairs);
+    let mean_radius = arr.radii.iter().sum::<f64>() / arr.radii.len().max(1) as f64;
     let solid: f64 = arr.radii.iter().map(|r| sphere_volume(*r)).sum();
     let scale = density_volume.map_or(1.0, |v| v / solid);
     let mut elements = ElementSet::from_spheres(&arr.centres, &arr.radii, s.material.density() * scale);
     let (mat, calibration) = beam_material(loaded)?;
-    let beams = BeamSet::from_pairs(&elements, &pairs, &mat);
+    let beams = BeamSet::from_pairs(&elements, pairs, &mat);
     apply_initial(&s.initial, &mut elements);
     for g in &s.groups {
         let motion = match g.motion {
@@ -246,12 +292,6 @@ pub fn build_scene_with(loaded: &LoadedScene, progress: &dyn Fn(f64)) -> Result<
     world.damping = s.damping.as_ref().map(|d| match d {
         super::schema::Damping::Viscous { rate } => ViscousDamping { rate: *rate },
     });
-    let steps = match s.run {
-        RunLength::Steps(n) => n,
-        RunLength::Duration(t) => {
-            if world.dt.is_finite() { (t / world.dt).ceil() as u64 } else { 1 }
-        }
-    };
     if !world.dt.is_finite() {
         return Err(SceneError::Invalid {
             file: loaded.file.clone(),
@@ -260,7 +300,81 @@ pub fn build_scene_with(loaded: &LoadedScene, progress: &dyn Fn(f64)) -> Result<
             message: "the lattice has no beams, so there is no time scale: bring elements closer or raise neighbour_gap".into(),
         });
     }
-    Ok(Built { world, steps, record_every: s.record.every, name: s.name.clone(), calibration })
+    let steps_of = |r: &RunLength| match *r {
+        RunLength::Steps(n) => n,
+        RunLength::Duration(t) => (t / world.dt).ceil().max(1.0) as u64,
+    };
+    let actions: Vec<Action> = match &s.run {
+        Some(r) => vec![Action::Run { steps: steps_of(r) }],
+        None => s
+            .stages
+            .iter()
+            .map(|st| match st {
+                Stage::Stretch { axis, strain, about } => Action::Stretch { axis: axis.index(), strain: *strain, about: *about },
+                Stage::Squeeze { advance, speed } => {
+                    let steps = (advance / speed / world.dt).ceil().max(1.0) as u64;
+                    // The speed that gives the advance in a whole number of steps.
+                    Action::Squeeze { steps, speed: advance / (steps as f64 * world.dt) }
+                }
+                Stage::Equilibrium { tolerance } => Action::Equilibrium { tolerance: *tolerance },
+                Stage::Run(r) => Action::Run { steps: steps_of(r) },
+                Stage::Crack(r) => Action::Crack { steps: steps_of(r) },
+            })
+            .collect(),
+    };
+    let program = Program::new(actions, world.damping);
+    let steps = program.total_steps();
+    let fracture = match &s.crack {
+        Some(c) => Some(install_crack(loaded, c, &mut world, g.domain.as_ref(), mean_radius, calibration.as_ref())?),
+        None => None,
+    };
+    Ok(Built { world, steps, record_every: s.record.every, name: s.name.clone(), calibration, program, fracture })
+}
+
+/// Finds the crack's path beams, sets its speed and releases its initial length.
+fn install_crack(loaded: &LoadedScene, c: &CrackSpec, world: &mut World, domain: Option<&Domain>, mean_radius: f64, material: Option<&MaterialReport>) -> Result<FractureSetup, SceneError> {
+    let invalid = |field: &str, message: String| SceneError::Invalid { file: loaded.file.clone(), line: None, field: field.into(), message };
+    let path = match &c.path {
+        CrackPathSpec::Plane { start, normal, direction } => {
+            let n = v3(*normal).normalize();
+            let d = v3(*direction);
+            let d = (d - d.dot(n) * n).normalize();
+            CrackPath::Plane { start: v3(*start), normal: n, direction: d }
+        }
+        CrackPathSpec::Meridian { axis, normal } => {
+            let Some(Domain::HollowSphere { inner, outer }) = domain else { return Err(invalid("crack.path", "Meridian needs a HollowSphere packing".into())) };
+            CrackPath::Meridian { center: DVec3::ZERO, axis: v3(*axis).normalize(), normal: v3(*normal).normalize(), radius: 0.5 * (inner + outer) }
+        }
+    };
+    let fronts = match c.fronts {
+        FrontsSpec::One => Fronts::One,
+        FrontsSpec::Both => Fronts::Both,
+    };
+    let thickness = c.thickness.or(domain.map(|d| d.thickness())).ok_or_else(|| invalid("crack.thickness", "needed for this geometry".into()))?;
+    let delta = c.release_length.unwrap_or(2.0 * mean_radius);
+    let mut crack = Crack::new(path, fronts, &world.beams, &world.elements.position, delta, c.exponent, thickness);
+    if crack.beams.is_empty() {
+        return Err(invalid("crack.path", "no beam crosses the crack path: check its start point and normal".into()));
+    }
+    let variant = match c.rayleigh {
+        RayleighVariant::PlaneStress => "plane_stress",
+        RayleighVariant::ThreeD => "3d",
+    };
+    let c_r = material.map(|m| match c.rayleigh {
+        RayleighVariant::PlaneStress => m.wave_speeds.c_r_plane_stress,
+        RayleighVariant::ThreeD => m.wave_speeds.c_r,
+    });
+    let speed = match (c.speed, c_r) {
+        (Speed::MetresPerSecond(v), _) => v,
+        (Speed::Fraction(f), Some(cr)) => f * cr,
+        (Speed::Fraction(_), None) => return Err(invalid("crack.speed", "Fraction of c_R needs the lattice's wave speeds (a Packing geometry)".into())),
+    };
+    crack.speed = speed;
+    crack.initial_length = c.initial_length;
+    world.set_crack(crack);
+    // Also at a_0 = 0: beams within Δ/2 of the start are partly released already.
+    world.set_crack_length(c.initial_length);
+    Ok(FractureSetup { c_r, c_r_variant: variant, speed, window: c.window, static_increments: c.static_increments, static_tolerance: 1e-6 })
 }
 
 /// Adds the initial velocity fields to the elements.

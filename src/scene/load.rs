@@ -1,7 +1,7 @@
 //! Reading scenes: RON parsing, command-line overrides (`--set path=value`) and validation,
 //! with errors that name the file, the line and the field.
 
-use super::schema::{Damping, Geometry, InitialField, Material, Region, RunLength, SCENE_VERSION, Scene};
+use super::schema::{CrackPathSpec, CrackSpec, Damping, Geometry, InitialField, Material, Region, RunLength, SCENE_VERSION, Scene, Speed, Stage};
 use std::path::{Path, PathBuf};
 
 /// Why a scene cannot be used.
@@ -391,13 +391,133 @@ pub fn validate(s: &Scene) -> Check {
     {
         return Err(("damping.rate".into(), format!("must be ≥ 0, got {rate}")));
     }
-    match s.run {
-        RunLength::Steps(0) => return Err(("run".into(), "Steps must be at least 1".into())),
-        RunLength::Duration(t) => positive("run", t)?,
-        RunLength::Steps(_) => {}
+    let check_length = |field: &str, r: &RunLength| -> Check {
+        match *r {
+            RunLength::Steps(0) => Err((field.into(), "Steps must be at least 1".into())),
+            RunLength::Duration(t) => positive(field, t),
+            RunLength::Steps(_) => Ok(()),
+        }
+    };
+    match (&s.run, s.stages.is_empty()) {
+        (None, true) => return Err(("run".into(), "missing: give run: Steps(n) or Duration(seconds), or a list of stages".into())),
+        (Some(_), false) => return Err(("run".into(), "give either run or stages, not both (a Run(..) stage does what run does)".into())),
+        (Some(r), true) => check_length("run", r)?,
+        (None, false) => {}
+    }
+    let mut crack_stages = 0;
+    for (n, st) in s.stages.iter().enumerate() {
+        let field = format!("stages[{n}]");
+        match st {
+            Stage::Stretch { strain, about, .. } => {
+                if !(strain.is_finite() && strain.abs() < 0.1) {
+                    return Err((format!("{field}.strain"), format!("must be finite and below 0.1 in size (small strain), got {strain}")));
+                }
+                if !about.is_finite() {
+                    return Err((format!("{field}.about"), "must be finite".into()));
+                }
+            }
+            Stage::Squeeze { advance, speed } => {
+                if s.platens.is_empty() {
+                    return Err((field, "Squeeze needs platens".into()));
+                }
+                positive(&format!("{field}.advance"), *advance)?;
+                positive(&format!("{field}.speed"), *speed)?;
+            }
+            Stage::Equilibrium { tolerance } => {
+                if !(*tolerance > 0.0 && *tolerance < 1.0) {
+                    return Err((format!("{field}.tolerance"), format!("must lie in (0, 1), got {tolerance}")));
+                }
+            }
+            Stage::Run(r) => check_length(&field, r)?,
+            Stage::Crack(r) => {
+                crack_stages += 1;
+                check_length(&field, r)?;
+                if s.crack.is_none() {
+                    return Err((field, "a Crack stage needs a crack: add crack: Some((path: .., speed: ..))".into()));
+                }
+            }
+        }
+    }
+    if crack_stages > 1 {
+        return Err(("stages".into(), "at most one Crack stage".into()));
+    }
+    if let Some(c) = &s.crack {
+        validate_crack(s, c)?;
+        if crack_stages == 0 {
+            return Err(("crack".into(), "no stage runs the crack: add a Crack(Duration(seconds)) stage".into()));
+        }
     }
     if s.record.every == 0 {
         return Err(("record.every".into(), "must be at least 1".into()));
+    }
+    Ok(())
+}
+
+fn validate_crack(s: &Scene, c: &CrackSpec) -> Check {
+    let unit = |field: &str, v: &[f64; 3]| -> Result<glam::DVec3, (String, String)> {
+        finite3(field, v)?;
+        let d = glam::DVec3::from_array(*v);
+        if d.length() == 0.0 {
+            return Err((field.into(), "must not be zero".into()));
+        }
+        Ok(d.normalize())
+    };
+    let sphere = matches!(&s.geometry, Geometry::Packing { domain: super::schema::DomainSpec::HollowSphere { .. }, .. });
+    match &c.path {
+        CrackPathSpec::Plane { start, normal, direction } => {
+            finite3("crack.path.start", start)?;
+            let n = unit("crack.path.normal", normal)?;
+            let d = unit("crack.path.direction", direction)?;
+            if n.dot(d).abs() > 0.99 {
+                return Err(("crack.path.direction".into(), "must lie in the crack plane, not along its normal".into()));
+            }
+        }
+        CrackPathSpec::Meridian { axis, normal } => {
+            if !sphere {
+                return Err(("crack.path".into(), "Meridian needs a HollowSphere packing".into()));
+            }
+            let a = unit("crack.path.axis", axis)?;
+            let n = unit("crack.path.normal", normal)?;
+            if a.dot(n).abs() > 1e-6 {
+                return Err(("crack.path.normal".into(), "must be perpendicular to the axis (the meridian plane contains the axis)".into()));
+            }
+        }
+    }
+    match c.speed {
+        Speed::Fraction(f) => {
+            if !(f > 0.0 && f <= 1.0) {
+                return Err(("crack.speed".into(), format!("Fraction of c_R must lie in (0, 1], got {f}")));
+            }
+            if !matches!(s.geometry, Geometry::Packing { .. }) {
+                return Err((
+                    "crack.speed".into(),
+                    "Fraction of c_R needs the lattice's wave speeds, known for Packing geometries only; give MetresPerSecond(v) instead".into(),
+                ));
+            }
+        }
+        Speed::MetresPerSecond(v) => positive("crack.speed", v)?,
+    }
+    if !(c.initial_length.is_finite() && c.initial_length >= 0.0) {
+        return Err(("crack.initial_length".into(), format!("must be ≥ 0, got {}", c.initial_length)));
+    }
+    if let Some(d) = c.release_length
+        && !(d.is_finite() && d >= 0.0)
+    {
+        return Err(("crack.release_length".into(), format!("must be ≥ 0, got {d}")));
+    }
+    positive("crack.exponent", c.exponent)?;
+    if let Some(e) = c.thickness {
+        positive("crack.thickness", e)?;
+    } else if !matches!(s.geometry, Geometry::Packing { .. }) {
+        return Err(("crack.thickness".into(), "needed: the crack area is thickness × length, and only packed domains have a known thickness".into()));
+    }
+    if let Some([a1, a2]) = c.window
+        && !(a1.is_finite() && a2.is_finite() && a1 >= 0.0 && a2 > a1)
+    {
+        return Err(("crack.window".into(), format!("must be two crack lengths a1 < a2, both ≥ 0 [m], got ({a1}, {a2})")));
+    }
+    if c.static_increments > 1000 {
+        return Err(("crack.static_increments".into(), format!("at most 1000, got {}", c.static_increments)));
     }
     Ok(())
 }
@@ -425,7 +545,7 @@ mod tests {
         let o = ["time_step.safety=0.2".to_string(), "geometry.spacing=2e-3".into(), "geometry.kind=Fcc".into(), "run=Steps(5)".into()];
         let s = parse_scene(MINIMAL, Path::new("m.ron"), &o).unwrap().scene;
         assert_eq!(s.time_step.safety, 0.2);
-        assert_eq!(s.run, RunLength::Steps(5));
+        assert_eq!(s.run, Some(RunLength::Steps(5)));
         match s.geometry {
             Geometry::Lattice { spacing, kind, .. } => {
                 assert_eq!(spacing, 2e-3);

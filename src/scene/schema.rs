@@ -37,8 +37,16 @@ pub struct Scene {
     /// optional damping (quasi-static stages only; its dissipation is recorded)
     #[serde(default)]
     pub damping: Option<Damping>,
-    /// how long to run
-    pub run: RunLength,
+    /// how long to run (scenes without stages)
+    #[serde(default)]
+    pub run: Option<RunLength>,
+    /// the loading programme, in order (instead of `run`): stretch, squeeze, equilibrium,
+    /// run, crack
+    #[serde(default)]
+    pub stages: Vec<Stage>,
+    /// the imposed crack (needs a `Crack` stage to run)
+    #[serde(default)]
+    pub crack: Option<CrackSpec>,
     /// what to record
     #[serde(default)]
     pub record: Record,
@@ -436,4 +444,142 @@ impl Default for Record {
     fn default() -> Self {
         Self { every: default_every() }
     }
+}
+
+/// One stage of a loading programme.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub enum Stage {
+    /// affine stretch of every element at once: `x_axis += strain · (x_axis − about)` (held
+    /// elements move with it and stay held: fixed grips)
+    Stretch {
+        /// axis
+        axis: Axis,
+        /// strain [-]
+        strain: f64,
+        /// coordinate that stays in place [m]
+        #[serde(default)]
+        about: f64,
+    },
+    /// every platen advances along its normal by `advance` [m] at `speed` [m/s] (dynamic, with
+    /// the scene's damping), then stops
+    Squeeze {
+        /// advance of each platen [m]
+        advance: f64,
+        /// speed [m/s]
+        speed: f64,
+    },
+    /// static equilibrium with the supports where they are (Newton–CG); the elastic energy
+    /// it releases is booked as damping
+    Equilibrium {
+        /// ‖unbalanced load‖ over ‖beam forces‖ to reach [-]
+        #[serde(default = "default_static_tolerance")]
+        tolerance: f64,
+    },
+    /// a dynamic run, with the scene's damping
+    Run(RunLength),
+    /// the crack runs from its initial length at its speed, undamped, for this long
+    Crack(RunLength),
+}
+
+fn default_static_tolerance() -> f64 {
+    1e-6
+}
+
+/// An imposed crack (physics.md §7).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CrackSpec {
+    /// the path surface
+    pub path: CrackPathSpec,
+    /// one front, or two running both ways
+    #[serde(default = "default_fronts")]
+    pub fronts: FrontsSpec,
+    /// front speed
+    pub speed: Speed,
+    /// initial crack length a_0 per front, released before the first stage [m]
+    #[serde(default)]
+    pub initial_length: f64,
+    /// release length Δ [m] (default: the mean element diameter; 0: abrupt release)
+    #[serde(default)]
+    pub release_length: Option<f64>,
+    /// release exponent p in λ = (1 − ξ)^p [-]
+    #[serde(default = "default_exponent")]
+    pub exponent: f64,
+    /// which Rayleigh speed the fraction refers to
+    #[serde(default)]
+    pub rayleigh: RayleighVariant,
+    /// wall thickness e for the crack area A = e·Δa [m] (default: the packed domain's thickness)
+    #[serde(default)]
+    pub thickness: Option<f64>,
+    /// crack lengths [a_1, a_2] per front over which G_ID and G_I0 are averaged [m]
+    /// (default: from a_0 + 2Δ to the length reached at the end of the run)
+    #[serde(default)]
+    pub window: Option<[f64; 2]>,
+    /// crack-length increments of the quasi-static growth that gives G_I0 (0: no G_I0)
+    #[serde(default = "default_increments")]
+    pub static_increments: u32,
+}
+
+fn default_fronts() -> FrontsSpec {
+    FrontsSpec::One
+}
+
+fn default_exponent() -> f64 {
+    1.0
+}
+
+fn default_increments() -> u32 {
+    12
+}
+
+/// The crack path.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub enum CrackPathSpec {
+    /// a plane through `start` with `normal`; the crack runs along `direction` (in the plane)
+    Plane {
+        /// start point [m]
+        start: [f64; 3],
+        /// plane normal
+        normal: [f64; 3],
+        /// direction of propagation
+        direction: [f64; 3],
+    },
+    /// the meridian plane of the hollow sphere (centred at the origin) containing `axis`, of
+    /// normal `normal` (⊥ axis); the crack starts at the pole on +axis
+    Meridian {
+        /// loading axis
+        axis: [f64; 3],
+        /// normal of the meridian plane
+        normal: [f64; 3],
+    },
+}
+
+/// One front or two.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum FrontsSpec {
+    /// one front along the direction (plane) or towards axis × normal (meridian)
+    One,
+    /// two fronts, both ways from the start
+    Both,
+}
+
+/// A crack speed.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub enum Speed {
+    /// a fraction of the Rayleigh wave speed c_R [-]
+    Fraction(f64),
+    /// metres per second [m/s]
+    MetresPerSecond(f64),
+}
+
+/// Which Rayleigh speed: plane stress (thin plates and shells) or 3D.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub enum RayleighVariant {
+    /// plane stress
+    #[default]
+    PlaneStress,
+    /// 3D (half-space)
+    ThreeD,
 }

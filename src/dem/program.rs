@@ -1,0 +1,207 @@
+//! A loading programme: a sequence of stages run on a `World` — instantaneous ones (affine
+//! stretch, static equilibrium) and dynamic ones (platen squeeze, free run, crack run) that
+//! take a number of steps. The caller steps the world; the programme says how many steps the
+//! current stage still wants and performs the stage changes, keeping the energy ledger whole.
+
+use super::world::{ViscousDamping, World};
+use glam::DVec3;
+
+/// One stage, with its step count resolved.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Action {
+    /// `x_axis += strain (x_axis − about)` for every element at once; the strain energy it
+    /// adds is booked as external work (the grips did it)
+    Stretch {
+        /// axis 0, 1, 2
+        axis: usize,
+        /// strain [-]
+        strain: f64,
+        /// fixed coordinate [m]
+        about: f64,
+    },
+    /// platens advance along their normals at `speed` [m/s] for `steps` steps, then stop
+    Squeeze {
+        /// steps
+        steps: u64,
+        /// speed [m/s]
+        speed: f64,
+    },
+    /// static equilibrium to the tolerance
+    Equilibrium {
+        /// relative residual [-]
+        tolerance: f64,
+    },
+    /// free dynamic run with the scene's damping
+    Run {
+        /// steps
+        steps: u64,
+    },
+    /// the crack runs, undamped
+    Crack {
+        /// steps
+        steps: u64,
+    },
+}
+
+impl Action {
+    /// Steps the stage takes (0 for instantaneous ones).
+    pub fn steps(&self) -> u64 {
+        match self {
+            Action::Squeeze { steps, .. } | Action::Run { steps } | Action::Crack { steps } => *steps,
+            Action::Stretch { .. } | Action::Equilibrium { .. } => 0,
+        }
+    }
+
+    /// Short name.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Action::Stretch { .. } => "stretch",
+            Action::Squeeze { .. } => "squeeze",
+            Action::Equilibrium { .. } => "equilibrium",
+            Action::Run { .. } => "run",
+            Action::Crack { .. } => "crack",
+        }
+    }
+}
+
+/// Most force evaluations of one static equilibrium.
+const MAX_STATIC_EVALUATIONS: usize = 1_000_000;
+
+/// A programme being run.
+#[derive(Clone, Debug)]
+pub struct Program {
+    /// the stages
+    pub actions: Vec<Action>,
+    /// index of the current stage (`actions.len()` when done)
+    pub current: usize,
+    /// step at which the current dynamic stage ends
+    stage_end: Option<u64>,
+    /// the scene's damping, used in every dynamic stage but the crack
+    pub damping: Option<ViscousDamping>,
+    /// the state when the crack stage started (for the quasi-static growth that gives G_I0)
+    pub crack_start: Option<Box<World>>,
+    /// what each stage did, one line each
+    pub log: Vec<String>,
+    /// hold at the start of the crack stage until `release_hold` (the visualiser's button)
+    pub hold_before_crack: bool,
+}
+
+impl Program {
+    /// A programme of `actions` with the scene's `damping` for its dynamic stages.
+    pub fn new(actions: Vec<Action>, damping: Option<ViscousDamping>) -> Self {
+        Self { actions, current: 0, stage_end: None, damping, crack_start: None, log: Vec::new(), hold_before_crack: false }
+    }
+
+    /// Total steps of the dynamic stages.
+    pub fn total_steps(&self) -> u64 {
+        self.actions.iter().map(Action::steps).sum()
+    }
+
+    /// True when every stage is done.
+    pub fn finished(&self) -> bool {
+        self.current >= self.actions.len()
+    }
+
+    /// The current stage, if any.
+    pub fn stage(&self) -> Option<&Action> {
+        self.actions.get(self.current)
+    }
+
+    /// True while held at the start of the crack stage.
+    pub fn holding(&self) -> bool {
+        self.hold_before_crack && self.stage_end.is_none() && matches!(self.stage(), Some(Action::Crack { .. }))
+    }
+
+    /// Performs the instantaneous stages at the head and starts the next dynamic one; returns
+    /// the steps it still wants (None when the programme is done or held).
+    pub fn prepare(&mut self, w: &mut World) -> Option<u64> {
+        loop {
+            let action = self.actions.get(self.current)?.clone();
+            if let Some(end) = self.stage_end {
+                if w.step < end {
+                    return Some(end - w.step);
+                }
+                self.finish(w, &action);
+                continue;
+            }
+            if matches!(action, Action::Crack { .. }) && self.hold_before_crack {
+                return None;
+            }
+            match action {
+                Action::Stretch { axis, strain, about } => {
+                    let before = w.elastic_energy();
+                    for x in w.elements.position.iter_mut() {
+                        x[axis] += strain * (x[axis] - about);
+                    }
+                    w.compute_forces();
+                    w.flows.external_work += w.elastic_energy() - before;
+                    self.log.push(format!("stretch: strain {strain:e} along axis {axis}"));
+                    self.current += 1;
+                }
+                Action::Equilibrium { tolerance } => {
+                    let t = std::time::Instant::now();
+                    let s = w.solve_static(tolerance, MAX_STATIC_EVALUATIONS);
+                    self.log.push(format!(
+                        "equilibrium: {} in {} force evaluations ({} Newton steps), residual {:.2e}, {:.2} s, released {:.3e} J (booked as damping)",
+                        if s.converged { "converged" } else { "NOT converged" },
+                        s.evaluations,
+                        s.newton_steps,
+                        s.residual,
+                        t.elapsed().as_secs_f64(),
+                        s.released
+                    ));
+                    self.current += 1;
+                }
+                Action::Squeeze { steps, speed } => {
+                    let t = w.time;
+                    for p in w.platens.iter_mut() {
+                        let here = p.point(t);
+                        p.velocity = speed * p.normal;
+                        p.origin = here - p.velocity * t;
+                    }
+                    w.damping = self.damping;
+                    self.stage_end = Some(w.step + steps);
+                }
+                Action::Run { steps } => {
+                    w.damping = self.damping;
+                    self.stage_end = Some(w.step + steps);
+                }
+                Action::Crack { steps } => {
+                    w.damping = None;
+                    if let Some(c) = w.crack.as_mut() {
+                        c.running = true;
+                        c.history.clear();
+                        c.history.push((w.time, c.length, w.flows.crack));
+                    }
+                    self.crack_start = Some(Box::new(w.clone()));
+                    self.stage_end = Some(w.step + steps);
+                }
+            }
+        }
+    }
+
+    /// Ends the current dynamic stage.
+    fn finish(&mut self, w: &mut World, action: &Action) {
+        match action {
+            Action::Squeeze { speed, steps } => {
+                let t = w.time;
+                for p in w.platens.iter_mut() {
+                    p.origin = p.point(t);
+                    p.velocity = DVec3::ZERO;
+                }
+                self.log.push(format!("squeeze: platens advanced {:.4e} m each at {speed} m/s in {steps} steps", *speed * *steps as f64 * w.dt));
+            }
+            Action::Run { steps } => self.log.push(format!("run: {steps} steps")),
+            Action::Crack { steps } => {
+                if let Some(c) = w.crack.as_mut() {
+                    c.running = false;
+                    self.log.push(format!("crack: {steps} steps, the front from {:.4e} m to {:.4e} m", c.history.first().map_or(0.0, |h| h.1), c.length));
+                }
+                w.damping = self.damping;
+            }
+            _ => {}
+        }
+        self.stage_end = None;
+        self.current += 1;
+    }
+}

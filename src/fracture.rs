@@ -1,0 +1,287 @@
+//! Energy release rates of an imposed crack (physics.md §7): the dynamic `G_ID = dD/dA` from the
+//! crack energy of the run, the quasi-static `G_I0 = −ΔΠ/ΔA` from the same crack grown in
+//! increments with a static equilibrium after each (Π = elastic energy − external work), both on
+//! the same crack lengths, and the dynamic correction ratio `G_ID/G_I0` as a curve and as one
+//! number over a window of crack lengths.
+
+use crate::dem::{Crack, World};
+use crate::output::EnergyRow;
+use serde::Serialize;
+use std::io::Write;
+use std::path::Path;
+
+/// One equilibrium of the quasi-static growth.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct StaticPoint {
+    /// crack length per front [m]
+    pub length: f64,
+    /// crack area grown since a_0 [m²]
+    pub area: f64,
+    /// potential energy Π = strain + contact − external work [J]
+    pub potential: f64,
+    /// force evaluations of the static solve
+    pub evaluations: usize,
+    /// residual reached [-]
+    pub residual: f64,
+}
+
+/// Grows the crack of `start` quasi-statically through `lengths` [m] (increasing): at each,
+/// the path beams are released by the release law and the structure is brought to static
+/// equilibrium (supports as they are). `progress(done, all)` is called after each.
+pub fn quasi_static_growth(start: &World, lengths: &[f64], tol: f64, progress: &dyn Fn(usize, usize)) -> Vec<StaticPoint> {
+    let mut w = start.clone();
+    let mut out = Vec::with_capacity(lengths.len());
+    for (n, &a) in lengths.iter().enumerate() {
+        if let Some(c) = w.crack.as_mut() {
+            c.running = false;
+        }
+        w.set_crack_length(a);
+        let s = w.solve_static(tol, 1_000_000);
+        let area = w.crack.as_ref().map_or(0.0, |c| c.area(a));
+        out.push(StaticPoint { length: a, area, potential: w.elastic_energy() - w.flows.external_work, evaluations: s.evaluations, residual: s.residual });
+        progress(n + 1, lengths.len());
+    }
+    out
+}
+
+/// The crack lengths of the quasi-static growth: `increments` equal steps from `a_start` to
+/// `a_end`, plus the window's ends.
+pub fn growth_lengths(a_start: f64, a_end: f64, increments: u32, window: [f64; 2]) -> Vec<f64> {
+    let n = increments.max(1);
+    let mut v: Vec<f64> = (0..=n).map(|k| a_start + (a_end - a_start) * k as f64 / n as f64).collect();
+    v.extend(window);
+    v.sort_by(f64::total_cmp);
+    v.dedup_by(|a, b| (*a - *b).abs() <= 1e-9 * a_end.abs().max(1e-12));
+    v
+}
+
+/// Crack energy D and time at crack length `a` along the run's history `(t, a, D)`, by linear
+/// interpolation (the history's lengths must not decrease).
+pub fn history_at(history: &[(f64, f64, f64)], a: f64) -> Option<(f64, f64)> {
+    let k = history.partition_point(|h| h.1 < a);
+    if k == 0 {
+        return history.first().filter(|h| h.1 == a).map(|h| (h.0, h.2));
+    }
+    let (p, q) = (history[k - 1], *history.get(k)?);
+    let s = if q.1 > p.1 { (a - p.1) / (q.1 - p.1) } else { 1.0 };
+    Some((p.0 + s * (q.0 - p.0), p.2 + s * (q.2 - p.2)))
+}
+
+/// One row of `fracture.csv`: a crack length of the quasi-static growth.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct FractureRow {
+    /// crack length per front [m]
+    pub length: f64,
+    /// time the dynamic front reached it [s]
+    pub time: f64,
+    /// crack energy released since the crack stage began [J]
+    pub crack_energy: f64,
+    /// crack area grown [m²]
+    pub area: f64,
+    /// G_ID over the increment ending here [J/m²] (NaN on the first row)
+    pub g_id: f64,
+    /// G_I0 over the same increment [J/m²]
+    pub g_i0: f64,
+    /// G_ID / G_I0 [-]
+    pub ratio: f64,
+    /// kinetic energy of the dynamic run then [J]
+    pub kinetic: f64,
+    /// strain + contact energy of the dynamic run then [J]
+    pub elastic: f64,
+    /// potential energy of the quasi-static equilibrium at this length [J]
+    pub static_potential: f64,
+}
+
+/// The fracture result of a run (the `fracture` object of summary.json).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Fracture {
+    /// the Rayleigh speed the crack speed refers to [m/s] (null if unknown)
+    #[serde(rename = "c_R")]
+    pub c_r: Option<f64>,
+    /// "plane_stress" or "3d"
+    #[serde(rename = "c_R_variant")]
+    pub c_r_variant: String,
+    /// front speed [m/s] (at the end of the run)
+    pub speed_m_s: f64,
+    /// v / c_R [-]
+    #[serde(rename = "speed_over_c_R")]
+    pub speed_over_c_r: Option<f64>,
+    /// mean G_ID over the window [J/m²]
+    #[serde(rename = "G_ID")]
+    pub g_id: f64,
+    /// mean G_I0 over the window [J/m²]
+    #[serde(rename = "G_I0")]
+    pub g_i0: f64,
+    /// G_ID / G_I0 over the window [-]
+    pub ratio: f64,
+    /// the reference g(v) ≈ 1 − v/c_R (Freund 1990) [-]
+    pub reference_one_minus_v_over_c_r: Option<f64>,
+    /// crack lengths [a1, a2] per front of the window [m]
+    pub window: [f64; 2],
+    /// crack length at the start and the end of the crack stage [m]
+    pub lengths: [f64; 2],
+    /// fronts
+    pub fronts: u32,
+    /// path beams
+    pub path_beams: usize,
+    /// release length Δ [m] and exponent p
+    pub release_length: f64,
+    /// [-]
+    pub release_exponent: f64,
+    /// wall thickness of the crack area [m]
+    pub thickness: f64,
+    /// wall time of the quasi-static growth [s]
+    pub static_wall_time_s: f64,
+    /// force evaluations of the quasi-static growth
+    pub static_evaluations: usize,
+    /// largest residual of its equilibria [-]
+    pub static_max_residual: f64,
+    /// the curve over crack length
+    #[serde(skip)]
+    pub rows: Vec<FractureRow>,
+}
+
+/// Energies of the dynamic run at time `t`, linearly between recorded rows (the last row at
+/// exactly `t` when there are several): (kinetic, elastic).
+fn energies_at(rows: &[EnergyRow], t: f64) -> (f64, f64) {
+    let pick = |r: &EnergyRow| (r.energies.kinetic(), r.energies.strain() + r.energies.contact);
+    let k = rows.partition_point(|r| r.time <= t);
+    match (k.checked_sub(1).map(|i| &rows[i]), rows.get(k)) {
+        (Some(p), Some(q)) if p.time < t => {
+            let s = (t - p.time) / (q.time - p.time);
+            let (a, b) = (pick(p), pick(q));
+            (a.0 + s * (b.0 - a.0), a.1 + s * (b.1 - a.1))
+        }
+        (Some(p), _) => pick(p),
+        (None, Some(q)) => pick(q),
+        (None, None) => (f64::NAN, f64::NAN),
+    }
+}
+
+/// Settings of the analysis.
+#[derive(Clone, Debug, PartialEq)]
+pub struct AnalysisSettings {
+    /// c_R [m/s], if known
+    pub c_r: Option<f64>,
+    /// its variant
+    pub c_r_variant: String,
+    /// the window, None for the default (a_0 + 2Δ to the end)
+    pub window: Option<[f64; 2]>,
+    /// increments of the quasi-static growth
+    pub increments: u32,
+    /// static tolerance [-]
+    pub tolerance: f64,
+}
+
+/// The default window and the crack lengths of a run: (window, start length, end length).
+pub fn window_of(crack: &Crack, asked: Option<[f64; 2]>) -> ([f64; 2], f64, f64) {
+    let a_s = crack.history.first().map_or(crack.initial_length, |h| h.1);
+    let a_e = crack.length.min(crack.path_length()).max(a_s);
+    let default = [(a_s + 2.0 * crack.release_length).min(a_s + 0.5 * (a_e - a_s)), a_e];
+    let w = asked.unwrap_or(default);
+    ([w[0].clamp(a_s, a_e), w[1].clamp(a_s, a_e)], a_s, a_e)
+}
+
+/// G_ID, G_I0 and the ratio for the crack of `end` (the world after the crack stage), whose
+/// stage began in the state `start`; `rows` are the run's recorded energies.
+pub fn analyse(start: &World, end: &World, rows: &[EnergyRow], settings: &AnalysisSettings, progress: &dyn Fn(usize, usize)) -> Option<Fracture> {
+    let crack = end.crack.as_ref()?;
+    let history = &crack.history;
+    let (window, a_s, a_e) = window_of(crack, settings.window);
+    let lengths = growth_lengths(a_s, a_e, settings.increments, window);
+    let t = std::time::Instant::now();
+    let statics = quasi_static_growth(start, &lengths, settings.tolerance, progress);
+    let static_wall_time_s = t.elapsed().as_secs_f64();
+    let d0 = history.first().map_or(0.0, |h| h.2);
+    let mut out: Vec<FractureRow> = Vec::new();
+    for (n, p) in statics.iter().enumerate() {
+        let (time, d) = history_at(history, p.length).unwrap_or((f64::NAN, f64::NAN));
+        let (kinetic, elastic) = energies_at(rows, time);
+        let mut row = FractureRow {
+            length: p.length,
+            time,
+            crack_energy: d - d0,
+            area: p.area,
+            g_id: f64::NAN,
+            g_i0: f64::NAN,
+            ratio: f64::NAN,
+            kinetic,
+            elastic,
+            static_potential: p.potential,
+        };
+        if n > 0 {
+            let (q, prev) = (&statics[n - 1], out[n - 1]);
+            let da = p.area - q.area;
+            if da > 0.0 {
+                row.g_id = (row.crack_energy - prev.crack_energy) / da;
+                row.g_i0 = -(p.potential - q.potential) / da;
+                row.ratio = row.g_id / row.g_i0;
+            }
+        }
+        out.push(row);
+    }
+    let at = |a: f64| out.iter().find(|r| (r.length - a).abs() <= 1e-9 * a_e.abs().max(1e-12)).copied();
+    let (r1, r2) = (at(window[0])?, at(window[1])?);
+    let da = r2.area - r1.area;
+    let (g_id, g_i0) = if da > 0.0 { ((r2.crack_energy - r1.crack_energy) / da, -(r2.static_potential - r1.static_potential) / da) } else { (f64::NAN, f64::NAN) };
+    let v_over = settings.c_r.map(|c| crack.speed / c);
+    Some(Fracture {
+        c_r: settings.c_r,
+        c_r_variant: settings.c_r_variant.clone(),
+        speed_m_s: crack.speed,
+        speed_over_c_r: v_over,
+        g_id,
+        g_i0,
+        ratio: g_id / g_i0,
+        reference_one_minus_v_over_c_r: v_over.map(|x| 1.0 - x),
+        window,
+        lengths: [a_s, a_e],
+        fronts: crack.front_count() as u32,
+        path_beams: crack.beams.len(),
+        release_length: crack.release_length,
+        release_exponent: crack.exponent,
+        thickness: crack.thickness,
+        static_wall_time_s,
+        static_evaluations: statics.iter().map(|s| s.evaluations).sum(),
+        static_max_residual: statics.iter().map(|s| s.residual).fold(0.0, f64::max),
+        rows: out,
+    })
+}
+
+/// Header of `fracture.csv`; each column's unit follows its last underscore.
+pub const FRACTURE_HEADER: &str = "a_m,t_s,D_J,A_m2,G_ID_J_m2,G_I0_J_m2,ratio_1,kinetic_J,elastic_J,static_potential_J";
+
+/// Writes the fracture curve.
+pub fn write_fracture(path: &Path, f: &Fracture) -> std::io::Result<()> {
+    let mut out = std::io::BufWriter::new(std::fs::File::create(path)?);
+    writeln!(out, "{FRACTURE_HEADER}")?;
+    for r in &f.rows {
+        writeln!(
+            out,
+            "{:.9e},{:.9e},{:.9e},{:.9e},{:.6e},{:.6e},{:.6e},{:.9e},{:.9e},{:.9e}",
+            r.length, r.time, r.crack_energy, r.area, r.g_id, r.g_i0, r.ratio, r.kinetic, r.elastic, r.static_potential
+        )?;
+    }
+    out.flush()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn history_interpolation_by_hand() {
+        let h = [(0.0, 1.0, 0.0), (1.0, 2.0, 10.0), (2.0, 3.0, 30.0)];
+        assert_eq!(history_at(&h, 1.5), Some((0.5, 5.0)));
+        assert_eq!(history_at(&h, 2.5), Some((1.5, 20.0)));
+        assert_eq!(history_at(&h, 1.0), Some((0.0, 0.0)));
+        assert_eq!(history_at(&h, 3.5), None);
+        assert_eq!(history_at(&h, 0.5), None);
+    }
+
+    #[test]
+    fn growth_lengths_include_the_window() {
+        let v = growth_lengths(1.0, 3.0, 4, [1.2, 3.0]);
+        assert_eq!(v, vec![1.0, 1.2, 1.5, 2.0, 2.5, 3.0]);
+    }
+}
