@@ -167,7 +167,7 @@ pub struct AnalysisSettings {
     pub c_r_variant: String,
     /// the window, None for the default (a_0 + 2Δ to the end)
     pub window: Option<[f64; 2]>,
-    /// increments of the quasi-static growth
+    /// increments of the quasi-static growth (0: no G_I0)
     pub increments: u32,
     /// static tolerance [-]
     pub tolerance: f64,
@@ -188,9 +188,15 @@ pub fn analyse(start: &World, end: &World, rows: &[EnergyRow], settings: &Analys
     let crack = end.crack.as_ref()?;
     let history = &crack.history;
     let (window, a_s, a_e) = window_of(crack, settings.window);
-    let lengths = growth_lengths(a_s, a_e, settings.increments, window);
+    let lengths = growth_lengths(a_s, a_e, settings.increments.max(1), window);
     let t = std::time::Instant::now();
-    let statics = quasi_static_growth(start, &lengths, settings.tolerance, progress);
+    let statics = if settings.increments > 0 {
+        quasi_static_growth(start, &lengths, settings.tolerance, progress)
+    } else {
+        // No G_I0: the lengths only, for the G_ID curve.
+        let c = start.crack.as_ref()?;
+        lengths.iter().map(|&a| StaticPoint { length: a, area: c.area(a), potential: f64::NAN, evaluations: 0, residual: f64::NAN }).collect()
+    };
     let static_wall_time_s = t.elapsed().as_secs_f64();
     let d0 = history.first().map_or(0.0, |h| h.2);
     let mut out: Vec<FractureRow> = Vec::new();

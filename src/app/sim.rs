@@ -79,7 +79,12 @@ impl Simulation {
         self.balance.record(&energies);
         let w = &self.world;
         let platens = w.platens.iter().zip(&w.platen_force).map(|(p, f)| (p.advance(w.time), f.dot(p.normal))).collect();
-        self.rows.push(EnergyRow { step: w.step, time: w.time, energies, balance_error: self.balance.current_relative_error(), platens });
+        let row = EnergyRow { step: w.step, time: w.time, energies, balance_error: self.balance.current_relative_error(), platens };
+        // One row per step: a stage change at a recorded step updates that row.
+        match self.rows.last_mut() {
+            Some(last) if last.step == row.step => *last = row,
+            _ => self.rows.push(row),
+        }
     }
 
     /// Runs up to `n` steps, recording at every multiple of `record_every`.

@@ -27,7 +27,7 @@ pub struct StaticSolve {
     pub residual: f64,
     /// residual below the tolerance
     pub converged: bool,
-    /// elastic energy released by the solve (strain + contact, before − after) [J]
+    /// energy released by the solve (kinetic + strain + contact, before − after) [J]
     pub released: f64,
 }
 
@@ -36,6 +36,17 @@ type Dofs = Vec<[DVec3; 2]>;
 
 fn dot(a: &Dofs, b: &Dofs) -> f64 {
     a.iter().zip(b).map(|(x, y)| x[0].dot(y[0]) + x[1].dot(y[1])).sum()
+}
+
+/// Removes from `v` its components along the orthonormal `modes`.
+fn project(v: &mut Dofs, modes: &[Dofs]) {
+    for m in modes {
+        let c = dot(v, m);
+        for (a, b) in v.iter_mut().zip(m) {
+            a[0] -= c * b[0];
+            a[1] -= c * b[1];
+        }
+    }
 }
 
 impl World {
@@ -56,15 +67,51 @@ impl World {
             .collect()
     }
 
+    /// The rigid-body motions nothing resists, orthonormal: none when any element is held;
+    /// otherwise the translations along the platens and the rotation about their common
+    /// normal (all six for a free body). A sphere between frictionless platens may slide and
+    /// spin; a static solve must not chase those motions.
+    fn free_rigid_modes(&self, mask: &Dofs) -> Vec<Dofs> {
+        if mask.iter().any(|m| m[0] != DVec3::ONE || m[1] != DVec3::ONE) || mask.is_empty() {
+            return Vec::new();
+        }
+        let e = &self.elements;
+        let centre = e.position.iter().fold(DVec3::ZERO, |a, x| a + *x) / e.len() as f64;
+        let normals: Vec<DVec3> = self.platens.iter().map(|p| p.normal).collect();
+        let mut modes: Vec<Dofs> = Vec::new();
+        for axis in [DVec3::X, DVec3::Y, DVec3::Z] {
+            if normals.iter().all(|n| n.dot(axis).abs() < 1e-9) {
+                modes.push(vec![[axis, DVec3::ZERO]; e.len()]);
+            }
+            if normals.iter().all(|n| n.cross(axis).length() < 1e-9) {
+                modes.push(e.position.iter().map(|x| [axis.cross(*x - centre), axis]).collect());
+            }
+        }
+        // Gram–Schmidt.
+        let mut out: Vec<Dofs> = Vec::new();
+        for mut m in modes {
+            project(&mut m, &out);
+            let norm = dot(&m, &m).sqrt();
+            if norm > 0.0 {
+                m.iter_mut().for_each(|v| {
+                    v[0] /= norm;
+                    v[1] /= norm;
+                });
+                out.push(m);
+            }
+        }
+        out
+    }
+
     /// The unbalanced loads on the free dofs (forces must be current).
     fn masked_loads(&self, mask: &Dofs) -> Dofs {
         let e = &self.elements;
         mask.iter().enumerate().map(|(k, m)| [e.force[k] * m[0], e.torque[k] * m[1]]).collect()
     }
 
-    /// Block-Jacobi inverse: per element the inverse 3×3 translational and rotational blocks
-    /// of the stiffness (zero where an element has no stiffness).
-    fn block_preconditioner(&self) -> Vec<[DMat3; 2]> {
+    /// Per element, the 3×3 translational and rotational diagonal blocks of the stiffness
+    /// (beams and platen springs), restricted to the free dofs.
+    fn stiffness_blocks(&self) -> Vec<[DMat3; 2]> {
         let (e, b) = (&self.elements, &self.beams);
         let mut blocks = vec![[DMat3::ZERO; 2]; e.len()];
         for k in 0..b.len() {
@@ -95,14 +142,26 @@ impl World {
             }
         }
         let mask = self.dof_masks();
+        for (bl, m) in blocks.iter_mut().zip(&mask) {
+            for r in 0..2 {
+                let dm = DMat3::from_diagonal(m[r]);
+                bl[r] = dm * bl[r] * dm;
+            }
+        }
+        blocks
+    }
+
+    /// Block-Jacobi inverse of `blocks` (zero where an element has no stiffness, and on held
+    /// components).
+    fn block_inverse(blocks: &[[DMat3; 2]], mask: &Dofs) -> Vec<[DMat3; 2]> {
         blocks
             .iter()
-            .zip(&mask)
+            .zip(mask)
             .map(|(bl, m)| {
                 [0, 1].map(|r| {
                     // Held components: identity rows and columns, so the inverse leaves them at 0.
                     let dm = DMat3::from_diagonal(m[r]);
-                    let a = dm * bl[r] * dm + DMat3::from_diagonal(DVec3::ONE - m[r]);
+                    let a = bl[r] + DMat3::from_diagonal(DVec3::ONE - m[r]);
                     let det = a.determinant();
                     let scale = a.x_axis.x.abs() + a.y_axis.y.abs() + a.z_axis.z.abs();
                     if det.abs() > 1e-12 * scale.powi(3) && bl[r] != DMat3::ZERO { dm * a.inverse() * dm } else { DMat3::ZERO }
@@ -147,26 +206,40 @@ impl World {
     /// limit of heavy damping).
     pub fn solve_static(&mut self, tol: f64, max_evaluations: usize) -> StaticSolve {
         let mask = self.dof_masks();
+        let before = self.elastic_energy() + self.kinetic_total();
         for (k, m) in mask.iter().enumerate() {
             self.elements.velocity[k] *= DVec3::ONE - m[0];
             self.elements.angular_velocity[k] *= DVec3::ONE - m[1];
         }
-        let before = self.elastic_energy();
         let n = self.elements.len();
         let length_scale = if n > 0 { self.elements.radius.iter().sum::<f64>() / n as f64 } else { 1.0 };
         self.compute_forces();
         let mut evaluations = 1;
         let mut newton_steps = 0;
+        let rigid = self.free_rigid_modes(&mask);
         let mut r = self.masked_loads(&mask);
+        project(&mut r, &rigid);
         let mut scale = self.force_scale();
         let mut res = dot(&r, &r).sqrt();
         if std::env::var_os("SHELLCRACK_DEBUG_STATIC").is_some() {
             eprintln!("static: start at step {} crack {:?}: residual {res:.3e} of {scale:.3e}, U {:.4e}", self.step, self.crack.as_ref().map(|c| c.length), self.elastic_energy());
         }
+        // Levenberg–Marquardt shift μ: 0 is Newton; raised when a step fails to descend (a
+        // lattice with floppy elements has a nearly singular K), lowered after a success.
+        let mut mu = 0.0f64;
+        // Residuals after each Newton step: five steps that together gain less than 1 % mean
+        // stagnation (a non-smooth contact set, a mechanism): stop there.
+        let mut trail: Vec<f64> = vec![res];
         while res > tol * scale && evaluations < max_evaluations && scale > 0.0 {
-            let pre = self.block_preconditioner();
-            let precondition = |r: &Dofs| -> Dofs { r.iter().zip(&pre).map(|(v, m)| [m[0] * v[0], m[1] * v[1]]).collect() };
-            // PCG on K d = r, to a tenth of a thousandth of the present residual.
+            let blocks = self.stiffness_blocks();
+            let shifted: Vec<[DMat3; 2]> = blocks.iter().map(|b| [b[0] * (1.0 + mu), b[1] * (1.0 + mu)]).collect();
+            let pre = Self::block_inverse(&shifted, &mask);
+            let precondition = |r: &Dofs| -> Dofs {
+                let mut z: Dofs = r.iter().zip(&pre).map(|(v, m)| [m[0] * v[0], m[1] * v[1]]).collect();
+                project(&mut z, &rigid);
+                z
+            };
+            // PCG on (K + μB) d = r, to a tenth of a thousandth of the present residual.
             let goal = (1e-4 * res).max(0.3 * tol * scale);
             let base = r.clone();
             let mut d: Dofs = vec![[DVec3::ZERO; 2]; n];
@@ -175,7 +248,14 @@ impl World {
             let mut rz = dot(&r, &z);
             let mut ri = r.clone();
             while evaluations < max_evaluations {
-                let q = self.stiffness_times(&p, &base, &mask, length_scale);
+                let mut q = self.stiffness_times(&p, &base, &mask, length_scale);
+                if mu > 0.0 {
+                    for (k, qk) in q.iter_mut().enumerate() {
+                        qk[0] += blocks[k][0] * p[k][0] * mu;
+                        qk[1] += blocks[k][1] * p[k][1] * mu;
+                    }
+                }
+                project(&mut q, &rigid);
                 evaluations += 1;
                 let pq = dot(&p, &q);
                 if pq <= 0.0 {
@@ -201,29 +281,61 @@ impl World {
                     }
                 }
             }
-            for (k, v) in d.iter().enumerate() {
-                self.elements.position[k] += v[0];
-                self.elements.orientation[k] = rotate(self.elements.orientation[k], v[1], 1.0);
+            // A step at most a fifth of a radius (0.1 rad) anywhere; halved while it makes the
+            // residual worse.
+            let du = d.iter().map(|v| v[0].length()).fold(0.0, f64::max);
+            let dr = d.iter().map(|v| v[1].length()).fold(0.0, f64::max);
+            let mut step = (0.2 * length_scale / du.max(1e-300)).min(0.1 / dr.max(1e-300)).min(1.0);
+            let saved_x = self.elements.position.clone();
+            let saved_q = self.elements.orientation.clone();
+            let mut new_res = f64::INFINITY;
+            for _ in 0..4 {
+                for (k, v) in d.iter().enumerate() {
+                    self.elements.position[k] = saved_x[k] + step * v[0];
+                    self.elements.orientation[k] = rotate(saved_q[k], v[1], step);
+                }
+                self.compute_forces();
+                evaluations += 1;
+                let mut trial = self.masked_loads(&mask);
+                project(&mut trial, &rigid);
+                new_res = dot(&trial, &trial).sqrt();
+                if new_res < res {
+                    r = trial;
+                    break;
+                }
+                step *= 0.5;
             }
-            self.compute_forces();
-            evaluations += 1;
             newton_steps += 1;
-            r = self.masked_loads(&mask);
-            let new_res = dot(&r, &r).sqrt();
-            scale = self.force_scale();
-            if new_res >= res && newton_steps > 1 {
-                res = new_res;
-                break;
+            if new_res >= res || new_res.is_nan() {
+                self.elements.position = saved_x;
+                self.elements.orientation = saved_q;
+                self.compute_forces();
+                if mu >= 1e6 {
+                    break;
+                }
+                mu = (10.0 * mu).max(1e-2);
+                continue;
             }
+            mu = if mu > 1e-3 { 0.1 * mu } else { 0.0 };
+            scale = self.force_scale();
             if std::env::var_os("SHELLCRACK_DEBUG_STATIC").is_some() {
-                eprintln!("static: Newton step {newton_steps}: residual {:.3e} -> {:.3e} of {scale:.3e}, {evaluations} evaluations", res, new_res);
+                eprintln!("static: Newton step {newton_steps} (mu {mu:.0e}): residual {:.3e} -> {:.3e} of {scale:.3e}, {evaluations} evaluations", res, new_res);
             }
             res = new_res;
+            trail.push(res);
+            if trail.len() > 5 && res > 0.99 * trail[trail.len() - 6] {
+                break;
+            }
         }
-        let released = before - self.elastic_energy();
+        let released = before - self.elastic_energy() - self.kinetic_total();
         self.flows.damping += released;
         let residual = if scale > 0.0 { res / scale } else { 0.0 };
         StaticSolve { evaluations, newton_steps, residual, converged: residual <= tol, released }
+    }
+
+    fn kinetic_total(&self) -> f64 {
+        let (t, r) = self.kinetic_energy();
+        t + r
     }
 
     /// Strain plus contact energy [J].

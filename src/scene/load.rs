@@ -105,7 +105,9 @@ pub fn parse_scene(text: &str, file: &Path, overrides: &[String]) -> Result<Load
         column: e.span.start.col,
         message: e.code.to_string(),
     };
-    let probe: Probe = ron::from_str(text).map_err(syntax)?;
+    // `implicit_some`: optional fields may be written with or without `Some(..)`.
+    let ron_options = ron::Options::default().with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME);
+    let probe: Probe = ron_options.from_str(text).map_err(syntax)?;
     match probe.version {
         SCENE_VERSION => {}
         0 => {
@@ -113,7 +115,7 @@ pub fn parse_scene(text: &str, file: &Path, overrides: &[String]) -> Result<Load
         }
         found => return Err(SceneError::Version { file, found }),
     }
-    let mut scene: Scene = ron::from_str(text).map_err(syntax)?;
+    let mut scene: Scene = ron_options.from_str(text).map_err(syntax)?;
     if !overrides.is_empty() {
         scene = apply_overrides(scene, overrides)?;
     }

@@ -530,7 +530,7 @@ fn default_exponent() -> f64 {
 }
 
 fn default_increments() -> u32 {
-    12
+    8
 }
 
 /// The crack path.
