@@ -50,6 +50,9 @@ enum Command {
         /// frames to render before the screenshot
         #[arg(long, default_value_t = 60)]
         frames: u32,
+        /// DEM steps per displayed frame (default: about 180 000 beam-steps' worth)
+        #[arg(long)]
+        steps_per_frame: Option<u64>,
     },
     /// Run a scene headless and write energies.csv and summary.json.
     Run {
@@ -106,7 +109,7 @@ fn fail(code: u8, msg: impl std::fmt::Display) -> ExitCode {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
-    match cli.command.unwrap_or(Command::View { scene: None, set: vec![], screenshot: None, frames: 60 }) {
+    match cli.command.unwrap_or(Command::View { scene: None, set: vec![], screenshot: None, frames: 60, steps_per_frame: None }) {
         Command::Run { io: SceneIo { scene, out, force, set, quiet }, threads } => {
             if let Some(t) = threads
                 && let Err(e) = rayon::ThreadPoolBuilder::new().num_threads(t).build_global()
@@ -204,7 +207,7 @@ fn main() -> ExitCode {
             }
             ExitCode::SUCCESS
         }
-        Command::View { scene, set, screenshot, frames } => view(scene, set, screenshot, frames),
+        Command::View { scene, set, screenshot, frames, steps_per_frame } => view(scene, set, screenshot, frames, steps_per_frame),
     }
 }
 
@@ -257,15 +260,15 @@ fn calibrate(scene: PathBuf, set: Vec<String>, out: Option<PathBuf>) -> ExitCode
 }
 
 #[cfg(feature = "gui")]
-fn view(scene: Option<PathBuf>, set: Vec<String>, screenshot: Option<PathBuf>, frames: u32) -> ExitCode {
-    match shellcrack::app::view::run_viewer(scene, set, screenshot, frames) {
+fn view(scene: Option<PathBuf>, set: Vec<String>, screenshot: Option<PathBuf>, frames: u32, steps_per_frame: Option<u64>) -> ExitCode {
+    match shellcrack::app::view::run_viewer(scene, set, screenshot, frames, steps_per_frame) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => fail(2, e),
     }
 }
 
 #[cfg(not(feature = "gui"))]
-fn view(_: Option<PathBuf>, _: Vec<String>, _: Option<PathBuf>, _: u32) -> ExitCode {
+fn view(_: Option<PathBuf>, _: Vec<String>, _: Option<PathBuf>, _: u32, _: Option<u64>) -> ExitCode {
     fail(
         2,
         "this build has no visualiser (built without the `gui` feature); run scenes headless with `shellcrack run <scene.ron> --out <dir>`",

@@ -1,7 +1,8 @@
 //! Contract (feature `gui`): the visualiser really renders. Under Xvfb with Mesa's software
 //! Vulkan driver (lavapipe), `shellcrack view --screenshot <png> --frames N` renders the
-//! built-in scene and writes a 1280×720 screenshot that is not blank, shows several colours of
-//! the viridis map, and changes as the simulation runs. Needs `xvfb-run` (installed by
+//! built-in scene (a hollow sphere that is squeezed, then cracked) and writes a 1280×720
+//! screenshot that is not blank, shows several colours of the viridis map, and changes once the
+//! crack has opened. Needs `xvfb-run` (installed by
 //! `.ci/run`); without it the test is skipped locally and fails under CI.
 #![cfg(feature = "gui")]
 
@@ -12,7 +13,9 @@ fn have_xvfb() -> bool {
     Command::new("sh").args(["-c", "command -v xvfb-run"]).output().is_ok_and(|o| o.status.success())
 }
 
-fn shoot(frames: u32, name: &str) -> PathBuf {
+/// Renders `frames` frames at `steps` DEM steps per fixed tick (a slow software frame may run
+/// up to three ticks); returns the PNG and the viewer's output.
+fn shoot(frames: u32, steps: u32, name: &str) -> (PathBuf, String) {
     let out = std::env::temp_dir().join(format!("shellcrack-shot-{}-{name}.png", std::process::id()));
     let _ = std::fs::remove_file(&out);
     let o = Command::new("xvfb-run")
@@ -20,13 +23,19 @@ fn shoot(frames: u32, name: &str) -> PathBuf {
         .arg(env!("CARGO_BIN_EXE_shellcrack"))
         .args(["view", "--screenshot"])
         .arg(&out)
-        .args(["--frames", &frames.to_string()])
+        .args(["--frames", &frames.to_string(), "--steps-per-frame", &steps.to_string()])
         .current_dir(env!("CARGO_MANIFEST_DIR"))
         .output()
         .unwrap();
     assert!(o.status.success(), "viewer failed: {}", String::from_utf8_lossy(&o.stderr));
     assert!(out.exists(), "no screenshot written");
-    out
+    (out, String::from_utf8_lossy(&o.stdout).into_owned())
+}
+
+/// Path beams released, from the viewer's closing line `crack: …, N of M path beams released`.
+fn released(stdout: &str) -> usize {
+    let line = stdout.lines().find(|l| l.starts_with("crack:")).unwrap_or_else(|| panic!("no crack line in {stdout}"));
+    line.split(", ").last().and_then(|t| t.split(' ').next()).and_then(|n| n.parse().ok()).unwrap_or_else(|| panic!("cannot read {line}"))
 }
 
 fn pixels(p: &Path) -> image::RgbImage {
@@ -46,17 +55,22 @@ fn default_scene_renders_and_moves() {
         eprintln!("skipped: xvfb-run not installed");
         return;
     }
-    let early = pixels(&shoot(3, "early"));
-    let late = pixels(&shoot(30, "late"));
+    // A few tens of steps: the platens are still closing (for 327 steps). At least 3000 steps:
+    // the crack has run for about 120 µs.
+    let (early_png, early_out) = shoot(3, 2, "early");
+    let (late_png, late_out) = shoot(30, 100, "late");
+    assert_eq!(released(&early_out), 0, "{early_out}");
+    assert!(released(&late_out) > 50, "the crack did not open: {late_out}");
+    let (early, late) = (pixels(&early_png), pixels(&late_png));
     assert_eq!(early.dimensions(), (1280, 720));
     let distinct: std::collections::HashSet<[u8; 3]> = late.pixels().map(|p| p.0).collect();
     assert!(distinct.len() > 200, "image looks blank: {} distinct colours", distinct.len());
-    // The plate is coloured through the map: dark (purple) and bright (green-yellow) ends.
+    // The sphere is coloured through the map: dark (purple) and bright (green-yellow) ends.
     let low = near_viridis(&late, 0.05);
     let mid = near_viridis(&late, 0.5);
     let high = near_viridis(&late, 0.85);
     assert!(low > 500 && mid > 50 && high > 50, "colour map not visible: low {low}, mid {mid}, high {high}");
-    // The impact wave spreads between the two frames.
+    // The crack opening changes the picture.
     let changed = early.pixels().zip(late.pixels()).filter(|(a, b)| a != b).count();
     assert!(changed > 5000, "the picture did not change: {changed} pixels");
 }

@@ -73,6 +73,18 @@ impl Simulation {
         self.world.status() != &Status::Running || self.target_steps.is_some_and(|t| self.world.step >= t) || (self.program.finished() && !self.open_ended)
     }
 
+    /// Goes back to the start of the crack stage (once it has started): the state then, the
+    /// crack held until released again. Returns false when there is no such state.
+    pub fn reset_to_crack(&mut self) -> bool {
+        let (Some(start), Some(stage)) = (self.program.crack_start.clone(), self.program.crack_stage()) else { return false };
+        self.world = *start;
+        self.program.rewind(stage);
+        self.program.hold_before_crack = true;
+        let step = self.world.step;
+        self.rows.retain(|r| r.step <= step);
+        true
+    }
+
     /// Records the current energies.
     pub fn record(&mut self) {
         let energies = self.world.energies();

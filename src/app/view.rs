@@ -25,7 +25,7 @@ const BINS: usize = 48;
 /// comfortable at the scale of these specimens.
 const VIEW_SCALE: f32 = 1000.0;
 /// The built-in scene.
-const DEFAULT_SCENE: &str = include_str!("../../scenes/plate_impact.ron");
+const DEFAULT_SCENE: &str = include_str!("../../scenes/crack_demo.ron");
 
 /// What the colour shows.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -53,11 +53,13 @@ pub struct ViewOptions {
     pub clip: f32,
     /// help window open
     pub help: bool,
+    /// draw fully released beams (dark red) instead of hiding them
+    pub show_released: bool,
 }
 
 impl Default for ViewOptions {
     fn default() -> Self {
-        Self { show_elements: true, show_beams: false, amplification: 100.0, colour_by: ColourBy::Displacement, range: None, clip: 1.0, help: false }
+        Self { show_elements: true, show_beams: false, amplification: 100.0, colour_by: ColourBy::Displacement, range: None, clip: 1.0, help: false, show_released: false }
     }
 }
 
@@ -74,6 +76,10 @@ struct SceneState {
     colour_max: f64,
     /// centre and diagonal of the elements' reference positions, in view units
     bounds: (Vec3, f32),
+    /// hold the crack until the user starts it (not in screenshot mode)
+    hold_crack: bool,
+    /// DEM steps per fixed tick chosen on the command line
+    steps_per_tick: Option<u64>,
 }
 
 #[derive(Resource)]
@@ -146,10 +152,10 @@ fn no_display() -> Option<String> {
 fn load(scene: Option<&Path>, overrides: &[String]) -> Result<(Built, String), String> {
     let loaded = match scene {
         Some(p) => load_scene(p, overrides).map_err(|e| e.to_string())?,
-        None => parse_scene(DEFAULT_SCENE, Path::new("built-in:plate_impact.ron"), overrides).map_err(|e| e.to_string())?,
+        None => parse_scene(DEFAULT_SCENE, Path::new("built-in:crack_demo.ron"), overrides).map_err(|e| e.to_string())?,
     };
     let built = build_scene(&loaded).map_err(|e| e.to_string())?;
-    let label = scene.map_or_else(|| "built-in: plate_impact".to_string(), |p| p.display().to_string());
+    let label = scene.map_or_else(|| "built-in: crack_demo".to_string(), |p| p.display().to_string());
     Ok((built, label))
 }
 
@@ -161,23 +167,27 @@ fn scene_files() -> Vec<PathBuf> {
     v
 }
 
-fn new_simulation(built: &Built) -> Simulation {
+fn new_simulation(built: &Built, hold_crack: bool, steps_per_tick: Option<u64>) -> Simulation {
     let mut sim = Simulation::new(built.world.clone(), built.record_every, Some(built.program.clone()));
     sim.open_ended = true;
+    sim.program.hold_before_crack = hold_crack;
     // Keep the DEM within about 12 ms of a frame at ~15 million beam-steps/s.
-    sim.playback.steps_per_tick = (180_000 / built.world.beams.len().max(1) as u64).clamp(1, 1000);
+    sim.playback.steps_per_tick = steps_per_tick.unwrap_or((180_000 / built.world.beams.len().max(1) as u64).clamp(1, 1000));
     sim.playback.paused = false;
     sim
 }
 
 /// Opens the visualiser on `scene` (or the built-in scene). With `screenshot`, renders
 /// `frames` frames, saves a PNG and exits.
-pub fn run_viewer(scene: Option<PathBuf>, overrides: Vec<String>, screenshot: Option<PathBuf>, frames: u32) -> Result<(), String> {
+/// `steps_per_tick` overrides the DEM steps per displayed frame. In screenshot mode the crack
+/// starts without waiting for the user.
+pub fn run_viewer(scene: Option<PathBuf>, overrides: Vec<String>, screenshot: Option<PathBuf>, frames: u32, steps_per_tick: Option<u64>) -> Result<(), String> {
     if let Some(why) = no_display() {
         return Err(why);
     }
     let (built, label) = load(scene.as_deref(), &overrides)?;
-    let sim = new_simulation(&built);
+    let hold_crack = screenshot.is_none();
+    let sim = new_simulation(&built, hold_crack, steps_per_tick);
     let state = SceneState {
         built,
         label,
@@ -188,6 +198,8 @@ pub fn run_viewer(scene: Option<PathBuf>, overrides: Vec<String>, screenshot: Op
         last_saved: None,
         colour_max: 0.0,
         bounds: bounds(&sim),
+        hold_crack,
+        steps_per_tick,
     };
     App::new()
         .add_plugins(DefaultPlugins.set(WindowPlugin {
@@ -366,17 +378,38 @@ fn sync_beams(
     timer.seconds += start.elapsed().as_secs_f64();
 }
 
-/// Line-list vertices (two per beam) and their colours, for colour range `[0, top]`.
+/// Colour of a partly released beam (release factor between 0 and 1).
+const RELEASING: [f32; 4] = [1.0, 0.25, 0.2, 1.0];
+/// Colour of a fully released beam, when shown.
+const RELEASED: [f32; 4] = [0.45, 0.05, 0.05, 1.0];
+
+/// Line-list vertices (two per beam) and their colours, for colour range `[0, top]`: intact
+/// beams by the colour map, releasing ones red, released ones dark red or hidden (a
+/// zero-length line).
 fn beam_vertices(sim: &Simulation, opts: &ViewOptions, top: f64) -> (Vec<[f32; 3]>, Vec<[f32; 4]>) {
     let (e, b) = (&sim.world.elements, &sim.world.beams);
     let amp = opts.amplification as f64;
     let mut pos = Vec::with_capacity(2 * b.len());
     let mut col = Vec::with_capacity(2 * b.len());
+    let at = |k: usize| ((e.reference[k] + e.displacement(k) * amp).as_vec3() * VIEW_SCALE).to_array();
     for k in 0..b.len() {
-        for end in [b.i[k] as usize, b.j[k] as usize] {
-            pos.push(((e.reference[end] + e.displacement(end) * amp).as_vec3() * VIEW_SCALE).to_array());
-            let c = viridis(colour_value(sim, opts.colour_by, end) / top.max(f64::MIN_POSITIVE));
-            col.push([c[0], c[1], c[2], 1.0]);
+        let (i, j) = (b.i[k] as usize, b.j[k] as usize);
+        let f = b.factor[k];
+        if f == 0.0 && !opts.show_released {
+            pos.extend([at(i), at(i)]);
+            col.extend([RELEASED, RELEASED]);
+            continue;
+        }
+        for end in [i, j] {
+            pos.push(at(end));
+            col.push(if f == 0.0 {
+                RELEASED
+            } else if f < 1.0 {
+                RELEASING
+            } else {
+                let c = viridis(colour_value(sim, opts.colour_by, end) / top.max(f64::MIN_POSITIVE));
+                [c[0], c[1], c[2], 1.0]
+            });
         }
     }
     (pos, col)
@@ -434,7 +467,10 @@ fn keyboard(
         sim.playback.pending_steps += 1;
     }
     if keys.just_pressed(KeyCode::KeyR) {
-        *sim = new_simulation(&state.built);
+        *sim = new_simulation(&state.built, state.hold_crack, state.steps_per_tick);
+    }
+    if keys.just_pressed(KeyCode::KeyC) {
+        sim.program.hold_before_crack = false;
     }
     if keys.just_pressed(KeyCode::KeyH) || keys.just_pressed(KeyCode::F1) {
         opts.help = !opts.help;
@@ -489,7 +525,7 @@ fn frame_stats(time: Res<Time>, sim: Res<Simulation>, mut stats: ResMut<FrameSta
 #[derive(Resource, Default)]
 struct Captured(bool);
 
-fn screenshot_plan(mut commands: Commands, mut plan: ResMut<ScreenshotPlan>, captured: Option<Res<Captured>>, timer: Res<SyncTimer>, mut exit: MessageWriter<AppExit>) {
+fn screenshot_plan(mut commands: Commands, mut plan: ResMut<ScreenshotPlan>, captured: Option<Res<Captured>>, timer: Res<SyncTimer>, sim: Res<Simulation>, mut exit: MessageWriter<AppExit>) {
     let Some(path) = plan.path.clone() else { return };
     plan.frame += 1;
     if plan.frame.is_multiple_of(10) {
@@ -504,6 +540,10 @@ fn screenshot_plan(mut commands: Commands, mut plan: ResMut<ScreenshotPlan>, cap
         plan.done = true;
         let (n, ms) = (timer.frames.max(1), 1e3 * timer.seconds / timer.frames.max(1) as f64);
         println!("CPU time per frame outside the DEM step (element and beam sync, UI; main world only): {ms:.2} ms, mean over {n} frames");
+        if let Some(c) = &sim.world.crack {
+            let released = c.beams.iter().filter(|&&b| sim.world.beams.factor[b as usize] == 0.0).count();
+            println!("crack: step {}, a = {:.3e} m per front, {released} of {} path beams released", sim.world.step, c.length, c.beams.len());
+        }
         exit.write(AppExit::Success);
     }
 }
@@ -541,7 +581,7 @@ fn panel(
         let w = &sim.world;
         ui.label(format!("{} elements, {} beams, dt = {:.3e} s", w.elements.len(), w.beams.len(), w.dt));
         egui::ComboBox::from_label("scene").selected_text("open…").show_ui(ui, |ui| {
-            if ui.selectable_label(false, "built-in: plate_impact").clicked() {
+            if ui.selectable_label(false, "built-in: crack_demo").clicked() {
                 reload = Some(None);
             }
             for p in state.available.clone() {
@@ -564,7 +604,7 @@ fn panel(
                 sim.playback.pending_steps += 1;
             }
             if ui.button("⟲ Reset").clicked() {
-                *sim = new_simulation(&state.built);
+                *sim = new_simulation(&state.built, state.hold_crack, state.steps_per_tick);
             }
         });
         let mut spt = sim.playback.steps_per_tick;
@@ -612,7 +652,7 @@ fn panel(
         if let Some(s) = &state.last_saved {
             ui.label(format!("saved: {s}"));
         }
-        ui.label("crack controls arrive with the crack stage (issue 5)");
+        crack_controls(ui, &mut sim, &state, &mut opts);
     });
     if opts.help {
         let mut open = true;
@@ -622,6 +662,7 @@ fn panel(
                     ("Space", "run / pause"),
                     ("S", "single step (pauses)"),
                     ("R", "reset to the start of the scene"),
+                    ("C", "start the crack (when it waits)"),
                     ("E / B", "show elements / beams"),
                     ("F or 0", "reset the view"),
                     ("1 / 2 / 3", "front / side / top view"),
@@ -644,7 +685,7 @@ fn panel(
                 for e in &views {
                     commands.entity(e).despawn();
                 }
-                *sim = new_simulation(&built);
+                *sim = new_simulation(&built, state.hold_crack, state.steps_per_tick);
                 state.built = built;
                 state.label = label;
                 state.error = None;
@@ -663,6 +704,61 @@ fn panel(
     }
     timer.seconds += start.elapsed().as_secs_f64();
     Ok(())
+}
+
+/// The crack section of the panel: stage, start, speed in units of c_R, reset to the crack
+/// start, and the crack's state with a live G_ID.
+fn crack_controls(ui: &mut egui::Ui, sim: &mut Simulation, state: &SceneState, opts: &mut ViewOptions) {
+    ui.separator();
+    let stages = sim.program.actions.len();
+    let stage = match sim.program.stage() {
+        Some(a) if sim.program.holding() => format!("stage {}/{stages}: {} — waiting for Start crack", sim.program.current + 1, a.name()),
+        Some(a) => format!("stage {}/{stages}: {}", sim.program.current + 1, a.name()),
+        None => "programme done (free run)".to_string(),
+    };
+    ui.label(stage);
+    if sim.world.crack.is_none() {
+        ui.label("this scene has no crack");
+        return;
+    }
+    let c_r = state.built.fracture.as_ref().and_then(|f| f.c_r);
+    ui.horizontal(|ui| {
+        if ui.add_enabled(sim.program.holding(), egui::Button::new("⚡ Start crack")).clicked() {
+            sim.program.hold_before_crack = false;
+            sim.playback.paused = false;
+        }
+        if ui.add_enabled(sim.program.crack_start.is_some(), egui::Button::new("⟲ Reset to crack start")).clicked() {
+            sim.reset_to_crack();
+        }
+        ui.checkbox(&mut opts.show_released, "show released beams");
+    });
+    let crack = sim.world.crack.as_mut().expect("checked");
+    if let Some(cr) = c_r {
+        let mut f = crack.speed / cr;
+        ui.add(egui::Slider::new(&mut f, 0.01..=0.99).text("crack speed v/c_R"));
+        crack.speed = f * cr;
+        ui.label(format!("v = {:.0} m/s, c_R = {:.0} m/s", crack.speed, cr));
+    } else {
+        let mut v = crack.speed;
+        ui.add(egui::Slider::new(&mut v, 1.0..=5000.0).logarithmic(true).text("crack speed [m/s]"));
+        crack.speed = v;
+    }
+    let released = crack.beams.iter().filter(|&&b| sim.world.beams.factor[b as usize] == 0.0).count();
+    // Live G_ID: dD/dA over the last fifth of the crack's history.
+    let h = &crack.history;
+    let g = (h.len() > 10).then(|| {
+        let (p, q) = (h[h.len() - 1 - h.len() / 5], h[h.len() - 1]);
+        let da = crack.area(q.1) - crack.area(p.1);
+        if da > 0.0 { (q.2 - p.2) / da } else { f64::NAN }
+    });
+    ui.label(format!(
+        "a = {:.2} mm per front, {released} of {} path beams released, D = {:.3e} J{}",
+        crack.length * 1e3,
+        crack.beams.len(),
+        sim.world.flows.crack,
+        g.map_or(String::new(), |g| format!(", G_ID ≈ {g:.3} J/m² (recent)"))
+    ));
+    ui.label("G_I0 and the ratio need the quasi-static growth: run the scene headless (shellcrack run) for them.");
 }
 
 fn colour_bar(ui: &mut egui::Ui, opts: &ViewOptions, top: f64) {

@@ -112,6 +112,17 @@ impl Program {
         self.hold_before_crack && self.stage_end.is_none() && matches!(self.stage(), Some(Action::Crack { .. }))
     }
 
+    /// Goes back to the start of stage `stage` (the state must be set by the caller).
+    pub fn rewind(&mut self, stage: usize) {
+        self.current = stage.min(self.actions.len());
+        self.stage_end = None;
+    }
+
+    /// Index of the crack stage, if any.
+    pub fn crack_stage(&self) -> Option<usize> {
+        self.actions.iter().position(|a| matches!(a, Action::Crack { .. }))
+    }
+
     /// Performs the instantaneous stages at the head and starts the next dynamic one; returns
     /// the steps it still wants (None when the programme is done or held).
     pub fn prepare(&mut self, w: &mut World) -> Option<u64> {
