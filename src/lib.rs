@@ -9,6 +9,7 @@ pub mod fracture;
 pub mod geometry;
 pub mod material;
 pub mod scene;
+pub mod sweep;
 pub mod output;
 pub mod app;
 pub mod bench;

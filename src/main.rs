@@ -1,4 +1,4 @@
-//! The `shellcrack` command line: view (default), run, check, bench.
+//! The `shellcrack` command line: view (default), run, build, calibrate, sweep, check, bench.
 
 use clap::{Parser, Subcommand};
 use shellcrack::app::{HeadlessOptions, run_headless};
@@ -78,6 +78,15 @@ enum Command {
         /// also write the table and the result to DIR/calibration.json
         #[arg(long)]
         out: Option<PathBuf>,
+    },
+    /// Run a scene over a grid of parameters (a sweep file), cases in parallel, resumable: one
+    /// folder per case and a combined sweep.csv.
+    Sweep {
+        /// sweep file (.ron): (scene: "..", fixed: [..], parameters: [("crack.speed", ["Fraction(0.1)", ..]), ..])
+        sweep: PathBuf,
+        /// output directory (cases already finished there are not rerun)
+        #[arg(long)]
+        out: PathBuf,
     },
     /// Validate a scene and print what it builds, without running it.
     Check {
@@ -174,6 +183,20 @@ fn main() -> ExitCode {
             ExitCode::SUCCESS
         }
         Command::Calibrate { scene, set, out } => calibrate(scene, set, out),
+        Command::Sweep { sweep, out } => {
+            let spec = match shellcrack::sweep::read_sweep(&sweep) {
+                Ok(s) => s,
+                Err(e) => return fail(2, e),
+            };
+            let t = std::time::Instant::now();
+            match shellcrack::sweep::run_sweep(&spec, &sweep, &out, &|line| eprintln!("{line}")) {
+                Ok((run, skipped)) => {
+                    println!("{}: {run} cases run, {skipped} already done, in {:.1} s; table in {}", sweep.display(), t.elapsed().as_secs_f64(), out.join("sweep.csv").display());
+                    ExitCode::SUCCESS
+                }
+                Err(e) => fail(1, e),
+            }
+        }
         Command::Check { scene, set } => {
             let loaded = match load_scene(&scene, &set) {
                 Ok(l) => l,

@@ -137,3 +137,35 @@ fn view_without_the_gui_feature_says_what_to_do() {
     assert_eq!(o.status.code(), Some(2));
     assert!(text(&o).contains("without the `gui` feature"), "{}", text(&o));
 }
+
+#[test]
+fn sweep_runs_the_grid_once_and_resumes() {
+    let dir = tmp("sweep");
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(
+        dir.join("plate.ron"),
+        r#"(version: 1,
+        material: Beam(young: 18.8e9, poisson: 0.3, radius_ratio: 0.6, density: 2150.0),
+        geometry: Packing(domain: Plate(size: (6e-3, 6e-3), thickness: 1e-3), element: ThroughThickness(1.0), seed: 1),
+        groups: [(region: Slab(axis: Y, min: -1.0, max: 0.5e-3), motion: Fixed), (region: Slab(axis: Y, min: 5.5e-3, max: 1.0), motion: Fixed)],
+        crack: (path: Plane(start: (0.0, 3e-3, 0.0), normal: (0.0, 1.0, 0.0), direction: (1.0, 0.0, 0.0)), speed: Fraction(0.3), initial_length: 1e-3, static_increments: 1),
+        stages: [Stretch(axis: Y, strain: 1e-3), Equilibrium(), Crack(Steps(40))])"#,
+    )
+    .unwrap();
+    std::fs::write(dir.join("sweep.ron"), r#"(scene: "plate.ron", parameters: [("crack.speed", ["Fraction(0.2)", "Fraction(0.4)"])])"#).unwrap();
+    let out = dir.join("out");
+    let o = bin().arg("sweep").arg(dir.join("sweep.ron")).arg("--out").arg(&out).output().unwrap();
+    assert!(o.status.success(), "{}", text(&o));
+    assert!(text(&o).contains("2 cases run, 0 already done"), "{}", text(&o));
+    let csv = std::fs::read_to_string(out.join("sweep.csv")).unwrap();
+    let lines: Vec<&str> = csv.lines().collect();
+    assert_eq!(lines.len(), 3, "{csv}");
+    assert!(lines[0].starts_with("case,crack.speed,status"), "{}", lines[0]);
+    assert!(lines[1].contains("\"Fraction(0.2)\",completed") && lines[2].contains("\"Fraction(0.4)\",completed"), "{csv}");
+    for d in ["case-000", "case-001"] {
+        assert!(out.join(d).join("fracture.csv").exists());
+    }
+    // Run again: nothing to do.
+    let o = bin().arg("sweep").arg(dir.join("sweep.ron")).arg("--out").arg(&out).output().unwrap();
+    assert!(text(&o).contains("0 cases run, 2 already done"), "{}", text(&o));
+}

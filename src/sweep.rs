@@ -1,0 +1,161 @@
+//! Parameter sweeps: one scene run over the grid (cartesian product) of `--set`-style overrides,
+//! cases in parallel, one folder per case, resumable (a case with a completed summary.json is
+//! not run again), and a combined `sweep.csv`.
+
+use crate::app::{HeadlessOptions, run_headless};
+use crate::scene::{build_scene, load_scene};
+use serde::Deserialize;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+/// A sweep file (RON): the scene, relative to the sweep file, and the parameter grid.
+#[derive(Clone, Debug, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SweepSpec {
+    /// scene file, relative to the sweep file
+    pub scene: String,
+    /// overrides applied to every case, `path=value`
+    #[serde(default)]
+    pub fixed: Vec<String>,
+    /// the grid: a field path and its values (RON text, as after `--set path=`)
+    pub parameters: Vec<(String, Vec<String>)>,
+}
+
+/// One case of a sweep.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Case {
+    /// folder name, `case-NNN`
+    pub name: String,
+    /// the value of each parameter, in the sweep's order
+    pub values: Vec<String>,
+    /// all overrides of the case
+    pub overrides: Vec<String>,
+}
+
+/// The cases of a sweep, in grid order (the last parameter varies fastest).
+pub fn cases(spec: &SweepSpec) -> Vec<Case> {
+    let mut out: Vec<Vec<String>> = vec![Vec::new()];
+    for (_, values) in &spec.parameters {
+        out = out.iter().flat_map(|prefix| values.iter().map(move |v| prefix.iter().cloned().chain([v.clone()]).collect())).collect();
+    }
+    out.into_iter()
+        .enumerate()
+        .map(|(n, values)| {
+            let mut overrides = spec.fixed.clone();
+            overrides.extend(spec.parameters.iter().zip(&values).map(|((p, _), v)| format!("{p}={v}")));
+            Case { name: format!("case-{n:03}"), values, overrides }
+        })
+        .collect()
+}
+
+/// Reads a sweep file.
+pub fn read_sweep(path: &Path) -> Result<SweepSpec, String> {
+    let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let spec: SweepSpec = ron::from_str(&text).map_err(|e| format!("{}:{}: {}", path.display(), e.span.start.line, e.code))?;
+    if spec.parameters.is_empty() || spec.parameters.iter().any(|(_, v)| v.is_empty()) {
+        return Err(format!("{}: parameters: give at least one parameter, each with at least one value", path.display()));
+    }
+    Ok(spec)
+}
+
+/// A completed case's summary, if there is one.
+fn finished(dir: &Path) -> Option<serde_json::Value> {
+    let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).ok()?).ok()?;
+    (v["status"] == "completed").then_some(v)
+}
+
+/// Runs every case not yet finished (in parallel), then writes `<out>/sweep.csv`. Returns the
+/// number of cases run now and skipped. `progress` gets one line per case.
+pub fn run_sweep(spec: &SweepSpec, sweep_file: &Path, out: &Path, progress: &(dyn Fn(String) + Sync)) -> Result<(usize, usize), String> {
+    use rayon::prelude::*;
+    let scene = sweep_file.parent().unwrap_or(Path::new(".")).join(&spec.scene);
+    let all = cases(spec);
+    // Validate every case before running any.
+    for c in &all {
+        load_scene(&scene, &c.overrides).map_err(|e| format!("{}: {e}", c.name))?;
+    }
+    std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
+    let todo: Vec<&Case> = all.iter().filter(|c| finished(&out.join(&c.name)).is_none()).collect();
+    let skipped = all.len() - todo.len();
+    let n = all.len();
+    let errors: Vec<String> = todo
+        .par_iter()
+        .with_max_len(1)
+        .filter_map(|c| {
+            let dir: PathBuf = out.join(&c.name);
+            let run = || -> Result<String, String> {
+                let built = build_scene(&load_scene(&scene, &c.overrides).map_err(|e| e.to_string())?).map_err(|e| e.to_string())?;
+                std::fs::create_dir_all(&dir).map_err(|e| e.to_string())?;
+                std::fs::write(dir.join("case.json"), serde_json::to_string_pretty(&c.overrides).expect("serialises")).map_err(|e| e.to_string())?;
+                let o = run_headless(built, &HeadlessOptions::default());
+                o.write(&dir).map_err(|e| e.to_string())?;
+                let ratio = o.fracture.as_ref().map_or(String::new(), |f| format!(", G_ID/G_I0 = {:.3}", f.ratio));
+                Ok(format!("{}: {} ({}) in {:.1} s{ratio}", c.name, o.summary.status, c.values.join(", "), o.summary.wall_time_s))
+            };
+            match run() {
+                Ok(line) => {
+                    progress(line);
+                    None
+                }
+                Err(e) => Some(format!("{}: {e}", c.name)),
+            }
+        })
+        .collect();
+    write_table(spec, &all, out)?;
+    if !errors.is_empty() {
+        return Err(errors.join("\n"));
+    }
+    progress(format!("{} cases: {} run now, {skipped} already done", n, todo.len()));
+    Ok((todo.len(), skipped))
+}
+
+/// Writes `sweep.csv`: one row per case with its parameters and the summary's main figures.
+fn write_table(spec: &SweepSpec, all: &[Case], out: &Path) -> Result<(), String> {
+    let path = out.join("sweep.csv");
+    let write = || -> std::io::Result<()> {
+        let mut f = std::io::BufWriter::new(std::fs::File::create(&path)?);
+        let params: Vec<String> = spec.parameters.iter().map(|(p, _)| p.clone()).collect();
+        let keys = ["speed_over_c_R", "speed_m_s", "G_ID", "G_I0", "ratio"];
+        writeln!(f, "case,{},status,elements,beams,steps,wall_time_s,energy_balance_error,speed_over_c_R,speed_m_s,G_ID_J_m2,G_I0_J_m2,ratio", params.join(","))?;
+        for c in all {
+            let s = finished(&out.join(&c.name)).unwrap_or(serde_json::Value::Null);
+            let num = |v: &serde_json::Value| v.as_f64().map_or(String::new(), |x| format!("{x:.6e}"));
+            let quoted: Vec<String> = c.values.iter().map(|v| format!("\"{}\"", v.replace('"', "'"))).collect();
+            let fr: Vec<String> = keys.iter().map(|k| num(&s["fracture"][k])).collect();
+            writeln!(
+                f,
+                "{},{},{},{},{},{},{},{},{}",
+                c.name,
+                quoted.join(","),
+                s["status"].as_str().unwrap_or("not run"),
+                s["elements"],
+                s["beams"],
+                s["steps"],
+                num(&s["wall_time_s"]),
+                num(&s["energy_balance_error"]),
+                fr.join(",")
+            )?;
+        }
+        f.flush()
+    };
+    write().map_err(|e| format!("{}: {e}", path.display()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_grid_is_the_cartesian_product() {
+        let spec = SweepSpec {
+            scene: "s.ron".into(),
+            fixed: vec!["record.every=10".into()],
+            parameters: vec![("a".into(), vec!["1".into(), "2".into()]), ("b".into(), vec!["x".into(), "y".into(), "z".into()])],
+        };
+        let c = cases(&spec);
+        assert_eq!(c.len(), 6);
+        assert_eq!(c[0].overrides, vec!["record.every=10", "a=1", "b=x"]);
+        assert_eq!(c[5].values, vec!["2", "z"]);
+        assert_eq!(c[5].name, "case-005");
+    }
+}
