@@ -249,7 +249,10 @@ pub fn cached_table(recipe: &Recipe, progress: &dyn Fn(usize, usize)) -> std::io
     }
     let t = tabulate(recipe, &DEFAULT_RATIOS, DEFAULT_CELLS, DEFAULT_SEEDS, progress);
     std::fs::create_dir_all(&dir)?;
-    std::fs::write(&file, serde_json::to_string_pretty(&t).expect("table serialises"))?;
+    // Written to a temporary file and renamed, so that a reader never sees half a table.
+    let tmp = dir.join(format!(".{}.{}.tmp", recipe.key(), std::process::id()));
+    std::fs::write(&tmp, serde_json::to_string_pretty(&t).expect("table serialises"))?;
+    std::fs::rename(&tmp, &file)?;
     Ok((t, false))
 }
 
