@@ -10,6 +10,9 @@
 //!
 //! Degrees of freedom: translation and rotation of free elements, all but the prescribed axis
 //! of sliding ones; held and driven elements stay where they are.
+//!
+//! With the environment variable `SHELLCRACK_DEBUG_STATIC` set, every solve prints its start
+//! and each Newton step's residual to stderr.
 
 use super::elements::Motion;
 use super::integrator::rotate;
@@ -178,7 +181,7 @@ impl World {
         if big == 0.0 {
             return vec![[DVec3::ZERO; 2]; p.len()];
         }
-        let h = std::env::var("SC_H").ok().and_then(|v| v.parse().ok()).unwrap_or(1e-7) * length_scale / big;
+        let h = 1e-7 * length_scale / big;
         let saved_x = self.elements.position.clone();
         let saved_q = self.elements.orientation.clone();
         for (k, v) in p.iter().enumerate() {
