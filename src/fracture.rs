@@ -130,6 +130,8 @@ pub struct Fracture {
     pub release_exponent: f64,
     /// wall thickness of the crack area [m]
     pub thickness: f64,
+    /// shell thickness ratio e/r_m of a sphere's meridian crack [-] (null for plates)
+    pub thickness_ratio: Option<f64>,
     /// wall time of the quasi-static growth [s]
     pub static_wall_time_s: f64,
     /// force evaluations of the quasi-static growth
@@ -247,6 +249,10 @@ pub fn analyse(start: &World, end: &World, rows: &[EnergyRow], settings: &Analys
         release_length: crack.release_length,
         release_exponent: crack.exponent,
         thickness: crack.thickness,
+        thickness_ratio: match crack.path {
+            crate::dem::CrackPath::Meridian { radius, .. } => Some(crack.thickness / radius),
+            crate::dem::CrackPath::Plane { .. } => None,
+        },
         static_wall_time_s,
         static_evaluations: statics.iter().map(|s| s.evaluations).sum(),
         static_max_residual: statics.iter().map(|s| s.residual).fold(0.0, f64::max),

@@ -4,6 +4,7 @@
 //! ([`dem`]) knows nothing about bevy or files. Scenes ([`scene`]) describe a run in RON;
 //! [`app`] runs the solver inside a bevy ECS app, headless or (feature `gui`) with a window.
 
+pub mod correct;
 pub mod dem;
 pub mod fracture;
 pub mod geometry;

@@ -1,4 +1,4 @@
-//! The `shellcrack` command line: view (default), run, build, calibrate, sweep, check, bench.
+//! The `shellcrack` command line: view (default), run, build, calibrate, sweep, correct, check, bench.
 
 use clap::{Parser, Subcommand};
 use shellcrack::app::{HeadlessOptions, run_headless};
@@ -88,6 +88,19 @@ enum Command {
         #[arg(long)]
         out: PathBuf,
     },
+    /// Correct fracture tests for crack speed: G_Idc = G_I0 × G_ID/G_I0(v), the ratio
+    /// interpolated on the simulated curve of each test's thickness ratio, with uncertainties.
+    Correct {
+        /// tests (CSV): name, thickness_ratio, speed_m_s or speed_over_c_R, speed_sd, and
+        /// G_I0_J_m2 + G_I0_sd_J_m2 or force_displacement + crack_area_m2 + crack_area_sd_m2
+        tests: PathBuf,
+        /// sweep folder(s) with the simulated sphere crack runs (case-*/summary.json)
+        #[arg(long, required = true)]
+        curves: Vec<PathBuf>,
+        /// write the corrected table (CSV) here as well as printing it
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
     /// Validate a scene and print what it builds, without running it.
     Check {
         /// scene file (.ron)
@@ -137,7 +150,7 @@ fn main() -> ExitCode {
                 return fail(1, e);
             }
             let progress = !quiet && std::io::stderr().is_terminal();
-            let outcome = run_headless(built, &HeadlessOptions { progress });
+            let outcome = run_headless(built, &HeadlessOptions { progress, vtk_dir: Some(out.clone()) });
             if let Err(e) = outcome.write(&out) {
                 return fail(1, format!("cannot write results to {}: {e}", out.display()));
             }
@@ -183,6 +196,27 @@ fn main() -> ExitCode {
             ExitCode::SUCCESS
         }
         Command::Calibrate { scene, set, out } => calibrate(scene, set, out),
+        Command::Correct { tests, curves, out } => {
+            let mut points = Vec::new();
+            for dir in &curves {
+                match shellcrack::correct::read_curves(dir) {
+                    Ok(p) => points.extend(p),
+                    Err(e) => return fail(2, e),
+                }
+            }
+            let rows = match shellcrack::correct::correct(&tests, &points) {
+                Ok(r) => r,
+                Err(e) => return fail(2, e),
+            };
+            let csv = shellcrack::correct::to_csv(&rows);
+            print!("{csv}");
+            if let Some(p) = out
+                && let Err(e) = std::fs::write(&p, &csv)
+            {
+                return fail(1, format!("cannot write {}: {e}", p.display()));
+            }
+            ExitCode::SUCCESS
+        }
         Command::Sweep { sweep, out } => {
             let spec = match shellcrack::sweep::read_sweep(&sweep) {
                 Ok(s) => s,

@@ -169,3 +169,59 @@ fn sweep_runs_the_grid_once_and_resumes() {
     let o = bin().arg("sweep").arg(dir.join("sweep.ron")).arg("--out").arg(&out).output().unwrap();
     assert!(text(&o).contains("0 cases run, 2 already done"), "{}", text(&o));
 }
+
+#[test]
+fn run_writes_a_vtk_series_with_release_factors() {
+    let dir = tmp("vtk");
+    std::fs::create_dir_all(&dir).unwrap();
+    let scene = dir.join("plate.ron");
+    std::fs::write(
+        &scene,
+        r#"(version: 1,
+        material: Beam(young: 18.8e9, poisson: 0.3, radius_ratio: 0.6, density: 2150.0),
+        geometry: Packing(domain: Plate(size: (6e-3, 6e-3), thickness: 1e-3), element: ThroughThickness(1.0), seed: 1),
+        groups: [(region: Slab(axis: Y, min: -1.0, max: 0.5e-3), motion: Fixed), (region: Slab(axis: Y, min: 5.5e-3, max: 1.0), motion: Fixed)],
+        crack: (path: Plane(start: (0.0, 3e-3, 0.0), normal: (0.0, 1.0, 0.0), direction: (1.0, 0.0, 0.0)), speed: MetresPerSecond(300.0), initial_length: 1e-3, static_increments: 0),
+        stages: [Stretch(axis: Y, strain: 1e-3), Equilibrium(), Crack(Steps(60))],
+        record: (every: 10, vtk_every: 20))"#,
+    )
+    .unwrap();
+    let out = dir.join("out");
+    let o = bin().arg("run").arg(&scene).arg("--out").arg(&out).output().unwrap();
+    assert!(o.status.success(), "{}", text(&o));
+    let pvd = std::fs::read_to_string(out.join("states.pvd")).unwrap();
+    // Frames at steps 0, 20, 40, 60.
+    assert_eq!(pvd.matches("<DataSet").count(), 4, "{pvd}");
+    assert!(pvd.contains(r#"file="states/state_00000060.vtu""#), "{pvd}");
+    let last = std::fs::read_to_string(out.join("states/state_00000060.vtu")).unwrap();
+    for name in ["displacement", "velocity", "release_factor", "state"] {
+        assert!(last.contains(&format!(r#"Name="{name}""#)), "no {name} array");
+    }
+    // Some beams are released (state 2) by the end; none at the start but the pre-crack's.
+    let released = |t: &str| t.split(r#"Name="state""#).nth(1).unwrap().split("</DataArray>").next().unwrap().lines().filter(|l| l.trim() == "2e0").count();
+    let first = std::fs::read_to_string(out.join("states/state_00000000.vtu")).unwrap();
+    assert!(released(&last) > released(&first), "{} vs {}", released(&last), released(&first));
+}
+
+#[test]
+fn correct_reads_sweep_curves_and_refuses_extrapolation() {
+    let dir = tmp("correct");
+    for (n, (s, r)) in [(0.1, 0.85), (0.5, 0.45)].iter().enumerate() {
+        let case = dir.join(format!("case-{n:03}"));
+        std::fs::create_dir_all(&case).unwrap();
+        let summary = serde_json::json!({"status": "completed", "fracture": {"thickness_ratio": 0.08, "speed_over_c_R": s, "c_R": 900.0, "ratio": r}});
+        std::fs::write(case.join("summary.json"), summary.to_string()).unwrap();
+    }
+    std::fs::write(dir.join("tests.csv"), "name,thickness_ratio,speed_m_s,speed_sd,G_I0_J_m2,G_I0_sd_J_m2\nt1,0.08,270,9,200,10\n").unwrap();
+    let o = bin().arg("correct").arg(dir.join("tests.csv")).arg("--curves").arg(&dir).output().unwrap();
+    assert!(o.status.success(), "{}", text(&o));
+    let out = String::from_utf8_lossy(&o.stdout);
+    // v/c_R = 0.3 ± 0.01: ratio 0.65 ± 0.01, G_Idc = 130 J/m².
+    let row: Vec<&str> = out.lines().nth(1).unwrap().split(',').collect();
+    assert_eq!(row[0], "t1");
+    assert!((row[8].parse::<f64>().unwrap() - 130.0).abs() < 1e-6, "{out}");
+    std::fs::write(dir.join("fast.csv"), "name,thickness_ratio,speed_over_c_R,G_I0_J_m2\nt2,0.08,0.7,200\n").unwrap();
+    let o = bin().arg("correct").arg(dir.join("fast.csv")).arg("--curves").arg(&dir).output().unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(text(&o).contains("outside the simulated range"), "{}", text(&o));
+}

@@ -15,6 +15,8 @@ use std::path::Path;
 pub struct HeadlessOptions {
     /// draw a progress bar on the terminal
     pub progress: bool,
+    /// where to write the VTK series a scene asks for (`record.vtk_every`); none: not written
+    pub vtk_dir: Option<std::path::PathBuf>,
 }
 
 /// What a headless run produced.
@@ -31,6 +33,9 @@ pub struct RunOutcome {
 impl RunOutcome {
     /// Writes `energies.csv` and `summary.json` into `dir`.
     pub fn write(&self, dir: &Path) -> std::io::Result<()> {
+        if let Some(e) = self.sim.vtk.as_ref().and_then(|v| v.error.clone()) {
+            return Err(std::io::Error::other(format!("VTK series: {e}")));
+        }
         write_energies(&dir.join("energies.csv"), &self.sim.rows)?;
         if !self.sim.world.platens.is_empty() {
             write_platens(&dir.join("platens.csv"), &self.sim.rows)?;
@@ -57,6 +62,11 @@ pub fn run_headless(built: Built, opts: &HeadlessOptions) -> RunOutcome {
     let beams = built.world.beams.len().max(1) as u64;
     let total = built.steps;
     let mut sim = Simulation::new(built.world, built.record_every, Some(built.program));
+    if let (Some(every), Some(dir)) = (built.vtk_every, &opts.vtk_dir) {
+        let mut v = super::sim::VtkRecorder::new(dir.clone(), every);
+        v.frame(&sim.world);
+        sim.vtk = Some(v);
+    }
     // About 2 million beam-steps per tick keeps the progress bar lively at little overhead.
     sim.playback.steps_per_tick = (2_000_000 / beams).clamp(1, 100_000);
     let mut app = headless_app(sim);

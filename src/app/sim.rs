@@ -25,6 +25,43 @@ impl Default for Playback {
     }
 }
 
+/// Writes the state as a VTK series while the simulation runs.
+#[derive(Debug)]
+pub struct VtkRecorder {
+    /// output folder (gets `states.pvd` and `states/`)
+    pub dir: std::path::PathBuf,
+    /// a frame every this many steps
+    pub every: u64,
+    /// frames written: (time [s], file relative to `dir`)
+    pub frames: Vec<(f64, String)>,
+    /// the first write error, if any
+    pub error: Option<String>,
+}
+
+impl VtkRecorder {
+    /// A recorder writing into `dir` every `every` steps.
+    pub fn new(dir: std::path::PathBuf, every: u64) -> Self {
+        Self { dir, every: every.max(1), frames: Vec::new(), error: None }
+    }
+
+    /// Writes the frame of the world's current step (once per step) and the collection.
+    pub fn frame(&mut self, w: &World) {
+        if self.error.is_some() || self.frames.last().is_some_and(|f| f.1.contains(&format!("{:08}", w.step))) {
+            return;
+        }
+        let name = format!("states/state_{:08}.vtu", w.step);
+        let r = std::fs::create_dir_all(self.dir.join("states"))
+            .and_then(|_| crate::output::vtk::write_state_vtu(&self.dir.join(&name), w))
+            .and_then(|_| {
+                self.frames.push((w.time, name.clone()));
+                crate::output::vtk::write_pvd(&self.dir.join("states.pvd"), &self.frames)
+            });
+        if let Err(e) = r {
+            self.error = Some(format!("{}: {e}", self.dir.join(name).display()));
+        }
+    }
+}
+
 /// The simulation state as a bevy resource.
 #[derive(Resource, Debug)]
 pub struct Simulation {
@@ -46,6 +83,8 @@ pub struct Simulation {
     pub balance: BalanceTracker,
     /// wall time spent in DEM steps [s]
     pub step_wall_s: f64,
+    /// the VTK series being written, if any
+    pub vtk: Option<VtkRecorder>,
 }
 
 impl Simulation {
@@ -63,6 +102,7 @@ impl Simulation {
             rows: Vec::new(),
             balance: BalanceTracker::default(),
             step_wall_s: 0.0,
+            vtk: None,
         };
         s.record();
         s
@@ -117,7 +157,8 @@ impl Simulation {
                 None if self.program.finished() && self.open_ended => u64::MAX,
                 None => break,
             };
-            let to_boundary = self.record_every - self.world.step % self.record_every;
+            let step = self.world.step;
+            let to_boundary = (self.record_every - step % self.record_every).min(self.vtk.as_ref().map_or(u64::MAX, |v| v.every - step % v.every));
             let k = n.min(to_boundary).min(want);
             let before = self.world.step;
             self.world.run(k);
@@ -128,6 +169,11 @@ impl Simulation {
             n -= done;
             if self.world.step.is_multiple_of(self.record_every) || self.target_steps == Some(self.world.step) || k == want {
                 self.record();
+            }
+            if let Some(v) = self.vtk.as_mut()
+                && (self.world.step.is_multiple_of(v.every) || k == want)
+            {
+                v.frame(&self.world);
             }
         }
         // Instantaneous stages at the end of the programme.

@@ -24,6 +24,8 @@ pub struct Built {
     pub steps: u64,
     /// record energies every this many steps
     pub record_every: u64,
+    /// write a VTK state every this many steps
+    pub vtk_every: Option<u64>,
     /// scene name
     pub name: String,
     /// the calibration, for a `Calibrated` material (or the measured lattice moduli of a
@@ -328,7 +330,7 @@ pub fn build_scene_with(loaded: &LoadedScene, progress: &dyn Fn(f64)) -> Result<
         Some(c) => Some(install_crack(loaded, c, &mut world, g.domain.as_ref(), mean_radius, calibration.as_ref())?),
         None => None,
     };
-    Ok(Built { world, steps, record_every: s.record.every, name: s.name.clone(), calibration, program, fracture })
+    Ok(Built { world, steps, record_every: s.record.every, vtk_every: s.record.vtk_every, name: s.name.clone(), calibration, program, fracture })
 }
 
 /// Finds the crack's path beams, sets its speed and releases its initial length.

@@ -452,6 +452,9 @@ pub fn validate(s: &Scene) -> Check {
     if s.record.every == 0 {
         return Err(("record.every".into(), "must be at least 1".into()));
     }
+    if s.record.vtk_every == Some(0) {
+        return Err(("record.vtk_every".into(), "must be at least 1".into()));
+    }
     Ok(())
 }
 

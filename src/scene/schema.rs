@@ -434,6 +434,10 @@ pub struct Record {
     /// record energies every this many steps
     #[serde(default = "default_every")]
     pub every: u64,
+    /// write the state as a VTK series (`states.pvd` + `states/state_NNNNNNNN.vtu`) every this
+    /// many steps (headless runs)
+    #[serde(default)]
+    pub vtk_every: Option<u64>,
 }
 
 fn default_every() -> u64 {
@@ -442,7 +446,7 @@ fn default_every() -> u64 {
 
 impl Default for Record {
     fn default() -> Self {
-        Self { every: default_every() }
+        Self { every: default_every(), vtk_every: None }
     }
 }
 

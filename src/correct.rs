@@ -1,0 +1,227 @@
+//! From a test to the material's dynamic fracture energy: `G_Idc = G_I0 × G_ID/G_I0(v)`, the
+//! ratio interpolated (linearly in v/c_R) on the simulated curve of the test's thickness ratio,
+//! with the uncertainty its inputs give (first-order propagation, independent inputs).
+//!
+//! Tests file (CSV with a header; empty cells allowed): `name`, `thickness_ratio` [-], the
+//! speed as `speed_m_s` [m/s] or `speed_over_c_R` [-] with `speed_sd` in the same unit, and
+//! either `G_I0_J_m2` with `G_I0_sd_J_m2` [J/m²], or `force_displacement` (a CSV file,
+//! relative to the tests file, of displacement [m] and force [N] columns) with
+//! `crack_area_m2` and `crack_area_sd_m2` [m²], from which `G_I0 = ∫F dδ / area`.
+
+use std::collections::HashMap;
+use std::path::Path;
+
+/// One point of a simulated ratio curve.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CurvePoint {
+    /// thickness ratio Rt = e/r_m of the simulated sphere [-]
+    pub thickness_ratio: f64,
+    /// v/c_R [-]
+    pub speed_over_c_r: f64,
+    /// c_R of the run [m/s]
+    pub c_r: f64,
+    /// G_ID/G_I0 [-]
+    pub ratio: f64,
+}
+
+/// Reads the curves of a sweep folder: every `case-*/summary.json` whose fracture has a finite
+/// ratio and a thickness ratio.
+pub fn read_curves(dir: &Path) -> Result<Vec<CurvePoint>, String> {
+    let mut out = Vec::new();
+    let entries = std::fs::read_dir(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    for e in entries.flatten() {
+        let p = e.path().join("summary.json");
+        let Ok(text) = std::fs::read_to_string(&p) else { continue };
+        let v: serde_json::Value = serde_json::from_str(&text).map_err(|e| format!("{}: {e}", p.display()))?;
+        let f = &v["fracture"];
+        let (Some(rt), Some(s), Some(cr), Some(r)) = (f["thickness_ratio"].as_f64(), f["speed_over_c_R"].as_f64(), f["c_R"].as_f64(), f["ratio"].as_f64()) else { continue };
+        if r.is_finite() && v["status"] == "completed" {
+            out.push(CurvePoint { thickness_ratio: rt, speed_over_c_r: s, c_r: cr, ratio: r });
+        }
+    }
+    if out.is_empty() {
+        return Err(format!("{}: no completed crack runs with a ratio and a thickness ratio (case-*/summary.json from `shellcrack sweep` on a sphere crack scene)", dir.display()));
+    }
+    Ok(out)
+}
+
+/// The points of the curve of thickness ratio `rt` (within 0.5 %), by speed; an error names
+/// the simulated thickness ratios when there is no such curve (two speeds or more).
+fn curve_of(curves: &[CurvePoint], rt: f64) -> Result<Vec<CurvePoint>, String> {
+    let mut pts: Vec<CurvePoint> = curves.iter().filter(|p| (p.thickness_ratio - rt).abs() <= 5e-3 * rt).copied().collect();
+    if pts.len() < 2 {
+        let mut v: Vec<f64> = curves.iter().map(|p| p.thickness_ratio).collect();
+        v.sort_by(f64::total_cmp);
+        v.dedup_by(|a, b| (*a - *b).abs() <= 5e-3 * *b);
+        let known: Vec<String> = v.iter().map(|x| format!("{x:.4}")).collect();
+        return Err(format!("no simulated curve (two speeds or more) for thickness ratio {rt}; the curves have {}", known.join(", ")));
+    }
+    pts.sort_by(|a, b| a.speed_over_c_r.total_cmp(&b.speed_over_c_r));
+    Ok(pts)
+}
+
+/// The mean c_R [m/s] of the curve of thickness ratio `rt`.
+pub fn curve_c_r(curves: &[CurvePoint], rt: f64) -> Result<f64, String> {
+    let pts = curve_of(curves, rt)?;
+    Ok(pts.iter().map(|p| p.c_r).sum::<f64>() / pts.len() as f64)
+}
+
+/// The ratio and its slope d(ratio)/d(v/c_R) at `s` on the curve of thickness ratio `rt`.
+/// Errors for an unknown thickness ratio or a speed outside the simulated range.
+pub fn interpolate(curves: &[CurvePoint], rt: f64, s: f64) -> Result<(f64, f64), String> {
+    let pts = curve_of(curves, rt)?;
+    let (lo, hi) = (pts[0].speed_over_c_r, pts[pts.len() - 1].speed_over_c_r);
+    if !(lo..=hi).contains(&s) {
+        return Err(format!("speed v/c_R = {s:.4} lies outside the simulated range [{lo:.4}, {hi:.4}] for thickness ratio {rt}: refusing to extrapolate"));
+    }
+    let k = pts.partition_point(|p| p.speed_over_c_r < s).clamp(1, pts.len() - 1);
+    let (a, b) = (pts[k - 1], pts[k]);
+    let slope = (b.ratio - a.ratio) / (b.speed_over_c_r - a.speed_over_c_r);
+    Ok((a.ratio + slope * (s - a.speed_over_c_r), slope))
+}
+
+/// `∫F dδ` by the trapezoid rule over a force–displacement file (two numeric columns,
+/// displacement [m] then force [N]; a header line and `#` comments are skipped) [J].
+pub fn work_from_file(path: &Path) -> Result<f64, String> {
+    let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let mut pts: Vec<(f64, f64)> = Vec::new();
+    for (n, line) in text.lines().enumerate() {
+        let data = line.split('#').next().unwrap_or("").trim();
+        if data.is_empty() {
+            continue;
+        }
+        let nums: Result<Vec<f64>, _> = data.split([',', ' ', '\t', ';']).filter(|s| !s.is_empty()).map(str::parse::<f64>).collect();
+        match nums {
+            Ok(v) if v.len() >= 2 => pts.push((v[0], v[1])),
+            _ if n == 0 => {} // header
+            _ => return Err(format!("{}:{}: expected displacement [m] and force [N]", path.display(), n + 1)),
+        }
+    }
+    if pts.len() < 2 {
+        return Err(format!("{}: fewer than two points", path.display()));
+    }
+    Ok(pts.windows(2).map(|w| 0.5 * (w[0].1 + w[1].1) * (w[1].0 - w[0].0)).sum())
+}
+
+/// One corrected test.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Corrected {
+    /// test name
+    pub name: String,
+    /// thickness ratio [-]
+    pub thickness_ratio: f64,
+    /// v/c_R and its standard uncertainty [-]
+    pub speed_over_c_r: (f64, f64),
+    /// G_I0 and its uncertainty [J/m²]
+    pub g_i0: (f64, f64),
+    /// the interpolated ratio and its uncertainty [-]
+    pub ratio: (f64, f64),
+    /// G_Idc and its uncertainty [J/m²]
+    pub g_idc: (f64, f64),
+}
+
+/// Corrects every test of `tests` (the tests CSV file) with `curves`.
+pub fn correct(tests: &Path, curves: &[CurvePoint]) -> Result<Vec<Corrected>, String> {
+    let text = std::fs::read_to_string(tests).map_err(|e| format!("{}: {e}", tests.display()))?;
+    let mut lines = text.lines().enumerate().filter(|(_, l)| !l.trim().is_empty() && !l.trim_start().starts_with('#'));
+    let (_, header) = lines.next().ok_or_else(|| format!("{}: empty", tests.display()))?;
+    let cols: Vec<String> = header.split(',').map(|c| c.trim().to_string()).collect();
+    let mut out = Vec::new();
+    for (n, line) in lines {
+        let at = |m: String| format!("{}:{}: {m}", tests.display(), n + 1);
+        let cells: Vec<&str> = line.split(',').map(str::trim).collect();
+        let row: HashMap<&str, &str> = cols.iter().map(String::as_str).zip(cells.iter().copied()).filter(|(_, v)| !v.is_empty()).collect();
+        let num = |k: &str| -> Result<Option<f64>, String> { row.get(k).map(|v| v.parse::<f64>().map_err(|_| at(format!("{k}: not a number: {v}")))).transpose() };
+        let name = row.get("name").map_or_else(|| format!("row {}", n + 1), |s| s.to_string());
+        let rt = num("thickness_ratio")?.ok_or_else(|| at("thickness_ratio is missing".into()))?;
+        let speed_sd = num("speed_sd")?.unwrap_or(0.0);
+        // The speed as v/c_R; a speed in m/s needs the curve's c_R.
+        let (s, s_sd) = match (num("speed_over_c_R")?, num("speed_m_s")?) {
+            (Some(s), None) => (s, speed_sd),
+            (None, Some(v)) => {
+                let c_r = curve_c_r(curves, rt).map_err(at)?;
+                (v / c_r, speed_sd / c_r)
+            }
+            _ => return Err(at("give the speed as exactly one of speed_m_s and speed_over_c_R".into())),
+        };
+        let (ratio, slope) = interpolate(curves, rt, s).map_err(at)?;
+        let g_i0 = match (num("G_I0_J_m2")?, row.get("force_displacement")) {
+            (Some(g), None) => (g, num("G_I0_sd_J_m2")?.unwrap_or(0.0)),
+            (None, Some(file)) => {
+                let work = work_from_file(&tests.parent().unwrap_or(Path::new(".")).join(file)).map_err(at)?;
+                let area = num("crack_area_m2")?.ok_or_else(|| at("crack_area_m2 is needed with force_displacement".into()))?;
+                if area <= 0.0 {
+                    return Err(at(format!("crack_area_m2 must be positive, got {area}")));
+                }
+                let g = work / area;
+                (g, g * num("crack_area_sd_m2")?.unwrap_or(0.0) / area)
+            }
+            _ => return Err(at("give exactly one of G_I0_J_m2 and force_displacement (with crack_area_m2)".into())),
+        };
+        let ratio_sd = (slope * s_sd).abs();
+        let g = g_i0.0 * ratio;
+        let g_sd = g.abs() * ((g_i0.1 / g_i0.0).powi(2) + (ratio_sd / ratio).powi(2)).sqrt();
+        out.push(Corrected { name, thickness_ratio: rt, speed_over_c_r: (s, s_sd), g_i0, ratio: (ratio, ratio_sd), g_idc: (g, g_sd) });
+    }
+    Ok(out)
+}
+
+/// Header of the corrected table; units after the last underscore.
+pub const CORRECTED_HEADER: &str = "name,thickness_ratio_1,speed_over_c_R_1,speed_over_c_R_sd_1,G_I0_J_m2,G_I0_sd_J_m2,ratio_1,ratio_sd_1,G_Idc_J_m2,G_Idc_sd_J_m2";
+
+/// The corrected table as CSV text.
+pub fn to_csv(rows: &[Corrected]) -> String {
+    let mut s = format!("{CORRECTED_HEADER}\n");
+    for r in rows {
+        s += &format!(
+            "{},{},{:.6},{:.6},{:.6e},{:.6e},{:.6},{:.6},{:.6e},{:.6e}\n",
+            r.name, r.thickness_ratio, r.speed_over_c_r.0, r.speed_over_c_r.1, r.g_i0.0, r.g_i0.1, r.ratio.0, r.ratio.1, r.g_idc.0, r.g_idc.1
+        );
+    }
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn curve() -> Vec<CurvePoint> {
+        [(0.1, 0.9), (0.3, 0.7), (0.5, 0.4)].iter().map(|&(s, r)| CurvePoint { thickness_ratio: 0.08, speed_over_c_r: s, c_r: 800.0, ratio: r }).collect()
+    }
+
+    #[test]
+    fn interpolation_by_hand_and_refusals() {
+        let (r, slope) = interpolate(&curve(), 0.08, 0.4).unwrap();
+        assert!((r - 0.55).abs() < 1e-12 && (slope + 1.5).abs() < 1e-12);
+        assert_eq!(curve_c_r(&curve(), 0.08).unwrap(), 800.0);
+        assert!(interpolate(&curve(), 0.08, 0.6).unwrap_err().contains("outside the simulated range"));
+        assert!(interpolate(&curve(), 0.043, 0.3).unwrap_err().contains("no simulated curve"));
+    }
+
+    #[test]
+    fn correction_with_uncertainties_by_hand() {
+        let dir = std::env::temp_dir().join(format!("shellcrack-correct-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        // F = 1000 δ up to 1 mm: ∫F dδ = 0.5 mJ; area 1e-5 m² → G_I0 = 50 J/m².
+        std::fs::write(dir.join("fd.csv"), "displacement_m,force_N\n0,0\n0.0005,0.5\n0.001,1.0\n").unwrap();
+        std::fs::write(
+            dir.join("tests.csv"),
+            "name,thickness_ratio,speed_m_s,speed_over_c_R,speed_sd,G_I0_J_m2,G_I0_sd_J_m2,force_displacement,crack_area_m2,crack_area_sd_m2\n\
+             a,0.08,320,,16,100,5,,,\n\
+             b,0.08,,0.2,,,,fd.csv,1e-5,1e-6\n",
+        )
+        .unwrap();
+        let rows = correct(&dir.join("tests.csv"), &curve()).unwrap();
+        // a: v/c_R = 0.4 ± 0.02, ratio 0.55 ± 0.03; G = 55 ± 55·√(0.05² + (0.03/0.55)²).
+        let a = &rows[0];
+        assert!((a.speed_over_c_r.0 - 0.4).abs() < 1e-12 && (a.ratio.1 - 0.03).abs() < 1e-12);
+        assert!((a.g_idc.0 - 55.0).abs() < 1e-9);
+        assert!((a.g_idc.1 - 55.0 * (0.0025f64 + (0.03f64 / 0.55).powi(2)).sqrt()).abs() < 1e-9);
+        // b: G_I0 = 50 ± 5, ratio at 0.2 = 0.8 → 40 ± 4.
+        let b = &rows[1];
+        assert!((b.g_i0.0 - 50.0).abs() < 1e-9 && (b.g_idc.0 - 40.0).abs() < 1e-9 && (b.g_idc.1 - 4.0).abs() < 1e-9);
+        std::fs::write(dir.join("bad.csv"), "name,thickness_ratio,speed_over_c_R,G_I0_J_m2\nc,0.08,0.9,10\n").unwrap();
+        assert!(correct(&dir.join("bad.csv"), &curve()).unwrap_err().contains("bad.csv:2: speed v/c_R = 0.9000 lies outside"));
+        std::fs::remove_dir_all(dir).unwrap();
+    }
+}
