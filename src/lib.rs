@@ -9,6 +9,7 @@ pub mod dem;
 pub mod fracture;
 pub mod geometry;
 pub mod material;
+pub mod report;
 pub mod scene;
 pub mod sweep;
 pub mod output;

@@ -1,4 +1,4 @@
-//! The `shellcrack` command line: view (default), run, build, calibrate, sweep, correct, check, bench.
+//! The `shellcrack` command line: view (default), run, build, calibrate, sweep, correct, report, check, bench.
 
 use clap::{Parser, Subcommand};
 use shellcrack::app::{HeadlessOptions, run_headless};
@@ -101,6 +101,18 @@ enum Command {
         #[arg(long)]
         out: Option<PathBuf>,
     },
+    /// Run a validation report and write its table (Markdown), numbers (CSV) and plot (PNG).
+    Report {
+        /// which report
+        #[arg(value_enum)]
+        which: ReportKind,
+        /// output directory
+        #[arg(long)]
+        out: PathBuf,
+        /// a smaller, faster version (minutes)
+        #[arg(long)]
+        quick: bool,
+    },
     /// Validate a scene and print what it builds, without running it.
     Check {
         /// scene file (.ron)
@@ -121,6 +133,13 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+}
+
+/// Reports.
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum ReportKind {
+    /// the plate crack validation: G_ID/G_I0 against 1 − v/c_R (fracture.md, fracture_plate.csv, fracture_plate.png)
+    Fracture,
 }
 
 /// Exit codes: 1 other failure, 2 bad input, 3 the simulation blew up.
@@ -196,6 +215,13 @@ fn main() -> ExitCode {
             ExitCode::SUCCESS
         }
         Command::Calibrate { scene, set, out } => calibrate(scene, set, out),
+        Command::Report { which: ReportKind::Fracture, out, quick } => match shellcrack::report::report_fracture(&out, quick, &|line| eprintln!("{line}")) {
+            Ok(_) => {
+                println!("fracture report in {}", out.join("fracture.md").display());
+                ExitCode::SUCCESS
+            }
+            Err(e) => fail(1, e),
+        },
         Command::Correct { tests, curves, out } => {
             let mut points = Vec::new();
             for dir in &curves {
