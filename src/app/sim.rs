@@ -46,10 +46,10 @@ impl VtkRecorder {
 
     /// Writes the frame of the world's current step (once per step) and the collection.
     pub fn frame(&mut self, w: &World) {
-        if self.error.is_some() || self.frames.last().is_some_and(|f| f.1.contains(&format!("{:08}", w.step))) {
+        let name = format!("states/state_{:08}.vtu", w.step);
+        if self.error.is_some() || self.frames.last().is_some_and(|f| f.1 == name) {
             return;
         }
-        let name = format!("states/state_{:08}.vtu", w.step);
         let r = std::fs::create_dir_all(self.dir.join("states"))
             .and_then(|_| crate::output::vtk::write_state_vtu(&self.dir.join(&name), w))
             .and_then(|_| {
@@ -71,7 +71,7 @@ pub struct Simulation {
     pub playback: Playback,
     /// the loading programme
     pub program: Program,
-    /// keep stepping (undamped... with the scene's damping) after the programme ends
+    /// keep stepping (a free run with the scene's damping) after the programme ends
     pub open_ended: bool,
     /// stop after this many steps (None: the programme decides)
     pub target_steps: Option<u64>,
@@ -139,6 +139,17 @@ impl Simulation {
         }
     }
 
+    /// Lets the programme end or start stages (see `Program::prepare`); a row marks any
+    /// change. Returns the steps the current dynamic stage still wants.
+    fn prepare_stage(&mut self) -> Option<u64> {
+        let stage = self.program.current;
+        let want = self.program.prepare(&mut self.world);
+        if self.program.current != stage {
+            self.record();
+        }
+        want
+    }
+
     /// Runs up to `n` steps, recording at every multiple of `record_every`.
     pub fn advance(&mut self, mut n: u64) {
         if let Some(t) = self.target_steps {
@@ -146,13 +157,7 @@ impl Simulation {
         }
         let start = std::time::Instant::now();
         while n > 0 && self.world.status() == &Status::Running {
-            let stage = self.program.current;
-            let want = self.program.prepare(&mut self.world);
-            if self.program.current != stage {
-                // A stage ended or an instantaneous one ran: a row marks it.
-                self.record();
-            }
-            let want = match want {
+            let want = match self.prepare_stage() {
                 Some(k) => k,
                 None if self.program.finished() && self.open_ended => u64::MAX,
                 None => break,
@@ -178,11 +183,7 @@ impl Simulation {
         }
         // Instantaneous stages at the end of the programme.
         if self.world.status() == &Status::Running && !self.program.finished() {
-            let stage = self.program.current;
-            self.program.prepare(&mut self.world);
-            if self.program.current != stage {
-                self.record();
-            }
+            self.prepare_stage();
         }
         self.step_wall_s += start.elapsed().as_secs_f64();
     }

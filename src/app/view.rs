@@ -541,7 +541,7 @@ fn screenshot_plan(mut commands: Commands, mut plan: ResMut<ScreenshotPlan>, cap
         let (n, ms) = (timer.frames.max(1), 1e3 * timer.seconds / timer.frames.max(1) as f64);
         println!("CPU time per frame outside the DEM step (element and beam sync, UI; main world only): {ms:.2} ms, mean over {n} frames");
         if let Some(c) = &sim.world.crack {
-            let released = c.beams.iter().filter(|&&b| sim.world.beams.factor[b as usize] == 0.0).count();
+            let released = c.released(&sim.world.beams);
             println!("crack: step {}, a = {:.3e} m per front, {released} of {} path beams released", sim.world.step, c.length, c.beams.len());
         }
         exit.write(AppExit::Success);
@@ -743,7 +743,7 @@ fn crack_controls(ui: &mut egui::Ui, sim: &mut Simulation, state: &SceneState, o
         ui.add(egui::Slider::new(&mut v, 1.0..=5000.0).logarithmic(true).text("crack speed [m/s]"));
         crack.speed = v;
     }
-    let released = crack.beams.iter().filter(|&&b| sim.world.beams.factor[b as usize] == 0.0).count();
+    let released = crack.released(&sim.world.beams);
     // Live G_ID: dD/dA over the last fifth of the crack's history.
     let h = &crack.history;
     let g = (h.len() > 10).then(|| {

@@ -184,6 +184,11 @@ impl Crack {
         self.thickness * self.front_count() * (length.min(end) - self.initial_length)
     }
 
+    /// Path beams fully released (factor 0) in `beams`.
+    pub fn released(&self, beams: &BeamSet) -> usize {
+        self.beams.iter().filter(|&&b| beams.factor[b as usize] == 0.0).count()
+    }
+
     /// The release factor of path beam `n` (position in `beams`) at crack length `a` [m].
     pub fn factor(&self, n: usize, a: f64) -> f64 {
         release_factor(self.coordinate[n], a, self.release_length, self.exponent)

@@ -113,8 +113,8 @@ impl World {
     }
 
     /// Per element, the 3×3 translational and rotational diagonal blocks of the stiffness
-    /// (beams and platen springs), restricted to the free dofs.
-    fn stiffness_blocks(&self) -> Vec<[DMat3; 2]> {
+    /// (beams and platen springs), restricted to the free dofs of `mask`.
+    fn stiffness_blocks(&self, mask: &Dofs) -> Vec<[DMat3; 2]> {
         let (e, b) = (&self.elements, &self.beams);
         let mut blocks = vec![[DMat3::ZERO; 2]; e.len()];
         for k in 0..b.len() {
@@ -144,8 +144,7 @@ impl World {
                 }
             }
         }
-        let mask = self.dof_masks();
-        for (bl, m) in blocks.iter_mut().zip(&mask) {
+        for (bl, m) in blocks.iter_mut().zip(mask) {
             for r in 0..2 {
                 let dm = DMat3::from_diagonal(m[r]);
                 bl[r] = dm * bl[r] * dm;
@@ -234,7 +233,7 @@ impl World {
         // stagnation (a non-smooth contact set, a mechanism): stop there.
         let mut trail: Vec<f64> = vec![res];
         while res > tol * scale && evaluations < max_evaluations && scale > 0.0 {
-            let blocks = self.stiffness_blocks();
+            let blocks = self.stiffness_blocks(&mask);
             let shifted: Vec<[DMat3; 2]> = blocks.iter().map(|b| [b[0] * (1.0 + mu), b[1] * (1.0 + mu)]).collect();
             let pre = Self::block_inverse(&shifted, &mask);
             let precondition = |r: &Dofs| -> Dofs {
@@ -352,7 +351,7 @@ mod tests {
     use super::*;
     use crate::dem::{BeamMaterial, BeamSet, ElementSet};
 
-    /// A cantilever of 11 elements along x, clamped at x = 0, tip pushed down by a platen.
+    /// A cantilever of 11 elements along x, clamped at x = 0.
     fn cantilever() -> World {
         let mut e = ElementSet::default();
         for k in 0..11 {

@@ -521,10 +521,8 @@ fn release_to(c: &Crack, beams: &mut BeamSet, e: &ElementSet, range: std::ops::R
         let new = c.factor(n, c.length);
         let old = beams.factor[b];
         if new != old {
-            let (i, j) = (beams.i[b] as usize, beams.j[b] as usize);
             let at = |k: usize| (e.position[k] - back * e.velocity[k], rotate(e.orientation[k], e.angular_velocity[k], -back));
-            let ((xi, qi), (xj, qj)) = (at(i), at(j));
-            let u = beam_load(xi, xj, qi * beams.rest_i[b], qj * beams.rest_j[b], &beams.stiffness[b]).energy.total();
+            let u = intact_load_with(beams, b, at).energy.total();
             removed += u * (old - new);
             beams.factor[b] = new;
         }
@@ -630,8 +628,14 @@ fn beam_load_at(e: &ElementSet, b: &BeamSet, k: usize) -> BeamLoad {
 /// The load of beam `k` as if it were intact (release factor 1).
 #[inline]
 fn intact_load_at(e: &ElementSet, b: &BeamSet, k: usize) -> BeamLoad {
-    let (i, j) = (b.i[k] as usize, b.j[k] as usize);
-    beam_load(e.position[i], e.position[j], e.orientation[i] * b.rest_i[k], e.orientation[j] * b.rest_j[k], &b.stiffness[k])
+    intact_load_with(b, k, |n| (e.position[n], e.orientation[n]))
+}
+
+/// The intact load of beam `k` with its end elements' (position, orientation) from `state`.
+#[inline]
+fn intact_load_with(b: &BeamSet, k: usize, state: impl Fn(usize) -> (DVec3, DQuat)) -> BeamLoad {
+    let ((xi, qi), (xj, qj)) = (state(b.i[k] as usize), state(b.j[k] as usize));
+    beam_load(xi, xj, qi * b.rest_i[k], qj * b.rest_j[k], &b.stiffness[k])
 }
 
 /// Applies the decay factor `c` to `v` and `ω`; returns the kinetic energy removed [J].
