@@ -140,6 +140,8 @@ enum Command {
 enum ReportKind {
     /// the plate crack validation: G_ID/G_I0 against 1 − v/c_R (fracture.md, fracture_plate.csv, fracture_plate.png)
     Fracture,
+    /// the elastic validations (plate, bar, sphere) at several resolutions: error against wall time (elastic.md, elastic.csv, elastic.png)
+    Elastic,
 }
 
 /// Exit codes: 1 other failure, 2 bad input, 3 the simulation blew up.
@@ -218,6 +220,16 @@ fn main() -> ExitCode {
         Command::Report { which: ReportKind::Fracture, out, quick } => match shellcrack::report::report_fracture(&out, quick, &|line| eprintln!("{line}")) {
             Ok(_) => {
                 println!("fracture report in {}", out.join("fracture.md").display());
+                ExitCode::SUCCESS
+            }
+            Err(e) => fail(1, e),
+        },
+        Command::Report { which: ReportKind::Elastic, out, quick } => match shellcrack::report::elastic::report_elastic(&out, quick, &|line| eprintln!("{line}")) {
+            Ok((_, failed)) => {
+                if !failed.is_empty() {
+                    eprintln!("warning: {} run(s) did not finish; the report lists them and why", failed.len());
+                }
+                println!("elastic report in {}", out.join("elastic.md").display());
                 ExitCode::SUCCESS
             }
             Err(e) => fail(1, e),

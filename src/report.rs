@@ -4,11 +4,24 @@
 
 use crate::app::{HeadlessOptions, run_headless};
 use crate::scene::{build_scene, parse_scene};
+pub mod elastic;
+
 use plotters::prelude::*;
 use std::path::Path;
 
 /// The plate crack scene the report runs (the shipped `scenes/plate_crack.ron`).
 const PLATE_SCENE: &str = include_str!("../scenes/plate_crack.ron");
+
+/// How a series is drawn.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Style {
+    /// markers only
+    Markers,
+    /// a line only
+    Line,
+    /// a line through markers
+    LineMarkers,
+}
 
 /// One series of a plot.
 pub struct Series<'a> {
@@ -16,8 +29,8 @@ pub struct Series<'a> {
     pub name: &'a str,
     /// points (x, y)
     pub points: Vec<(f64, f64)>,
-    /// draw markers (true) or a line (false)
-    pub markers: bool,
+    /// how the points are drawn
+    pub style: Style,
     /// colour
     pub colour: RGBColor,
 }
@@ -43,21 +56,30 @@ pub fn plot_png(path: &Path, title: &str, x_label: &str, y_label: &str, x: (f64,
     chart.configure_mesh().x_desc(x_label).y_desc(y_label).label_style(("sans-serif", 18)).draw().map_err(|e| err(&e))?;
     for s in series {
         let c = s.colour;
-        if s.markers {
-            chart
-                .draw_series(s.points.iter().map(|&p| Circle::new(p, 6, c.filled())))
-                .map_err(|e| err(&e))?
-                .label(s.name)
-                .legend(move |(a, b)| Circle::new((a + 10, b), 6, c.filled()));
-        } else {
-            chart
-                .draw_series(LineSeries::new(s.points.iter().copied(), c.stroke_width(3)))
-                .map_err(|e| err(&e))?
-                .label(s.name)
-                .legend(move |(a, b)| PathElement::new(vec![(a, b), (a + 20, b)], c.stroke_width(3)));
+        if s.style != Style::Markers {
+            chart.draw_series(LineSeries::new(s.points.iter().copied(), c.stroke_width(3))).map_err(|e| err(&e))?;
         }
+        if s.style != Style::Line {
+            chart.draw_series(s.points.iter().map(|&p| Circle::new(p, 6, c.filled()))).map_err(|e| err(&e))?;
+        }
+        // The legend entry: an empty series that carries the label; its sample is a line
+        // (transparent for markers only) and a marker (of size 0 for a line only).
+        let line = if s.style == Style::Markers { c.mix(0.0) } else { c.mix(1.0) };
+        let size = if s.style == Style::Line { 0 } else { 6 };
+        chart
+            .draw_series(std::iter::empty::<Circle<(f64, f64), i32>>())
+            .map_err(|e| err(&e))?
+            .label(s.name)
+            .legend(move |(a, b)| EmptyElement::at((a, b)) + PathElement::new(vec![(0, 0), (20, 0)], line.stroke_width(3)) + Circle::new((10, 0), size, c.filled()));
     }
-    chart.configure_series_labels().background_style(WHITE.mix(0.8)).border_style(BLACK).label_font(("sans-serif", 18)).draw().map_err(|e| err(&e))?;
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::LowerLeft)
+        .background_style(WHITE.mix(0.8))
+        .border_style(BLACK)
+        .label_font(("sans-serif", 18))
+        .draw()
+        .map_err(|e| err(&e))?;
     root.present().map_err(|e| err(&e))
 }
 
@@ -147,8 +169,8 @@ pub fn report_fracture(dir: &Path, quick: bool, progress: &dyn Fn(&str)) -> Resu
     std::fs::write(dir.join("fracture_plate.csv"), csv).map_err(|e| e.to_string())?;
     std::fs::write(dir.join("fracture.md"), md).map_err(|e| e.to_string())?;
     let series = [
-        Series { name: "1 − v/c_R (Freund)", points: vec![(0.0, 1.0), (1.0, 0.0)], markers: false, colour: RGBColor(80, 80, 80) },
-        Series { name: "DEM plate", points: pts.iter().map(|p| (p.speed_over_c_r, p.ratio)).collect(), markers: true, colour: RGBColor(59, 82, 139) },
+        Series { name: "1 − v/c_R (Freund)", points: vec![(0.0, 1.0), (1.0, 0.0)], style: Style::Line, colour: RGBColor(80, 80, 80) },
+        Series { name: "DEM plate", points: pts.iter().map(|p| (p.speed_over_c_r, p.ratio)).collect(), style: Style::Markers, colour: RGBColor(59, 82, 139) },
     ];
     plot_png(&dir.join("fracture_plate.png"), "Edge crack in a plate: dynamic correction ratio", "v / c_R", "G_ID / G_I0", (0.0, 1.0), (0.0, 1.1), &series)?;
     Ok(pts)

@@ -1,0 +1,31 @@
+//! One case of `report elastic` (physics.md §8), printed: for trying a resolution or a time
+//! step without running the whole report.
+//!
+//! `cargo run --release --no-default-features --example elastic_case -- CASE N [SAFETY]` with
+//! CASE one of `clamped`, `simple` (circular plates), `bar`, `sphere` (rigid caps),
+//! `platens` (sphere between platens); N elements through the thickness (across the bar);
+//! SAFETY: damped relaxation (the bar: the explicit run) at that time-step safety factor
+//! instead of the static solver.
+use shellcrack::report::elastic::{Method, Support, bar_case, plate_case, sphere_case, sphere_platens_case};
+fn main() {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let case = args.first().map_or("clamped", String::as_str);
+    let n = args.get(1).and_then(|s| s.parse().ok()).unwrap_or(2.0);
+    let safety: Option<f64> = args.get(2).and_then(|s| s.parse().ok());
+    let method = safety.map_or(Method::Static, Method::Relax);
+    let r = match case {
+        "clamped" => plate_case(Support::Clamped, n, method, 1),
+        "simple" => plate_case(Support::SimplySupported, n, method, 1),
+        "bar" => bar_case(n, safety.unwrap_or(0.3), 1),
+        "sphere" => sphere_case(n, method, 1),
+        "platens" => sphere_platens_case(n, method, 1),
+        other => Err(format!("unknown case {other}: clamped, simple, bar, sphere or platens")),
+    };
+    match r {
+        Ok(r) => println!("{r:#?}"),
+        Err(e) => {
+            eprintln!("error: {e}");
+            std::process::exit(1);
+        }
+    }
+}

@@ -1,0 +1,761 @@
+//! `report elastic`: the elastic validations of physics.md §8 (a circular plate under a central
+//! load, a pulse in a long bar, the hollow sphere pushed at its poles by rigid caps and
+//! between platens) at several resolutions and time steps, each against its analytic value,
+//! with the wall time it took.
+//!
+//! Every case measures the lattice's own E and ν by tension tests on its packing recipe
+//! (`measured_material`), so the analytic values use the moduli the lattice really has.
+
+use crate::dem::{Motion, World};
+use crate::report::{Series, Style, plot_png};
+use crate::scene::build::{MaterialReport, measured_material, packing_recipe};
+use crate::scene::{build_scene, parse_scene};
+use plotters::style::RGBColor;
+use std::f64::consts::PI;
+use std::path::Path;
+use std::time::Instant;
+
+/// Young's modulus of the beams in every case [Pa].
+const BEAM_YOUNG: f64 = 4.5e9;
+/// Density [kg/m³].
+const DENSITY: f64 = 2150.0;
+/// Delaunay gap of every case [-] (the packing default).
+const GAP: f64 = 0.15;
+/// Static tolerance: ‖unbalanced load‖ / ‖beam forces‖ [-].
+const STATIC_TOL: f64 = 1e-7;
+
+/// How the equilibrium of a stiffness case is found.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Method {
+    /// Newton–CG static solver (no time step)
+    Static,
+    /// damped explicit dynamics at this time-step safety factor, until the largest free force
+    /// is 1e-4 of the largest reaction (between platens: of the force Reissner expects)
+    Relax(f64),
+}
+
+/// The edge of the circular plate.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Support {
+    /// rim held in position and rotation
+    Clamped,
+    /// rim held in z only
+    SimplySupported,
+}
+
+/// One run of one validation case.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct CaseResult {
+    /// case name (`plate_clamped`, `plate_simply_supported`, `bar_pulse`, `sphere_rt080`)
+    pub case: String,
+    /// what is compared, with its unit
+    pub quantity: &'static str,
+    /// elements through the thickness (plate, shell) or the width (bar) [-]
+    pub through: f64,
+    /// `static`, or `relax` / `explicit` at `safety`
+    pub method: &'static str,
+    /// time-step safety factor (None for the static solver) [-]
+    pub safety: Option<f64>,
+    /// elements
+    pub elements: usize,
+    /// beams
+    pub beams: usize,
+    /// time step (None for the static solver) [s]
+    pub dt: Option<f64>,
+    /// time steps, or force evaluations of the static solver
+    pub steps: u64,
+    /// wall time, building the lattice included [s]
+    pub wall_time_s: f64,
+    /// the lattice's E from tension tests [Pa]
+    pub young: f64,
+    /// the lattice's ν from tension tests [-]
+    pub poisson: f64,
+    /// analytic value
+    pub analytic: f64,
+    /// DEM value
+    pub dem: f64,
+    /// (DEM − analytic) / analytic [-]
+    pub error: f64,
+    /// the bar's own E from a static tension of the same lattice (bar only) [Pa]
+    pub specimen_young: Option<f64>,
+    /// (DEM − √(E_specimen/ρ)) / √(E_specimen/ρ): the dynamics alone (bar only) [-]
+    pub specimen_error: Option<f64>,
+}
+
+/// Kirchhoff stiffness of a circular plate under a central point force [N/m]: `16πD/a²`
+/// clamped, `× (1+ν)/(3+ν)` simply supported, `D = E h³ / (12 (1−ν²))`.
+pub fn kirchhoff_plate_stiffness(young: f64, nu: f64, h: f64, a: f64, support: Support) -> f64 {
+    let d = young * h.powi(3) / (12.0 * (1.0 - nu * nu));
+    let clamped = 16.0 * PI * d / (a * a);
+    match support {
+        Support::Clamped => clamped,
+        Support::SimplySupported => clamped * (1.0 + nu) / (3.0 + nu),
+    }
+}
+
+/// Reissner's point-load stiffness of one pole of a thin spherical shell [N/m]:
+/// `4 E e² / (r_m √(3(1−ν²)))`.
+pub fn reissner_pole_stiffness(young: f64, nu: f64, e: f64, r_m: f64) -> f64 {
+    4.0 * young * e * e / (r_m * (3.0 * (1.0 - nu * nu)).sqrt())
+}
+
+/// A scene from its text, built, with the lattice's measured moduli.
+fn build(text: &str) -> Result<(World, MaterialReport), String> {
+    let loaded = parse_scene(text, Path::new("report_elastic.ron"), &[]).map_err(|e| e.to_string())?;
+    let built = build_scene(&loaded).map_err(|e| e.to_string())?;
+    let recipe = packing_recipe(&loaded.scene, 0.3).ok_or("a packing scene")?;
+    let m = crate::dem::BeamMaterial { young: BEAM_YOUNG, poisson: 0.3, radius_ratio: 0.6 };
+    Ok((built.world, measured_material(&recipe, &m, DENSITY)))
+}
+
+fn material_text() -> String {
+    format!("Beam(young: {BEAM_YOUNG}, poisson: 0.3, radius_ratio: 0.6, density: {DENSITY})")
+}
+
+/// Brings `w` to equilibrium by `method`; returns (steps or evaluations, dt) or an error.
+/// Relaxation runs at damping `rate` [1/s] until `World::residual` is below `relax_tol` (the
+/// largest free force over the largest held reaction, or in newtons when nothing is held).
+fn equilibrate(w: &mut World, method: Method, rate: f64, relax_tol: f64) -> Result<(u64, Option<f64>), String> {
+    match method {
+        Method::Static => {
+            let s = w.solve_static(STATIC_TOL, 200_000);
+            if !s.converged && s.residual > 1e-5 {
+                return Err(format!("static solve stopped at residual {:.1e}", s.residual));
+            }
+            Ok((s.evaluations as u64, None))
+        }
+        Method::Relax(_) => {
+            let r = w.relax(rate, relax_tol, 2_000_000);
+            if !r.converged {
+                return Err(format!("relaxation stopped at residual {:.1e} after {} steps", r.residual, r.steps));
+            }
+            Ok((r.steps, Some(w.dt)))
+        }
+    }
+}
+
+fn method_parts(method: Method) -> (&'static str, Option<f64>, f64) {
+    match method {
+        Method::Static => ("static", None, 0.3),
+        Method::Relax(s) => ("relax", Some(s), s),
+    }
+}
+
+/// The circular plate (radius 10 mm, thickness 0.5 mm, h/a = 0.05) with `n` elements through
+/// its thickness, under a central load spread over radius h/2: the central elements are
+/// pushed down by 1 µm and held in z, the plate starts from the Kirchhoff shape and reaches
+/// equilibrium; the stiffness is their reaction over 1 µm, against Kirchhoff's with Mindlin's
+/// shear deflection added (about 2 % at h/a = 0.05).
+pub fn plate_case(support: Support, n: f64, method: Method, seed: u64) -> Result<CaseResult, String> {
+    let t0 = Instant::now();
+    let (a, h) = (10e-3, 0.5e-3);
+    let (name, safety, s) = method_parts(method);
+    let clamped = support == Support::Clamped;
+    // A clamp is a held annulus h wide outside r = a (holding one ring of elements would
+    // leave the rim free to rotate against a few beams); a simple support is the outer ring
+    // held in z.
+    let packed = if clamped { a + h } else { a };
+    let text = format!(
+        "(version: 1, material: {}, geometry: Packing(domain: Disc(radius: {packed}, thickness: {h}), element: ThroughThickness({n}), seed: {seed}, lattice: Delaunay(gap: {GAP})), time_step: (safety: {s}), run: Steps(1))",
+        material_text()
+    );
+    let (mut w, mat) = build(&text)?;
+    let (young, nu) = (mat.calibrated.young, mat.calibrated.poisson);
+    let rbar = h / (2.0 * n);
+    let w0 = 1e-6;
+    let shape = |r: f64| {
+        let p = (r / a).max(1e-9);
+        if clamped { 1.0 - p * p + 2.0 * p * p * p.ln() } else { 1.0 - p * p }
+    };
+    let mut centre = Vec::new();
+    let e = &mut w.elements;
+    for k in 0..e.len() {
+        let x = e.reference[k];
+        let r = x.truncate().length();
+        if clamped && r > a {
+            e.motion[k] = Motion::Fixed;
+            continue;
+        }
+        if !clamped && r > a - rbar {
+            e.motion[k] = Motion::Slide { axis: 2, velocity: 0.0 };
+            continue;
+        }
+        e.position[k].z -= w0 * shape(r);
+        if r < 0.5 * h {
+            e.motion[k] = Motion::Slide { axis: 2, velocity: 0.0 };
+            centre.push(k);
+        }
+    }
+    w.refresh_motions();
+    w.compute_forces();
+    // Critical damping of the first mode: ω₁ = 10.2/a² √(D/ρh), rate 2ω₁.
+    let d = young * h.powi(3) / (12.0 * (1.0 - nu * nu));
+    let omega1 = 10.2 / (a * a) * (d / (DENSITY * h)).sqrt();
+    let (steps, dt) = equilibrate(&mut w, method, 2.0 * omega1, 1e-4)?;
+    let p: f64 = centre.iter().map(|&k| w.elements.force[k].z).sum();
+    let dem = p / w0;
+    let analytic = mindlin_plate_stiffness(young, nu, h, a, 0.5 * h, support);
+    let case = match support {
+        Support::Clamped => "plate_clamped",
+        Support::SimplySupported => "plate_simply_supported",
+    };
+    Ok(CaseResult {
+        case: case.into(),
+        quantity: "stiffness [N/m]",
+        through: n,
+        method: name,
+        safety,
+        elements: w.elements.len(),
+        beams: w.beams.len(),
+        dt,
+        steps,
+        wall_time_s: t0.elapsed().as_secs_f64(),
+        young,
+        poisson: nu,
+        analytic,
+        dem,
+        error: (dem - analytic) / analytic,
+        specimen_young: None,
+        specimen_error: None,
+    })
+}
+
+/// Stiffness of a circular plate with the transverse shear deflection of Mindlin's theory
+/// added to Kirchhoff's [N/m]: the load spread over radius `c` adds
+/// `w_s = P (1/2 + ln(a/c)) / (2π κ G h)` at the centre, κ = 5/6, G = E/(2(1+ν)), whatever
+/// the support (the shear force is statically determined).
+pub fn mindlin_plate_stiffness(young: f64, nu: f64, h: f64, a: f64, c: f64, support: Support) -> f64 {
+    let g = young / (2.0 * (1.0 + nu));
+    let shear = (0.5 + (a / c).ln()) / (2.0 * PI * 5.0 / 6.0 * g * h);
+    1.0 / (1.0 / kirchhoff_plate_stiffness(young, nu, h, a, support) + shear)
+}
+
+/// The first time the series (t, v) reaches `level`, interpolated linearly between samples [s].
+pub fn crossing_time(t: &[f64], v: &[f64], level: f64) -> Option<f64> {
+    (1..t.len()).find(|&k| v[k] >= level).map(|k| {
+        if v[k - 1] >= level { return t[k - 1]; }
+        t[k - 1] + (t[k] - t[k - 1]) * (level - v[k - 1]) / (v[k] - v[k - 1])
+    })
+}
+
+/// Young's modulus of a bar along x from a static tension of the lattice `w` itself [Pa]: a
+/// strain of 1e-4, the ends (within `grip` of x = 0 and x = `length`) in sliding grips, the
+/// far grip's reaction over the cross-section `area` [m²].
+pub fn axial_modulus(w: &World, length: f64, grip: f64, area: f64) -> Result<f64, String> {
+    let mut w = w.clone();
+    let strain = 1e-4;
+    let e = &mut w.elements;
+    for k in 0..e.len() {
+        let x = e.reference[k].x;
+        e.position[k].x = x * (1.0 + strain);
+        e.velocity[k] = glam::DVec3::ZERO;
+        e.motion[k] = if x <= grip || x >= length - grip { Motion::Slide { axis: 0, velocity: 0.0 } } else { Motion::Free };
+    }
+    w.refresh_motions();
+    let s = w.solve_static(1e-9, 100_000);
+    if !s.converged && s.residual > 1e-6 {
+        return Err(format!("the bar's tension solve stopped at residual {:.1e}", s.residual));
+    }
+    let e = &w.elements;
+    let f: f64 = (0..e.len()).filter(|&k| e.reference[k].x >= length - grip).map(|k| -e.force[k].x).sum();
+    Ok(f / area / strain)
+}
+
+/// A longitudinal pulse in a bar (40 × 2 × 2 mm, `n` elements across its width) at time-step
+/// safety `safety`: one end is set moving at 0.01 m/s along the bar (a velocity step), and the
+/// front's speed is measured between stations at a quarter and at half the length, from the
+/// times the stations' mean axial velocity reaches half the step; against `√(E/ρ)`, and against
+/// `√(E_bar/ρ)` with the bar's own static modulus, which separates the dynamics from the
+/// softness of a thin lattice.
+pub fn bar_case(n: f64, safety: f64, seed: u64) -> Result<CaseResult, String> {
+    let t0 = Instant::now();
+    let (l, b) = (40e-3, 2e-3);
+    let rbar = b / (2.0 * n);
+    let v0 = 0.01;
+    let text = format!(
+        "(version: 1, material: {}, geometry: Packing(domain: Box(size: ({l}, {b}, {b})), element: ThroughThickness({n}), seed: {seed}, lattice: Delaunay(gap: {GAP})),
+          groups: [(region: Slab(axis: X, min: -1.0, max: {}), motion: Velocity(({v0}, 0.0, 0.0)))],
+          time_step: (safety: {safety}), run: Steps(1))",
+        material_text(),
+        2.0 * rbar
+    );
+    let (mut w, mat) = build(&text)?;
+    let c_bar = mat.wave_speeds.c_bar;
+    // A bar only two elements across may hold a floppy element that a static tension cannot
+    // settle: its own modulus is then not known, and the front speed still is.
+    let own = axial_modulus(&w, l, rbar, b * b).ok();
+    let stations = [0.25 * l, 0.5 * l];
+    let members: Vec<Vec<usize>> = stations.iter().map(|&x| (0..w.elements.len()).filter(|&k| (w.elements.reference[k].x - x).abs() < rbar).collect()).collect();
+    if members.iter().any(|m| m.is_empty()) {
+        return Err("a bar station holds no element".into());
+    }
+    // Until the front has passed the far station (its first crossing comes before the
+    // reflection from the free end, which returns there at 1.5 L / c), at most 4 L / c_bar.
+    let (mut times, mut series) = (vec![0.0], vec![vec![0.0], vec![0.0]]);
+    let mut crossed = [None, None];
+    while crossed[1].is_none() && w.time < 4.0 * l / c_bar && w.step_once() {
+        times.push(w.time);
+        for ((s, m), c) in series.iter_mut().zip(&members).zip(crossed.iter_mut()) {
+            s.push(m.iter().map(|&k| w.elements.velocity[k].x).sum::<f64>() / m.len() as f64);
+            if c.is_none() {
+                *c = crossing_time(&times, s, 0.5 * v0);
+            }
+        }
+    }
+    let (Some(t1), Some(t2)) = (crossed[0], crossed[1]) else {
+        return Err(format!("the front did not reach the stations by {:.3e} s", w.time));
+    };
+    let dem = (stations[1] - stations[0]) / (t2 - t1);
+    Ok(CaseResult {
+        case: "bar_pulse".into(),
+        quantity: "front speed [m/s]",
+        through: n,
+        method: "explicit",
+        safety: Some(safety),
+        elements: w.elements.len(),
+        beams: w.beams.len(),
+        dt: Some(w.dt),
+        steps: w.step,
+        wall_time_s: t0.elapsed().as_secs_f64(),
+        young: mat.calibrated.young,
+        poisson: mat.calibrated.poisson,
+        analytic: c_bar,
+        dem,
+        error: (dem - c_bar) / c_bar,
+        specimen_young: own,
+        specimen_error: own.map(|e| (dem - (e / DENSITY).sqrt()) / (e / DENSITY).sqrt()),
+    })
+}
+
+/// The validation sphere: outer radius [m] and Rt = e / r_m [-].
+const SPHERE: (f64, f64) = (14.85e-3, 0.08);
+
+/// Mid-surface radius r_m and wall thickness e of a sphere of outer radius `r_ext` and
+/// Rt = e / r_m [m]: `r_ext = r_m + e/2`.
+pub fn shell_dimensions(r_ext: f64, rt: f64) -> (f64, f64) {
+    let r_m = r_ext / (1.0 + rt / 2.0);
+    (r_m, rt * r_m)
+}
+
+/// An estimate of the transverse-shear compliance that Reissner's thin-shell stiffness leaves
+/// out, relative to it [-]: the plate's `(1/2 + ln(l/c)) / (2π κ G e)` over the bending length
+/// `l = √(r_m e) / (3(1−ν²))^¼` of the shell, for a load over radius `c`.
+pub fn shell_shear_ratio(young: f64, nu: f64, e: f64, r_m: f64, c: f64) -> f64 {
+    let g = young / (2.0 * (1.0 + nu));
+    let l = (r_m * e).sqrt() / (3.0 * (1.0 - nu * nu)).powf(0.25);
+    (0.5 + (l / c).ln()) / (2.0 * PI * 5.0 / 6.0 * g * e) * reissner_pole_stiffness(young, nu, e, r_m)
+}
+
+/// The Rt = 0.08 hollow sphere (r_ext = 14.85 mm) with `n` elements through its wall, its
+/// poles pushed together by rigid caps: the elements within e/2 of the axis at each pole are
+/// moved 0.5 µm towards the centre and held along the axis; after equilibrium the stiffness
+/// is the caps' reaction over the 1 µm approach, against Reissner's two poles in series,
+/// `K_pole / 2` (the load spread over the same patch radius e/2 as the plate's).
+pub fn sphere_case(n: f64, method: Method, seed: u64) -> Result<CaseResult, String> {
+    let t0 = Instant::now();
+    let (r_ext, rt) = SPHERE;
+    let (name, safety, s) = method_parts(method);
+    let text = format!(
+        "(version: 1, material: {}, geometry: Packing(domain: HollowSphere(outer_radius: {r_ext}, shell: Ratio({rt})), element: ThroughThickness({n}), seed: {seed}, lattice: Delaunay(gap: {GAP})), time_step: (safety: {s}), run: Steps(1))",
+        material_text()
+    );
+    let (mut w, mat) = build(&text)?;
+    let (young, nu) = (mat.calibrated.young, mat.calibrated.poisson);
+    let (r_m, e_wall) = shell_dimensions(r_ext, rt);
+    let delta = 1e-6;
+    let mut top = Vec::new();
+    let e = &mut w.elements;
+    for k in 0..e.len() {
+        let x = e.reference[k];
+        if x.truncate().length() < 0.5 * e_wall {
+            e.position[k].z -= 0.5 * delta * x.z.signum();
+            e.motion[k] = Motion::Slide { axis: 2, velocity: 0.0 };
+            if x.z > 0.0 {
+                top.push(k);
+            }
+        }
+    }
+    if top.is_empty() {
+        return Err("no element at the pole".into());
+    }
+    w.refresh_motions();
+    w.compute_forces();
+    // The lowest shell modes are near the membrane frequency c/r_m: damp at twice that.
+    let rate = 2.0 * mat.wave_speeds.c_bar / r_m;
+    let (steps, dt) = equilibrate(&mut w, method, rate, 1e-4)?;
+    let p: f64 = top.iter().map(|&k| w.elements.force[k].z).sum();
+    let dem = p / delta;
+    let analytic = 0.5 * reissner_pole_stiffness(young, nu, e_wall, r_m);
+    Ok(CaseResult {
+        case: "sphere_rt080".into(),
+        quantity: "stiffness [N/m]",
+        through: n,
+        method: name,
+        safety,
+        elements: w.elements.len(),
+        beams: w.beams.len(),
+        dt,
+        steps,
+        wall_time_s: t0.elapsed().as_secs_f64(),
+        young,
+        poisson: nu,
+        analytic,
+        dem,
+        error: (dem - analytic) / analytic,
+        specimen_young: None,
+        specimen_error: None,
+    })
+}
+
+/// Penalty stiffness of the platens of the sphere case [N/m]: about a hundred times the
+/// stiffness of one beam, so that the contact spring adds little to the compliance.
+const PLATEN_STIFFNESS: f64 = 1e8;
+
+/// The same sphere squeezed between two rigid frictionless platens (penalty contact,
+/// `PLATEN_STIFFNESS`): both platens placed touching it, then each moved 0.5 µm towards the
+/// centre and held; after equilibrium the stiffness is the platen force (the readout of
+/// physics.md §5) over their 1 µm approach, against Reissner's two poles in series. Unlike the
+/// caps, this includes the local indentation under the contacts.
+pub fn sphere_platens_case(n: f64, method: Method, seed: u64) -> Result<CaseResult, String> {
+    let t0 = Instant::now();
+    let (r_ext, rt) = SPHERE;
+    let (name, safety, s) = method_parts(method);
+    let platen = |z: f64| format!("(point: (0.0, 0.0, {z}), normal: (0.0, 0.0, {}), velocity: (0.0, 0.0, 0.0), stiffness: {PLATEN_STIFFNESS}, touch: true)", -z.signum());
+    let text = format!(
+        "(version: 1, material: {}, geometry: Packing(domain: HollowSphere(outer_radius: {r_ext}, shell: Ratio({rt})), element: ThroughThickness({n}), seed: {seed}, lattice: Delaunay(gap: {GAP})), platens: [{}, {}], time_step: (safety: {s}), run: Steps(1))",
+        material_text(),
+        platen(r_ext),
+        platen(-r_ext)
+    );
+    let (mut w, mat) = build(&text)?;
+    let (young, nu) = (mat.calibrated.young, mat.calibrated.poisson);
+    let (r_m, e_wall) = shell_dimensions(r_ext, rt);
+    let delta = 1e-6;
+    for p in &mut w.platens {
+        p.origin += 0.5 * delta * p.normal;
+    }
+    w.compute_forces();
+    let rate = 2.0 * mat.wave_speeds.c_bar / r_m;
+    let analytic = 0.5 * reissner_pole_stiffness(young, nu, e_wall, r_m);
+    // Nothing is held: the relaxation's residual is the largest free force [N], here 1e-4 of
+    // the force Reissner expects.
+    let (steps, dt) = equilibrate(&mut w, method, rate, 1e-4 * analytic * delta)?;
+    let f = 0.5 * (w.platen_force[0].length() + w.platen_force[1].length());
+    let dem = f / delta;
+    Ok(CaseResult {
+        case: "sphere_rt080_platens".into(),
+        quantity: "stiffness [N/m]",
+        through: n,
+        method: name,
+        safety,
+        elements: w.elements.len(),
+        beams: w.beams.len(),
+        dt,
+        steps,
+        wall_time_s: t0.elapsed().as_secs_f64(),
+        young,
+        poisson: nu,
+        analytic,
+        dem,
+        error: (dem - analytic) / analytic,
+        specimen_young: None,
+        specimen_error: None,
+    })
+}
+
+/// One planned run of the report.
+#[derive(Clone, Copy, Debug)]
+enum Plan {
+    Plate(Support, f64, Method),
+    Bar(f64, f64),
+    Sphere(f64, Method),
+    SpherePlatens(f64, Method),
+}
+
+impl Plan {
+    fn run(self) -> Result<CaseResult, String> {
+        match self {
+            Plan::Plate(s, n, m) => plate_case(s, n, m, 1),
+            Plan::Bar(n, safety) => bar_case(n, safety, 1),
+            Plan::Sphere(n, m) => sphere_case(n, m, 1),
+            Plan::SpherePlatens(n, m) => sphere_platens_case(n, m, 1),
+        }
+    }
+
+    fn label(self) -> String {
+        let m = |m: Method| match m {
+            Method::Static => "static".to_string(),
+            Method::Relax(s) => format!("relax, safety {s}"),
+        };
+        match self {
+            Plan::Plate(s, n, me) => format!("plate {s:?}, {n} through, {}", m(me)),
+            Plan::Bar(n, s) => format!("bar, {n} across, safety {s}"),
+            Plan::Sphere(n, me) => format!("sphere Rt 0.08, {n} through, {}", m(me)),
+            Plan::SpherePlatens(n, me) => format!("sphere Rt 0.08 between platens, {n} through, {}", m(me)),
+        }
+    }
+}
+
+/// The runs of the report: the quick one (under 3 minutes here) or the full one.
+fn plans(quick: bool) -> Vec<Plan> {
+    use Method::{Relax, Static};
+    use Support::{Clamped, SimplySupported};
+    let mut p = Vec::new();
+    let through: &[f64] = if quick { &[1.0, 2.0, 3.0] } else { &[1.0, 2.0, 3.0, 4.0] };
+    for &n in through {
+        p.push(Plan::Plate(Clamped, n, Static));
+    }
+    for &n in if quick { &[1.0][..] } else { &[1.0, 2.0][..] } {
+        for s in [0.3, 0.9] {
+            p.push(Plan::Plate(Clamped, n, Relax(s)));
+        }
+    }
+    if !quick {
+        for n in [1.0, 2.0, 3.0] {
+            p.push(Plan::Plate(SimplySupported, n, Static));
+        }
+    }
+    for &n in if quick { &[3.0, 4.0][..] } else { &[2.0, 3.0, 4.0, 6.0, 8.0][..] } {
+        for s in [0.3, 0.9] {
+            p.push(Plan::Bar(n, s));
+        }
+    }
+    for &n in if quick { &[2.0][..] } else { &[1.0, 2.0, 3.0, 4.0][..] } {
+        p.push(Plan::Sphere(n, Static));
+    }
+    // Between platens by relaxation (the static solver creeps on a changing contact set).
+    if !quick {
+        for n in [1.0, 2.0] {
+            for s in [0.3, 0.9] {
+                p.push(Plan::SpherePlatens(n, Relax(s)));
+            }
+        }
+    }
+    p
+}
+
+/// A run that failed: what it was and why.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Failed {
+    /// the run
+    pub label: String,
+    /// why
+    pub reason: String,
+}
+
+/// Runs the elastic report and writes `elastic.md`, `elastic.csv` and `elastic.png` into
+/// `dir`; returns the runs that finished and those that did not.
+pub fn report_elastic(dir: &Path, quick: bool, progress: &dyn Fn(&str)) -> Result<(Vec<CaseResult>, Vec<Failed>), String> {
+    std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    let t = Instant::now();
+    let plan = plans(quick);
+    let (mut done, mut failed) = (Vec::new(), Vec::new());
+    for (k, p) in plan.iter().enumerate() {
+        match p.run() {
+            Ok(r) => {
+                progress(&format!("[{}/{}] {}: error {:+.1} % in {:.1} s", k + 1, plan.len(), p.label(), 100.0 * r.error, r.wall_time_s));
+                done.push(r);
+            }
+            Err(reason) => {
+                progress(&format!("[{}/{}] {}: failed: {reason}", k + 1, plan.len(), p.label()));
+                failed.push(Failed { label: p.label(), reason });
+            }
+        }
+    }
+    let total = t.elapsed().as_secs_f64();
+    write_csv(&dir.join("elastic.csv"), &done)?;
+    std::fs::write(dir.join("elastic.md"), markdown(&done, &failed, quick, total)).map_err(|e| format!("{}: {e}", dir.display()))?;
+    plot(&dir.join("elastic.png"), &done)?;
+    Ok((done, failed))
+}
+
+fn write_csv(path: &Path, rows: &[CaseResult]) -> Result<(), String> {
+    let mut csv = String::from("case,quantity,through_1,method,safety_1,elements,beams,dt_s,steps,wall_time_s,young_Pa,poisson_1,analytic,dem,error_1,specimen_young_Pa,specimen_error_1\n");
+    let opt = |v: Option<f64>| v.map_or(String::new(), |x| format!("{x:.6e}"));
+    for r in rows {
+        csv += &format!(
+            "{},{},{},{},{},{},{},{},{},{:.3},{:.6e},{:.6},{:.6e},{:.6e},{:.6},{},{}\n",
+            r.case,
+            r.quantity,
+            r.through,
+            r.method,
+            opt(r.safety),
+            r.elements,
+            r.beams,
+            opt(r.dt),
+            r.steps,
+            r.wall_time_s,
+            r.young,
+            r.poisson,
+            r.analytic,
+            r.dem,
+            r.error,
+            opt(r.specimen_young),
+            opt(r.specimen_error)
+        );
+    }
+    std::fs::write(path, csv).map_err(|e| format!("{}: {e}", path.display()))
+}
+
+/// What each case compares against, for the Markdown.
+fn reference_of(case: &str) -> &'static str {
+    match case {
+        "plate_clamped" => "Circular plate, a = 10 mm, h = 0.5 mm (h/a = 0.05), clamped (held annulus outside r = a), central load over radius h/2 (rigid punch of 1 µm). Reference: Kirchhoff `16πD/a²` with Mindlin's shear deflection `P (1/2 + ln(a/c)) / (2π κ G h)` added (κ = 5/6, c = h/2).",
+        "plate_simply_supported" => "The same plate, its outer ring of elements held in z only. Reference: Kirchhoff `16πD/a² (1+ν)/(3+ν)` plus the same shear deflection. The ring, one element wide but several deep, also resists some rotation: a support between simple and clamped.",
+        "bar_pulse" => "Bar 40 × 2 × 2 mm, one end set moving at 0.01 m/s; front speed between stations at L/4 and L/2 (half-step crossing of the mean axial velocity). Reference: `√(E/ρ)`.",
+        "sphere_rt080_platens" => "The same sphere between two rigid frictionless platens (penalty contact, k = 1e8 N/m), each placed touching it and moved 0.5 µm towards the centre; the platen force over the 1 µm approach. Same reference (Reissner); this one includes the local indentation under the contacts.",
+        "sphere_rt080" => "Hollow sphere Rt = 0.08 (r_ext = 14.85 mm), poles pushed together 1 µm by rigid caps of radius e/2 (elements held along the axis). Reference: Reissner's point-load stiffness per pole `4 E e² / (r_m √(3(1−ν²)))`, two poles in series.",
+        _ => "",
+    }
+}
+
+fn markdown(rows: &[CaseResult], failed: &[Failed], quick: bool, total: f64) -> String {
+    let mut md = format!(
+        "# Elastic validation report{}\n\nEach case measures the lattice's E and ν by tension tests on its packing recipe (beams E_μ = 4.5 GPa, r_μ = 0.6, ν_μ = 0.3; Delaunay, gap {GAP}) and compares the DEM value with the analytic one at that E and ν (physics.md §8). `static`: the Newton–CG solver (steps = force evaluations, no time step); `relax`: damped explicit dynamics until the largest free force is 1e-4 of the largest reaction (between platens, of the force Reissner expects); `explicit`: the undamped time integration. Wall time includes building the lattice and the tension tests. Total {total:.0} s on this machine.\n",
+        if quick { " (quick mode)" } else { "" }
+    );
+    let mut cases: Vec<&str> = rows.iter().map(|r| r.case.as_str()).collect();
+    cases.dedup();
+    for case in cases {
+        let first = rows.iter().find(|r| r.case == case).expect("listed");
+        let own = rows.iter().any(|r| r.case == case && r.specimen_young.is_some());
+        let extra = if own { " E of this bar [Pa] | error against √(E_bar/ρ) |" } else { "" };
+        let extra_rule = if own { "---|---|" } else { "" };
+        md += &format!(
+            "\n## {case}\n\n{}\n\nE = {:.4e} Pa, ν = {:.4}; compared: {}.\n\n",
+            reference_of(case),
+            first.young,
+            first.poisson,
+            first.quantity
+        );
+        if case == "sphere_rt080" {
+            let (r_m, e) = shell_dimensions(SPHERE.0, SPHERE.1);
+            md += &format!(
+                "Reissner's thin-shell theory leaves out transverse shear; estimated as for the plate over the shell's bending length, it would add {:.0} % to the compliance at this E and ν (the reference stiffness would be {:.0} % lower).\n\n",
+                100.0 * shell_shear_ratio(first.young, first.poisson, e, r_m, 0.5 * e),
+                100.0 * (1.0 - 1.0 / (1.0 + shell_shear_ratio(first.young, first.poisson, e, r_m, 0.5 * e)))
+            );
+        }
+        md += &format!("| through | method | safety | elements | beams | dt [s] | steps | wall time [s] | analytic | DEM | error |{extra}\n|---|---|---|---|---|---|---|---|---|---|---|{extra_rule}\n");
+        for r in rows.iter().filter(|r| r.case == case) {
+            let more = match (own, r.specimen_young, r.specimen_error) {
+                (true, Some(e), Some(x)) => format!(" {e:.4e} | {:+.1} % |", 100.0 * x),
+                (true, ..) => " – | – |".into(),
+                _ => String::new(),
+            };
+            md += &format!(
+                "| {} | {} | {} | {} | {} | {} | {} | {:.1} | {:.4e} | {:.4e} | {:+.1} % |{more}\n",
+                r.through,
+                r.method,
+                r.safety.map_or("–".into(), |s| s.to_string()),
+                r.elements,
+                r.beams,
+                r.dt.map_or("–".into(), |d| format!("{d:.3e}")),
+                r.steps,
+                r.wall_time_s,
+                r.analytic,
+                r.dem,
+                100.0 * r.error
+            );
+        }
+    }
+    if !failed.is_empty() {
+        md += "\n## Runs that did not finish\n\n";
+        for f in failed {
+            md += &format!("- {}: {}\n", f.label, f.reason);
+        }
+    }
+    md += "\n![|error| against wall time](elastic.png)\n";
+    md
+}
+
+/// |error| against wall time, log–log, one line per case and method (points by resolution).
+fn plot(path: &Path, rows: &[CaseResult]) -> Result<(), String> {
+    // Ten distinguishable colours (matplotlib's tab10).
+    let colours = [
+        RGBColor(31, 119, 180),
+        RGBColor(255, 127, 14),
+        RGBColor(44, 160, 44),
+        RGBColor(214, 39, 40),
+        RGBColor(148, 103, 189),
+        RGBColor(140, 86, 75),
+        RGBColor(227, 119, 194),
+        RGBColor(127, 127, 127),
+        RGBColor(188, 189, 34),
+        RGBColor(23, 190, 207),
+    ];
+    let mut keys: Vec<String> = Vec::new();
+    for r in rows {
+        let k = format!("{} ({}{})", r.case, r.method, r.safety.map_or(String::new(), |s| format!(" {s}")));
+        if !keys.contains(&k) {
+            keys.push(k);
+        }
+    }
+    let names: Vec<String> = keys.clone();
+    let series: Vec<Series> = names
+        .iter()
+        .enumerate()
+        .map(|(i, k)| Series {
+            name: k,
+            points: rows
+                .iter()
+                .filter(|r| &format!("{} ({}{})", r.case, r.method, r.safety.map_or(String::new(), |s| format!(" {s}"))) == k)
+                .map(|r| (r.wall_time_s.max(1e-3).log10(), r.error.abs().max(1e-4).log10()))
+                .collect(),
+            style: Style::LineMarkers,
+            colour: colours[i % colours.len()],
+        })
+        .collect();
+    let (tmin, tmax) = series.iter().flat_map(|s| s.points.iter().map(|p| p.0)).fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| (a.min(x), b.max(x)));
+    let (tmin, tmax) = if tmin.is_finite() { (tmin.floor(), tmax.ceil().max(tmin.floor() + 1.0)) } else { (-1.0, 3.0) };
+    let emin = series.iter().flat_map(|s| s.points.iter().map(|p| p.1)).fold(0.0f64, f64::min);
+    // Room below the lowest point for the legend (lower left).
+    let ymin = (emin - 1.2).floor().max(-6.0);
+    plot_png(path, "Elastic validations: error against wall time", "log10 wall time [s]", "log10 |relative error|", (tmin, tmax), (ymin, 0.0), &series)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn kirchhoff_by_hand() {
+        // E = 1 GPa, ν = 0.3, h = 1 mm, a = 100 mm: D = 1/(12·0.91) = 0.0915751 N·m,
+        // 16πD/a² = 460.3066 N/m; simply supported × 1.3/3.3 = 181.3329 N/m.
+        assert!((kirchhoff_plate_stiffness(1e9, 0.3, 1e-3, 0.1, Support::Clamped) - 460.3066).abs() < 1e-3);
+        assert!((kirchhoff_plate_stiffness(1e9, 0.3, 1e-3, 0.1, Support::SimplySupported) - 181.3329).abs() < 1e-3);
+    }
+
+    #[test]
+    fn mindlin_by_hand() {
+        // E = 1 GPa, ν = 0.25 (G = 0.4 GPa), h = 1 mm, a = 100 mm, c = 0.5 mm: Kirchhoff
+        // 446.8043 N/m; shear (1/2 + ln 200)/(2π·5/6·0.4e9·1e-3) = 2.768493e-6 m/N; in series
+        // 446.2523 N/m.
+        assert!((mindlin_plate_stiffness(1e9, 0.25, 1e-3, 0.1, 0.5e-3, Support::Clamped) - 446.2523).abs() < 1e-3);
+    }
+
+    #[test]
+    fn reissner_by_hand() {
+        // E = 1 GPa, ν = 0, e = 1 mm, r_m = 100 mm: 4·1e9·1e-6/(0.1·√3) = 23094.01 N/m.
+        assert!((reissner_pole_stiffness(1e9, 0.0, 1e-3, 0.1) - 23094.01).abs() < 1e-2);
+        // r_ext = r_m (1 + Rt/2): Rt = 0.08, r_ext = 10.4 mm → r_m = 10 mm, e = 0.8 mm.
+        let (r_m, e) = shell_dimensions(10.4e-3, 0.08);
+        assert!((r_m - 10e-3).abs() < 1e-12 && (e - 0.8e-3).abs() < 1e-12);
+    }
+
+    #[test]
+    fn shell_shear_by_hand() {
+        // E = 1 GPa, ν = 0 (G = 0.5 GPa), e = 1 mm, r_m = 100 mm, c = 0.5 mm:
+        // l = 0.01/3^¼ = 7.59836 mm; (1/2 + ln(l/c))/(2π·5/6·0.5e9·1e-3) × 23094.01 = 0.028414.
+        assert!((shell_shear_ratio(1e9, 0.0, 1e-3, 0.1, 0.5e-3) - 0.028414).abs() < 1e-6);
+    }
+
+    #[test]
+    fn crossing_is_interpolated() {
+        let t = [0.0, 1.0, 2.0, 3.0];
+        let v = [0.0, 0.2, 0.6, 1.0];
+        // 0.5 lies between 0.2 (t = 1) and 0.6 (t = 2): t = 1.75.
+        assert_eq!(crossing_time(&t, &v, 0.5), Some(1.75));
+        assert_eq!(crossing_time(&t, &v, 2.0), None);
+    }
+}
