@@ -53,6 +53,8 @@ enum Command {
         /// DEM steps per displayed frame (default: about 180 000 beam-steps' worth)
         #[arg(long)]
         steps_per_frame: Option<u64>,
+        #[command(flatten)]
+        look: Look,
     },
     /// Run a scene headless and write energies.csv and summary.json.
     Run {
@@ -135,6 +137,20 @@ enum Command {
     },
 }
 
+/// How the viewer starts out (all can be changed in the window).
+#[derive(clap::Args, Clone, Debug, Default)]
+struct Look {
+    /// colour by: displacement, velocity or stress (largest normal stress of the beams)
+    #[arg(long, default_value = "displacement")]
+    colour: String,
+    /// clipping plane: AXIS:FRACTION, e.g. y:0.5 hides what lies beyond half the box along y
+    #[arg(long, value_name = "AXIS:FRACTION")]
+    clip: Option<String>,
+    /// draw the beams as well as the elements
+    #[arg(long)]
+    beams: bool,
+}
+
 /// Reports.
 #[derive(Clone, Copy, clap::ValueEnum)]
 enum ReportKind {
@@ -152,7 +168,7 @@ fn fail(code: u8, msg: impl std::fmt::Display) -> ExitCode {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
-    match cli.command.unwrap_or(Command::View { scene: None, set: vec![], screenshot: None, frames: 60, steps_per_frame: None }) {
+    match cli.command.unwrap_or(Command::View { scene: None, set: vec![], screenshot: None, frames: 60, steps_per_frame: None, look: Look::default() }) {
         Command::Run { io: SceneIo { scene, out, force, set, quiet }, threads } => {
             if let Some(t) = threads
                 && let Err(e) = rayon::ThreadPoolBuilder::new().num_threads(t).build_global()
@@ -302,7 +318,7 @@ fn main() -> ExitCode {
             }
             ExitCode::SUCCESS
         }
-        Command::View { scene, set, screenshot, frames, steps_per_frame } => view(scene, set, screenshot, frames, steps_per_frame),
+        Command::View { scene, set, screenshot, frames, steps_per_frame, look } => view(scene, set, screenshot, frames, steps_per_frame, look),
     }
 }
 
@@ -355,15 +371,19 @@ fn calibrate(scene: PathBuf, set: Vec<String>, out: Option<PathBuf>) -> ExitCode
 }
 
 #[cfg(feature = "gui")]
-fn view(scene: Option<PathBuf>, set: Vec<String>, screenshot: Option<PathBuf>, frames: u32, steps_per_frame: Option<u64>) -> ExitCode {
-    match shellcrack::app::view::run_viewer(scene, set, screenshot, frames, steps_per_frame) {
+fn view(scene: Option<PathBuf>, set: Vec<String>, screenshot: Option<PathBuf>, frames: u32, steps_per_frame: Option<u64>, look: Look) -> ExitCode {
+    let options = match shellcrack::app::view::view_options(&look.colour, look.clip.as_deref(), look.beams) {
+        Ok(o) => o,
+        Err(e) => return fail(2, e),
+    };
+    match shellcrack::app::view::run_viewer(scene, set, screenshot, frames, steps_per_frame, options) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => fail(2, e),
     }
 }
 
 #[cfg(not(feature = "gui"))]
-fn view(_: Option<PathBuf>, _: Vec<String>, _: Option<PathBuf>, _: u32, _: Option<u64>) -> ExitCode {
+fn view(_: Option<PathBuf>, _: Vec<String>, _: Option<PathBuf>, _: u32, _: Option<u64>, _: Look) -> ExitCode {
     fail(
         2,
         "this build has no visualiser (built without the `gui` feature); run scenes headless with `shellcrack run <scene.ron> --out <dir>`",

@@ -2,7 +2,8 @@
 //! Vulkan driver (lavapipe), `shellcrack view --screenshot <png> --frames N` renders the
 //! built-in scene (a hollow sphere that is squeezed, then cracked) and writes a 1280×720
 //! screenshot that is not blank, shows several colours of the viridis map, and changes once the
-//! crack has opened. Needs `xvfb-run` (installed by
+//! crack has opened; `--clip x:0.5` cuts away a large part of the sphere (the shader's
+//! clipping plane). Needs `xvfb-run` (installed by
 //! `.ci/run`); without it the test is skipped locally and fails under CI.
 #![cfg(feature = "gui")]
 
@@ -16,6 +17,11 @@ fn have_xvfb() -> bool {
 /// Renders `frames` frames at `steps` DEM steps per fixed tick (a slow software frame may run
 /// up to three ticks); returns the PNG and the viewer's output.
 fn shoot(frames: u32, steps: u32, name: &str) -> (PathBuf, String) {
+    shoot_with(frames, steps, name, &[])
+}
+
+/// As `shoot`, with more viewer options.
+fn shoot_with(frames: u32, steps: u32, name: &str, extra: &[&str]) -> (PathBuf, String) {
     let out = std::env::temp_dir().join(format!("shellcrack-shot-{}-{name}.png", std::process::id()));
     let _ = std::fs::remove_file(&out);
     let o = Command::new("xvfb-run")
@@ -24,6 +30,7 @@ fn shoot(frames: u32, steps: u32, name: &str) -> (PathBuf, String) {
         .args(["view", "--screenshot"])
         .arg(&out)
         .args(["--frames", &frames.to_string(), "--steps-per-frame", &steps.to_string()])
+        .args(extra)
         .current_dir(env!("CARGO_MANIFEST_DIR"))
         .output()
         .unwrap();
@@ -55,16 +62,19 @@ fn default_scene_renders_and_moves() {
         eprintln!("skipped: xvfb-run not installed");
         return;
     }
-    // A few tens of steps: the platens are still closing (for 327 steps). At least 3000 steps:
-    // the crack has run for about 120 µs.
-    let (early_png, early_out) = shoot(3, 2, "early");
+    // At most 60 steps (20 frames, at most three ticks of one step each): the platens are still
+    // closing (for 327 steps); the first frames go by while the pipelines compile. At least
+    // 3000 steps: the crack has run for about 120 µs.
+    let (early_png, early_out) = shoot(20, 1, "early");
     let (late_png, late_out) = shoot(30, 100, "late");
     assert_eq!(released(&early_out), 0, "{early_out}");
     assert!(released(&late_out) > 50, "the crack did not open: {late_out}");
     let (early, late) = (pixels(&early_png), pixels(&late_png));
     assert_eq!(early.dimensions(), (1280, 720));
-    let distinct: std::collections::HashSet<[u8; 3]> = late.pixels().map(|p| p.0).collect();
-    assert!(distinct.len() > 200, "image looks blank: {} distinct colours", distinct.len());
+    for (name, img) in [("early", &early), ("late", &late)] {
+        let distinct: std::collections::HashSet<[u8; 3]> = img.pixels().map(|p| p.0).collect();
+        assert!(distinct.len() > 200, "{name} image looks blank: {} distinct colours", distinct.len());
+    }
     // The sphere is coloured through the map: dark (purple) and bright (green-yellow) ends.
     let low = near_viridis(&late, 0.05);
     let mid = near_viridis(&late, 0.5);
@@ -73,4 +83,19 @@ fn default_scene_renders_and_moves() {
     // The crack opening changes the picture.
     let changed = early.pixels().zip(late.pixels()).filter(|(a, b)| a != b).count();
     assert!(changed > 5000, "the picture did not change: {changed} pixels");
+    // The viewer reports its whole-frame CPU time.
+    assert!(late_out.contains("whole frame on the main thread outside the DEM step:"), "{late_out}");
+
+    // A clipping plane across x at half the box removes a large part of the sphere, and what
+    // is left is still drawn through the colour map.
+    let (clipped_png, _) = shoot_with(20, 1, "clipped", &["--clip", "x:0.5"]);
+    let clipped = pixels(&clipped_png);
+    let (full, cut) = (specimen_pixels(&early), specimen_pixels(&clipped));
+    assert!(full > 20_000 && (cut as f64) < 0.8 * full as f64 && (cut as f64) > 0.2 * full as f64, "clip: {cut} of {full} specimen pixels left");
+}
+
+/// Pixels right of the UI panel that differ from the background (the drawn specimen).
+fn specimen_pixels(img: &image::RgbImage) -> usize {
+    let bg = img.get_pixel(img.width() - 2, img.height() - 2).0;
+    img.enumerate_pixels().filter(|(x, _, p)| *x > 420 && (0..3).map(|k| (p.0[k] as i32 - bg[k] as i32).abs()).sum::<i32>() > 30).count()
 }

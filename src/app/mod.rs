@@ -5,6 +5,8 @@ pub mod headless;
 pub mod sim;
 #[cfg(feature = "gui")]
 pub mod view;
+#[cfg(feature = "gui")]
+pub mod render;
 
 pub use headless::{HeadlessOptions, RunOutcome, run_headless};
 pub use sim::{Playback, SimPlugin, Simulation};

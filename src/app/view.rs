@@ -1,26 +1,28 @@
 //! The interactive visualiser (feature `gui`): the same `SimPlugin` as headless runs, with a
 //! window, elements drawn as low-poly spheres and beams as one line-list mesh, both coloured
-//! by displacement (or velocity) magnitude with viridis, an orbit camera and an egui panel.
+//! by displacement or velocity magnitude or beam stress with viridis, a clipping plane, an
+//! orbit camera and an egui panel.
 //!
-//! Elements share one mesh; their colour is one of `BINS` shared materials, so they batch
-//! into at most `BINS` draw calls. Beams are one mesh whose positions and colours are
+//! Elements share one mesh and one material and carry their colour value as a `MeshTag`, so
+//! they draw in one call (`render.rs`). Beams are one mesh whose positions and colours are
 //! rewritten in place each frame.
 
+use super::render::{BeamLineMaterial, ElementMaterial, NO_CLIP, ViewMaterialsPlugin, linear};
 use super::sim::{SimPlugin, Simulation};
-use crate::output::colormap::{bin, viridis};
+use crate::output::colormap::{tag, viridis};
 use crate::output::{Summary, write_energies, write_summary};
 use crate::scene::{Built, build_scene, load_scene, parse_scene};
 use bevy::asset::RenderAssetUsages;
 use bevy::input::mouse::{AccumulatedMouseMotion, AccumulatedMouseScroll, MouseScrollUnit};
-use bevy::mesh::PrimitiveTopology;
+use bevy::camera::visibility::NoFrustumCulling;
+use bevy::core_pipeline::tonemapping::Tonemapping;
+use bevy::mesh::{MeshTag, PrimitiveTopology};
 use bevy::prelude::*;
 use bevy::render::view::screenshot::{Screenshot, ScreenshotCaptured, save_to_disk};
 use bevy_egui::input::EguiWantsInput;
 use bevy_egui::{EguiContexts, EguiPlugin, EguiPrimaryContextPass, egui};
 use std::path::{Path, PathBuf};
 
-/// Colour bins (shared element materials).
-const BINS: usize = 48;
 /// Scene metres → view units (millimetres), so that f32 and the camera's near plane are
 /// comfortable at the scale of these specimens.
 const VIEW_SCALE: f32 = 1000.0;
@@ -34,6 +36,9 @@ pub enum ColourBy {
     Displacement,
     /// |v| [m/s]
     Velocity,
+    /// largest normal stress of a beam, axial plus bending [Pa]; an element shows the largest
+    /// of its beams
+    BeamStress,
 }
 
 /// Display options.
@@ -49,8 +54,11 @@ pub struct ViewOptions {
     pub colour_by: ColourBy,
     /// top of the colour range (None: automatic)
     pub range: Option<f64>,
-    /// clip away elements with y above this fraction of the box (1 = no clipping)
+    /// clipping plane across `clip_axis` at this fraction of the box: what lies beyond it is
+    /// not drawn (1 = no clipping)
     pub clip: f32,
+    /// axis of the clipping plane's normal (0 x, 1 y, 2 z)
+    pub clip_axis: usize,
     /// help window open
     pub help: bool,
     /// draw fully released beams (dark red) instead of hiding them
@@ -59,7 +67,7 @@ pub struct ViewOptions {
 
 impl Default for ViewOptions {
     fn default() -> Self {
-        Self { show_elements: true, show_beams: false, amplification: 100.0, colour_by: ColourBy::Displacement, range: None, clip: 1.0, help: false, show_released: false }
+        Self { show_elements: true, show_beams: false, amplification: 100.0, colour_by: ColourBy::Displacement, range: None, clip: 1.0, clip_axis: 1, help: false, show_released: false }
     }
 }
 
@@ -83,13 +91,18 @@ struct SceneState {
 }
 
 #[derive(Resource)]
-struct Palette(Vec<Handle<StandardMaterial>>);
-
-#[derive(Resource)]
 struct Shapes {
     sphere: Handle<Mesh>,
     beams: Handle<Mesh>,
-    beam_material: Handle<StandardMaterial>,
+    element_material: Handle<ElementMaterial>,
+    beam_material: Handle<BeamLineMaterial>,
+}
+
+/// The colour values of this frame: per element, and per beam when colouring by stress.
+#[derive(Resource, Default)]
+struct ColourField {
+    element: Vec<f64>,
+    beam: Option<Vec<f64>>,
 }
 
 #[derive(Component)]
@@ -126,12 +139,91 @@ struct SyncTimer {
     frames: u32,
 }
 
+/// The whole frame's CPU time on the main thread outside the DEM step: the main schedule
+/// from `First` to `Last` less the fixed-timestep loop (the DEM), plus the render world's
+/// extraction [s]. (The render world's own work runs on the render thread, pipelined.)
+#[derive(Resource, Default)]
+struct FrameClock {
+    frame_start: Option<std::time::Instant>,
+    fixed_start: Option<std::time::Instant>,
+    fixed: f64,
+    extract: f64,
+    /// the last main schedule's (time outside the DEM, DEM time), until extraction is added
+    pending: Option<(f64, f64)>,
+    /// frames measured and the totals
+    frames: u32,
+    main: f64,
+    dem: f64,
+    extraction: f64,
+}
+
+/// Frames skipped before `FrameClock` starts counting (start-up, pipeline compilation).
+const WARM_UP_FRAMES: u32 = 5;
+
 #[derive(Resource, Default)]
 struct FrameStats {
     frame_ms: f32,
     steps_per_s: f64,
     last_step: u64,
     last_time: Option<std::time::Instant>,
+}
+
+/// Measures `FrameClock`: timestamps at the start (`First`) and end (`Last`) of the main
+/// schedule and around the fixed-timestep loop, and the render world's extraction, wrapped.
+struct FrameClockPlugin;
+
+impl Plugin for FrameClockPlugin {
+    fn build(&self, app: &mut App) {
+        use bevy::app::RunFixedMainLoopSystems;
+        app.insert_resource(FrameClock::default()).add_systems(First, frame_begin).add_systems(Last, frame_end).add_systems(
+            RunFixedMainLoop,
+            (
+                (|mut c: ResMut<FrameClock>| c.fixed_start = Some(std::time::Instant::now())).in_set(RunFixedMainLoopSystems::BeforeFixedMainLoop),
+                (|mut c: ResMut<FrameClock>| {
+                    if let Some(t) = c.fixed_start.take() {
+                        c.fixed += t.elapsed().as_secs_f64();
+                    }
+                })
+                .in_set(RunFixedMainLoopSystems::AfterFixedMainLoop),
+            ),
+        );
+    }
+
+    fn finish(&self, app: &mut App) {
+        let Some(render) = app.get_sub_app_mut(bevy::render::RenderApp) else { return };
+        if let Some(mut inner) = render.take_extract() {
+            render.set_extract(move |main: &mut World, render: &mut World| {
+                let t = std::time::Instant::now();
+                inner(main, render);
+                if let Some(mut c) = main.get_resource_mut::<FrameClock>() {
+                    c.extract += t.elapsed().as_secs_f64();
+                }
+            });
+        }
+    }
+}
+
+/// Closes the previous frame's account (its main schedule and the extraction after it) and
+/// starts a new one.
+fn frame_begin(mut c: ResMut<FrameClock>, sync: Res<SyncTimer>) {
+    if let Some(main) = c.pending.take()
+        && sync.frames > WARM_UP_FRAMES
+    {
+        c.frames += 1;
+        c.main += main.0;
+        c.dem += main.1;
+        c.extraction += c.extract;
+    }
+    c.extract = 0.0;
+    c.fixed = 0.0;
+    c.frame_start = Some(std::time::Instant::now());
+}
+
+fn frame_end(mut c: ResMut<FrameClock>) {
+    if let Some(t) = c.frame_start {
+        let all = t.elapsed().as_secs_f64();
+        c.pending = Some((all - c.fixed, c.fixed));
+    }
 }
 
 /// A reason the viewer cannot start.
@@ -177,11 +269,36 @@ fn new_simulation(built: &Built, hold_crack: bool, steps_per_tick: Option<u64>) 
     sim
 }
 
+/// The starting view options from the command line: colour `displacement`, `velocity` or
+/// `stress`; clipping plane `AXIS:FRACTION` (x, y or z; 0–1 across the box); beams shown.
+pub fn view_options(colour: &str, clip: Option<&str>, beams: bool) -> Result<ViewOptions, String> {
+    let colour_by = match colour {
+        "displacement" => ColourBy::Displacement,
+        "velocity" => ColourBy::Velocity,
+        "stress" => ColourBy::BeamStress,
+        other => return Err(format!("--colour {other}: expected displacement, velocity or stress")),
+    };
+    let (clip, clip_axis) = match clip {
+        None => (1.0, 1),
+        Some(c) => {
+            let bad = || format!("--clip {c}: expected AXIS:FRACTION with AXIS x, y or z and FRACTION in [0, 1], e.g. y:0.5");
+            let (axis, f) = c.split_once(':').ok_or_else(bad)?;
+            let axis = ["x", "y", "z"].iter().position(|a| *a == axis).ok_or_else(bad)?;
+            let f: f32 = f.parse().map_err(|_| bad())?;
+            if !(0.0..=1.0).contains(&f) {
+                return Err(bad());
+            }
+            (f, axis)
+        }
+    };
+    Ok(ViewOptions { colour_by, clip, clip_axis, show_beams: beams, ..ViewOptions::default() })
+}
+
 /// Opens the visualiser on `scene` (or the built-in scene). With `screenshot`, renders
-/// `frames` frames, saves a PNG and exits.
+/// `frames` frames, saves a PNG and exits. `options`: how the view starts out.
 /// `steps_per_tick` overrides the DEM steps per displayed frame. In screenshot mode the crack
 /// starts without waiting for the user.
-pub fn run_viewer(scene: Option<PathBuf>, overrides: Vec<String>, screenshot: Option<PathBuf>, frames: u32, steps_per_tick: Option<u64>) -> Result<(), String> {
+pub fn run_viewer(scene: Option<PathBuf>, overrides: Vec<String>, screenshot: Option<PathBuf>, frames: u32, steps_per_tick: Option<u64>, options: ViewOptions) -> Result<(), String> {
     if let Some(why) = no_display() {
         return Err(why);
     }
@@ -207,6 +324,7 @@ pub fn run_viewer(scene: Option<PathBuf>, overrides: Vec<String>, screenshot: Op
             ..default()
         }))
         .add_plugins(EguiPlugin::default())
+        .add_plugins((ViewMaterialsPlugin, FrameClockPlugin))
         .add_plugins(SimPlugin)
         .insert_resource(ClearColor(Color::srgb(0.12, 0.12, 0.14)))
         // One DEM tick per displayed frame at 60 Hz; after a slow frame at most three ticks
@@ -215,13 +333,15 @@ pub fn run_viewer(scene: Option<PathBuf>, overrides: Vec<String>, screenshot: Op
         .add_systems(Startup, |mut t: ResMut<Time<Virtual>>| t.set_max_delta(std::time::Duration::from_millis(50)))
         .insert_resource(sim)
         .insert_resource(state)
-        .insert_resource(ViewOptions::default())
+        .insert_resource(options)
         .insert_resource(ScreenshotPlan { path: screenshot, frames, ..default() })
         .insert_resource(FrameStats::default())
         .insert_resource(SyncTimer::default())
+        .insert_resource(ColourField::default())
+        .insert_resource(Analysis::default())
         .add_systems(Startup, setup)
-        // sync_beams uses the colour range that sync_elements finds.
-        .add_systems(Update, (keyboard, orbit_camera, (sync_elements, sync_beams).chain(), frame_stats, screenshot_plan))
+        // sync_beams uses the colour range and values that sync_elements finds.
+        .add_systems(Update, (keyboard, orbit_camera, (sync_elements, sync_beams, sync_clip).chain(), frame_stats, screenshot_plan))
         .add_systems(EguiPrimaryContextPass, panel)
         .run();
     Ok(())
@@ -230,29 +350,23 @@ pub fn run_viewer(scene: Option<PathBuf>, overrides: Vec<String>, screenshot: Op
 fn setup(
     mut commands: Commands,
     mut meshes: ResMut<Assets<Mesh>>,
-    mut materials: ResMut<Assets<StandardMaterial>>,
+    mut element_materials: ResMut<Assets<ElementMaterial>>,
+    mut beam_materials: ResMut<Assets<BeamLineMaterial>>,
     sim: Res<Simulation>,
     plan: Res<ScreenshotPlan>,
     state: Res<SceneState>,
 ) {
-    let palette: Vec<Handle<StandardMaterial>> = (0..BINS)
-        .map(|k| {
-            let c = viridis((k as f64 + 0.5) / BINS as f64);
-            materials.add(StandardMaterial { base_color: Color::srgb(c[0], c[1], c[2]), perceptual_roughness: 0.6, ..default() })
-        })
-        .collect();
     let sphere = meshes.add(Sphere::new(1.0).mesh().ico(1).expect("icosphere"));
-    let (pos, col) = beam_vertices(&sim, &ViewOptions::default(), 1.0);
+    let (pos, col) = beam_vertices(&sim, &ViewOptions::default(), &ColourField::default(), 1.0);
     let beams = meshes.add(
         Mesh::new(PrimitiveTopology::LineList, RenderAssetUsages::default())
             .with_inserted_attribute(Mesh::ATTRIBUTE_POSITION, pos)
             .with_inserted_attribute(Mesh::ATTRIBUTE_COLOR, col),
     );
-    let beam_material = materials.add(StandardMaterial { base_color: Color::WHITE, unlit: true, ..default() });
-    let shapes = Shapes { sphere, beams, beam_material };
-    spawn_views(&mut commands, &sim, &shapes, &palette);
-    commands.insert_resource(GlobalAmbientLight { brightness: 400.0, ..default() });
-    commands.spawn((DirectionalLight { illuminance: 6000.0, ..default() }, Transform::from_xyz(1.0, -2.0, 3.0).looking_at(Vec3::ZERO, Vec3::Z)));
+    let element_material = element_materials.add(ElementMaterial::default());
+    let beam_material = beam_materials.add(BeamLineMaterial::default());
+    let shapes = Shapes { sphere, beams, element_material, beam_material };
+    spawn_views(&mut commands, &sim, &shapes);
     let (centre, size) = state.bounds;
     let home = (centre, 1.6 * size);
     let mut cam = OrbitCamera { target: centre, distance: home.1, yaw: -0.6, pitch: 0.6, home };
@@ -260,19 +374,22 @@ fn setup(
     // Multisampling costs four times the frame on a software renderer (the CI screenshot test
     // under lavapipe), so screenshot mode renders without it.
     let msaa = if plan.path.is_some() { Msaa::Off } else { Msaa::Sample4 };
-    commands.spawn((Camera3d::default(), msaa, t, cam));
-    commands.insert_resource(Palette(palette));
+    // The shaders write the colour map's own colours (lit faces): no tone mapping.
+    commands.spawn((Camera3d::default(), Tonemapping::None, msaa, t, cam));
     commands.insert_resource(shapes);
 }
 
-fn spawn_views(commands: &mut Commands, sim: &Simulation, shapes: &Shapes, palette: &[Handle<StandardMaterial>]) {
+fn spawn_views(commands: &mut Commands, sim: &Simulation, shapes: &Shapes) {
     let e = &sim.world.elements;
     for k in 0..e.len() {
         let p = (e.position[k].as_vec3()) * VIEW_SCALE;
         commands.spawn((
             ElementView(k),
             Mesh3d(shapes.sphere.clone()),
-            MeshMaterial3d(palette[0].clone()),
+            MeshMaterial3d(shapes.element_material.clone()),
+            MeshTag(0),
+            // Nearly every element is in view: culling them one by one costs more than it saves.
+            NoFrustumCulling,
             Transform::from_translation(p).with_scale(Vec3::splat(e.radius[k] as f32 * VIEW_SCALE)),
         ));
     }
@@ -295,66 +412,98 @@ fn camera_transform(c: &mut OrbitCamera) -> Transform {
     Transform::from_translation(c.target + c.distance * dir).looking_at(c.target, Vec3::Z)
 }
 
-/// The colour quantity of element `k` and the top of its range.
-fn colour_value(sim: &Simulation, by: ColourBy, k: usize) -> f64 {
+/// The colour values of this frame: per element (an element shows the largest stress of its
+/// beams when colouring by beam stress), and per beam for beam stress.
+fn colour_field(sim: &Simulation, by: ColourBy) -> ColourField {
     let e = &sim.world.elements;
     match by {
-        ColourBy::Displacement => e.displacement(k).length(),
-        ColourBy::Velocity => e.velocity[k].length(),
+        ColourBy::Displacement => ColourField { element: (0..e.len()).map(|k| e.displacement(k).length()).collect(), beam: None },
+        ColourBy::Velocity => ColourField { element: e.velocity.iter().map(|v| v.length()).collect(), beam: None },
+        ColourBy::BeamStress => {
+            let stress = sim.world.beam_stresses();
+            let b = &sim.world.beams;
+            let mut element = vec![0.0f64; e.len()];
+            for (k, &s) in stress.iter().enumerate() {
+                for end in [b.i[k] as usize, b.j[k] as usize] {
+                    element[end] = element[end].max(s);
+                }
+            }
+            ColourField { element, beam: Some(stress) }
+        }
     }
-}
-
-fn colour_top(sim: &Simulation, opts: &ViewOptions) -> f64 {
-    opts.range.unwrap_or_else(|| {
-        let n = sim.world.elements.len();
-        (0..n).map(|k| colour_value(sim, opts.colour_by, k)).fold(0.0f64, f64::max)
-    })
 }
 
 fn sync_elements(
     sim: Res<Simulation>,
     opts: Res<ViewOptions>,
-    palette: Res<Palette>,
     mut state: ResMut<SceneState>,
-    mut q: Query<(&ElementView, &mut Transform, &mut MeshMaterial3d<StandardMaterial>, &mut Visibility)>,
+    mut field: ResMut<ColourField>,
+    mut q: Query<(&ElementView, &mut Transform, &mut MeshTag, &mut Visibility)>,
     mut timer: ResMut<SyncTimer>,
 ) {
     let start = std::time::Instant::now();
     timer.frames += 1;
-    let top = colour_top(&sim, &opts);
+    *field = colour_field(&sim, opts.colour_by);
+    let top = opts.range.unwrap_or_else(|| field.element.iter().cloned().fold(0.0f64, f64::max));
     state.colour_max = top;
     let e = &sim.world.elements;
-    let (centre, size) = state.bounds;
-    let clip_y = centre.y + (opts.clip - 0.5) * size;
-    for (view, mut t, mut mat, mut vis) in &mut q {
+    let (amp, show, field) = (opts.amplification as f64, opts.show_elements, &*field);
+    q.par_iter_mut().for_each(|(view, mut t, mut colour, mut vis)| {
         let k = view.0;
         if k >= e.len() {
-            continue;
+            return;
         }
-        let shown = e.reference[k].y as f32 * VIEW_SCALE <= clip_y || opts.clip >= 1.0;
-        let want = if opts.show_elements && shown { Visibility::Inherited } else { Visibility::Hidden };
+        let want = if show { Visibility::Inherited } else { Visibility::Hidden };
         if *vis != want {
             *vis = want;
         }
         if want == Visibility::Hidden {
-            continue;
+            return;
         }
-        let p = (e.reference[k] + e.displacement(k) * opts.amplification as f64).as_vec3() * VIEW_SCALE;
+        let p = (e.reference[k] + e.displacement(k) * amp).as_vec3() * VIEW_SCALE;
         if t.translation != p {
             t.translation = p;
         }
-        let b = bin(colour_value(&sim, opts.colour_by, k), top, BINS);
-        if mat.0 != palette.0[b] {
-            mat.0 = palette.0[b].clone();
+        let c = tag(field.element[k], top);
+        if colour.0 != c {
+            colour.0 = c;
         }
-    }
+    });
     timer.seconds += start.elapsed().as_secs_f64();
 }
 
+/// The clipping plane in view units: normal along `clip_axis`, at `clip` of the box.
+fn clip_plane(opts: &ViewOptions, bounds: (Vec3, f32)) -> Vec4 {
+    if opts.clip >= 1.0 {
+        return NO_CLIP;
+    }
+    let (centre, size) = bounds;
+    let mut n = Vec3::ZERO;
+    n[opts.clip_axis.min(2)] = 1.0;
+    Vec4::new(n.x, n.y, n.z, n.dot(centre) + (opts.clip - 0.5) * size)
+}
+
+/// Sends the clipping plane to both materials when it changes.
+fn sync_clip(opts: Res<ViewOptions>, state: Res<SceneState>, shapes: Res<Shapes>, mut elements: ResMut<Assets<ElementMaterial>>, mut beams: ResMut<Assets<BeamLineMaterial>>, mut last: Local<Option<Vec4>>) {
+    let plane = clip_plane(&opts, state.bounds);
+    if *last == Some(plane) {
+        return;
+    }
+    *last = Some(plane);
+    if let Some(mut m) = elements.get_mut(&shapes.element_material) {
+        m.settings.clip = plane;
+    }
+    if let Some(mut m) = beams.get_mut(&shapes.beam_material) {
+        m.settings.clip = plane;
+    }
+}
+
+#[allow(clippy::too_many_arguments)] // a bevy system: one parameter per resource it touches
 fn sync_beams(
     sim: Res<Simulation>,
     opts: Res<ViewOptions>,
     state: Res<SceneState>,
+    field: Res<ColourField>,
     shapes: Res<Shapes>,
     mut meshes: ResMut<Assets<Mesh>>,
     mut q: Query<&mut Visibility, With<BeamView>>,
@@ -370,7 +519,7 @@ fn sync_beams(
     if !opts.show_beams {
         return;
     }
-    let (pos, col) = beam_vertices(&sim, &opts, state.colour_max);
+    let (pos, col) = beam_vertices(&sim, &opts, &field, state.colour_max);
     if let Some(mut mesh) = meshes.get_mut(&shapes.beams) {
         mesh.insert_attribute(Mesh::ATTRIBUTE_POSITION, pos);
         mesh.insert_attribute(Mesh::ATTRIBUTE_COLOR, col);
@@ -383,10 +532,10 @@ const RELEASING: [f32; 4] = [1.0, 0.25, 0.2, 1.0];
 /// Colour of a fully released beam, when shown.
 const RELEASED: [f32; 4] = [0.45, 0.05, 0.05, 1.0];
 
-/// Line-list vertices (two per beam) and their colours, for colour range `[0, top]`: intact
-/// beams by the colour map, releasing ones red, released ones dark red or hidden (a
-/// zero-length line).
-fn beam_vertices(sim: &Simulation, opts: &ViewOptions, top: f64) -> (Vec<[f32; 3]>, Vec<[f32; 4]>) {
+/// Line-list vertices (two per beam) and their linear colours, for colour range `[0, top]`:
+/// intact beams by the colour map (their own stress, or the values of their end elements),
+/// releasing ones red, released ones dark red or hidden (a zero-length line).
+fn beam_vertices(sim: &Simulation, opts: &ViewOptions, field: &ColourField, top: f64) -> (Vec<[f32; 3]>, Vec<[f32; 4]>) {
     let (e, b) = (&sim.world.elements, &sim.world.beams);
     let amp = opts.amplification as f64;
     let mut pos = Vec::with_capacity(2 * b.len());
@@ -403,12 +552,16 @@ fn beam_vertices(sim: &Simulation, opts: &ViewOptions, top: f64) -> (Vec<[f32; 3
         for end in [i, j] {
             pos.push(at(end));
             col.push(if f == 0.0 {
-                RELEASED
+                linear(RELEASED)
             } else if f < 1.0 {
-                RELEASING
+                linear(RELEASING)
             } else {
-                let c = viridis(colour_value(sim, opts.colour_by, end) / top.max(f64::MIN_POSITIVE));
-                [c[0], c[1], c[2], 1.0]
+                let v = match &field.beam {
+                    Some(stress) => stress[k],
+                    None => field.element.get(end).copied().unwrap_or(0.0),
+                };
+                let c = viridis(v / top.max(f64::MIN_POSITIVE));
+                linear([c[0], c[1], c[2], 1.0])
             });
         }
     }
@@ -481,6 +634,13 @@ fn keyboard(
     if keys.just_pressed(KeyCode::KeyB) {
         opts.show_beams = !opts.show_beams;
     }
+    if keys.just_pressed(KeyCode::KeyV) {
+        opts.colour_by = match opts.colour_by {
+            ColourBy::Displacement => ColourBy::Velocity,
+            ColourBy::Velocity => ColourBy::BeamStress,
+            ColourBy::BeamStress => ColourBy::Displacement,
+        };
+    }
     for (mut c, mut t) in &mut q {
         let view = if keys.just_pressed(KeyCode::KeyF) || keys.just_pressed(KeyCode::Digit0) {
             Some((-0.6, 0.6))
@@ -525,7 +685,15 @@ fn frame_stats(time: Res<Time>, sim: Res<Simulation>, mut stats: ResMut<FrameSta
 #[derive(Resource, Default)]
 struct Captured(bool);
 
-fn screenshot_plan(mut commands: Commands, mut plan: ResMut<ScreenshotPlan>, captured: Option<Res<Captured>>, timer: Res<SyncTimer>, sim: Res<Simulation>, mut exit: MessageWriter<AppExit>) {
+fn screenshot_plan(
+    mut commands: Commands,
+    mut plan: ResMut<ScreenshotPlan>,
+    captured: Option<Res<Captured>>,
+    timer: Res<SyncTimer>,
+    clock: Res<FrameClock>,
+    sim: Res<Simulation>,
+    mut exit: MessageWriter<AppExit>,
+) {
     let Some(path) = plan.path.clone() else { return };
     plan.frame += 1;
     if plan.frame.is_multiple_of(10) {
@@ -540,6 +708,15 @@ fn screenshot_plan(mut commands: Commands, mut plan: ResMut<ScreenshotPlan>, cap
         plan.done = true;
         let (n, ms) = (timer.frames.max(1), 1e3 * timer.seconds / timer.frames.max(1) as f64);
         println!("CPU time per frame outside the DEM step (element and beam sync, UI; main world only): {ms:.2} ms, mean over {n} frames");
+        let f = clock.frames.max(1) as f64;
+        println!(
+            "whole frame on the main thread outside the DEM step: {:.2} ms (main schedule {:.2} ms + render extraction {:.2} ms; DEM {:.2} ms), mean over {} frames after {WARM_UP_FRAMES} warm-up frames",
+            1e3 * (clock.main + clock.extraction) / f,
+            1e3 * clock.main / f,
+            1e3 * clock.extraction / f,
+            1e3 * clock.dem / f,
+            clock.frames
+        );
         if let Some(c) = &sim.world.crack {
             let released = c.released(&sim.world.beams);
             println!("crack: step {}, a = {:.3e} m per front, {released} of {} path beams released", sim.world.step, c.length, c.beams.len());
@@ -568,7 +745,7 @@ fn panel(
     mut state: ResMut<SceneState>,
     stats: Res<FrameStats>,
     shapes: Res<Shapes>,
-    palette: Res<Palette>,
+    mut analysis: ResMut<Analysis>,
     views: Query<Entity, ViewEntities>,
     mut cams: Query<&mut OrbitCamera>,
     mut timer: ResMut<SyncTimer>,
@@ -623,9 +800,15 @@ fn panel(
             ui.checkbox(&mut opts.show_beams, "beams");
             ui.radio_value(&mut opts.colour_by, ColourBy::Displacement, "|u|");
             ui.radio_value(&mut opts.colour_by, ColourBy::Velocity, "|v|");
+            ui.radio_value(&mut opts.colour_by, ColourBy::BeamStress, "σ beams");
         });
         ui.add(egui::Slider::new(&mut opts.amplification, 1.0..=1e5).logarithmic(true).text("amplification ×"));
-        ui.add(egui::Slider::new(&mut opts.clip, 0.0..=1.0).text("clip (y)"));
+        ui.horizontal(|ui| {
+            ui.add(egui::Slider::new(&mut opts.clip, 0.0..=1.0).text("clip"));
+            for (a, name) in ["x", "y", "z"].iter().enumerate() {
+                ui.radio_value(&mut opts.clip_axis, a, *name);
+            }
+        });
         colour_bar(ui, &opts, state.colour_max);
         ui.separator();
         energy_plot(ui, &sim);
@@ -652,7 +835,7 @@ fn panel(
         if let Some(s) = &state.last_saved {
             ui.label(format!("saved: {s}"));
         }
-        crack_controls(ui, &mut sim, &state, &mut opts);
+        crack_controls(ui, &mut sim, &state, &mut opts, &mut analysis);
     });
     if opts.help {
         let mut open = true;
@@ -664,6 +847,7 @@ fn panel(
                     ("R", "reset to the start of the scene"),
                     ("C", "start the crack (when it waits)"),
                     ("E / B", "show elements / beams"),
+                    ("V", "colour by |u|, |v|, beam stress"),
                     ("F or 0", "reset the view"),
                     ("1 / 2 / 3", "front / side / top view"),
                     ("H or F1", "this help"),
@@ -690,7 +874,8 @@ fn panel(
                 state.label = label;
                 state.error = None;
                 state.recording_from = None;
-                spawn_views(&mut commands, &sim, &shapes, &palette.0);
+                spawn_views(&mut commands, &sim, &shapes);
+                *analysis = Analysis::default();
                 state.bounds = bounds(&sim);
                 let (centre, size) = state.bounds;
                 for mut c in &mut cams {
@@ -708,7 +893,7 @@ fn panel(
 
 /// The crack section of the panel: stage, start, speed in units of c_R, reset to the crack
 /// start, and the crack's state with a live G_ID.
-fn crack_controls(ui: &mut egui::Ui, sim: &mut Simulation, state: &SceneState, opts: &mut ViewOptions) {
+fn crack_controls(ui: &mut egui::Ui, sim: &mut Simulation, state: &SceneState, opts: &mut ViewOptions, analysis: &mut Analysis) {
     ui.separator();
     let stages = sim.program.actions.len();
     let stage = match sim.program.stage() {
@@ -758,13 +943,62 @@ fn crack_controls(ui: &mut egui::Ui, sim: &mut Simulation, state: &SceneState, o
         sim.world.flows.crack,
         g.map_or(String::new(), |g| format!(", G_ID ≈ {g:.3} J/m² (recent)"))
     ));
-    ui.label("G_I0 and the ratio need the quasi-static growth: run the scene headless (shellcrack run) for them.");
+    analysis_controls(ui, sim, state, analysis);
+}
+
+/// A fracture analysis (G_I0 by quasi-static growth, and the ratio) running on a worker
+/// thread so that the window stays live.
+#[derive(Resource, Default)]
+struct Analysis {
+    /// (equilibria done, in all) while it runs
+    progress: std::sync::Arc<std::sync::Mutex<(usize, usize)>>,
+    /// the worker, until it has finished
+    worker: Option<std::thread::JoinHandle<Option<crate::fracture::Fracture>>>,
+    /// the last result (None: the crack has not grown far enough)
+    result: Option<Option<crate::fracture::Fracture>>,
+}
+
+/// "Compute G_I0": grows the crack quasi-statically from the crack-stage start to the length
+/// reached so far (the scene's increments), then shows G_ID, G_I0 and their ratio over the
+/// window, as `shellcrack run` writes them.
+fn analysis_controls(ui: &mut egui::Ui, sim: &Simulation, state: &SceneState, analysis: &mut Analysis) {
+    if analysis.worker.as_ref().is_some_and(|w| w.is_finished()) {
+        let w = analysis.worker.take().expect("checked");
+        analysis.result = Some(w.join().unwrap_or(None));
+    }
+    let (Some(f), Some(start)) = (&state.built.fracture, &sim.program.crack_start) else {
+        ui.label("G_I0 and the ratio: available once the crack stage has begun.");
+        return;
+    };
+    if let Some(_w) = &analysis.worker {
+        let (done, all) = *analysis.progress.lock().expect("not poisoned");
+        ui.add(egui::ProgressBar::new(if all > 0 { done as f32 / all as f32 } else { 0.0 }).text(format!("G_I0: quasi-static growth, {done} of {all} equilibria")));
+        ui.ctx().request_repaint();
+    } else if ui.button("Compute G_I0 and the ratio (quasi-static growth to the current length)").clicked() {
+        let settings = crate::fracture::AnalysisSettings { c_r: f.c_r, c_r_variant: f.c_r_variant.to_string(), window: f.window, increments: f.static_increments.max(1), tolerance: f.static_tolerance };
+        let (start, end, rows) = ((**start).clone(), sim.world.clone(), sim.rows.clone());
+        let progress = analysis.progress.clone();
+        *progress.lock().expect("not poisoned") = (0, 0);
+        analysis.worker = Some(std::thread::spawn(move || {
+            crate::fracture::analyse(&start, &end, &rows, &settings, &|done, all| *progress.lock().expect("not poisoned") = (done, all))
+        }));
+    }
+    match &analysis.result {
+        Some(Some(r)) => {
+            ui.label(format!("over a = {:.2}–{:.2} mm: G_ID = {:.3} J/m², G_I0 = {:.3} J/m², G_ID/G_I0 = {:.3}", r.window[0] * 1e3, r.window[1] * 1e3, r.g_id, r.g_i0, r.ratio));
+        }
+        Some(None) => {
+            ui.label("no result: the crack has not grown past its window yet");
+        }
+        None => {}
+    }
 }
 
 fn colour_bar(ui: &mut egui::Ui, opts: &ViewOptions, top: f64) {
     let (unit, scale, name) = match opts.colour_by {
         ColourBy::Displacement => ("µm", 1e6, "displacement"),
         ColourBy::Velocity => ("mm/s", 1e3, "velocity"),
+        ColourBy::BeamStress => ("MPa", 1e-6, "beam stress"),
     };
     ui.horizontal(|ui| {
         ui.label("0");
@@ -783,8 +1017,12 @@ fn colour_bar(ui: &mut egui::Ui, opts: &ViewOptions, top: f64) {
 
 fn energy_plot(ui: &mut egui::Ui, sim: &Simulation) {
     use egui_plot::{Legend, Line, Plot, PlotPoints};
+    // At most about 1 000 points a line (a row is kept every step), the last row included, so
+    // that drawing the plot stays cheap on long runs.
+    let stride = sim.rows.len().div_ceil(1000).max(1);
     let series = |f: &dyn Fn(&crate::output::EnergyRow) -> f64| -> PlotPoints<'static> {
-        sim.rows.iter().map(|r| [r.time * 1e3, f(r) * 1e3]).collect::<Vec<[f64; 2]>>().into()
+        let picked = sim.rows.iter().step_by(stride).chain(sim.rows.last().filter(|_| !(sim.rows.len() - 1).is_multiple_of(stride)));
+        picked.map(|r| [r.time * 1e3, f(r) * 1e3]).collect::<Vec<[f64; 2]>>().into()
     };
     Plot::new("energies").height(150.0).legend(Legend::default()).x_axis_label("t [ms]").y_axis_label("mJ").show(ui, |p| {
         p.line(Line::new("kinetic", series(&|r| r.energies.kinetic())));
@@ -792,6 +1030,34 @@ fn energy_plot(ui: &mut egui::Ui, sim: &Simulation) {
         p.line(Line::new("external work", series(&|r| r.energies.external_work)));
         p.line(Line::new("damping", series(&|r| r.energies.damping)));
         p.line(Line::new("crack", series(&|r| r.energies.crack)));
+        // The ledger's drift: balance − its first value (zero for an exact integration).
+        let b0 = sim.rows.first().map_or(0.0, |r| r.energies.balance());
+        p.line(Line::new("balance drift", series(&|r| r.energies.balance() - b0)));
     });
     ui.label(format!("energy balance error: {:.2e} (max {:.2e})", sim.balance.current_relative_error(), sim.balance.relative_error()));
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn view_options_from_the_command_line() {
+        let o = view_options("stress", Some("z:0.25"), true).unwrap();
+        assert_eq!((o.colour_by, o.clip, o.clip_axis, o.show_beams), (ColourBy::BeamStress, 0.25, 2, true));
+        let o = view_options("displacement", None, false).unwrap();
+        assert_eq!((o.colour_by, o.clip), (ColourBy::Displacement, 1.0));
+        for (c, clip) in [("purple", None), ("velocity", Some("w:0.5")), ("velocity", Some("y")), ("velocity", Some("y:1.5")), ("velocity", Some("y:half"))] {
+            assert!(view_options(c, clip, false).is_err(), "{c} {clip:?}");
+        }
+    }
+
+    #[test]
+    fn clip_plane_sits_at_the_fraction_of_the_box() {
+        // Box centred at (1, 2, 3), diagonal 10: a plane normal to y at 0.75 lies at
+        // y = 2 + 0.25 × 10 = 4.5.
+        let o = ViewOptions { clip: 0.75, clip_axis: 1, ..ViewOptions::default() };
+        assert_eq!(clip_plane(&o, (Vec3::new(1.0, 2.0, 3.0), 10.0)), Vec4::new(0.0, 1.0, 0.0, 4.5));
+        assert_eq!(clip_plane(&ViewOptions::default(), (Vec3::ZERO, 1.0)), NO_CLIP);
+    }
 }

@@ -6,7 +6,7 @@
 //! number of threads, so the state after N steps is bit-identical for any thread count.
 //! Energy sums use fixed-size chunks for the same reason.
 
-use super::beam_law::{BeamLoad, StrainEnergy, beam_load};
+use super::beam_law::{BeamLoad, StrainEnergy, beam_load, max_normal_stress};
 use super::beams::{Adjacency, BeamSet};
 use super::crack::Crack;
 use super::elements::{ElementSet, Motion};
@@ -464,6 +464,18 @@ impl World {
     /// The current load of beam `k`.
     pub fn beam_load(&self, k: usize) -> BeamLoad {
         beam_load_at(&self.elements, &self.beams, k)
+    }
+
+    /// The largest normal stress in each beam now, release factors applied [Pa].
+    pub fn beam_stresses(&self) -> Vec<f64> {
+        let (e, b) = (&self.elements, &self.beams);
+        (0..b.len())
+            .into_par_iter()
+            .map(|k| {
+                let axis = (e.position[b.j[k] as usize] - e.position[b.i[k] as usize]).normalize_or_zero();
+                max_normal_stress(&beam_load_at(e, b, k), axis, &b.stiffness[k])
+            })
+            .collect()
     }
 
     /// All energies now [J].

@@ -1,5 +1,6 @@
 //! Perceptual colour map (viridis, matplotlib's values at 11 stops, linear in between) for
-//! displacement and velocity colouring. Pure, in f32 sRGB.
+//! displacement, velocity and stress colouring, and the colour tag the element shader reads.
+//! Pure, in f32 sRGB.
 
 /// Viridis at t = 0, 0.1, …, 1 (sRGB, 0–1).
 const VIRIDIS: [[f32; 3]; 11] = [
@@ -26,17 +27,28 @@ pub fn viridis(t: f64) -> [f32; 3] {
     [a[0] + f * (b[0] - a[0]), a[1] + f * (b[1] - a[1]), a[2] + f * (b[2] - a[2])]
 }
 
-/// The bin of `value` in `[0, max]` among `bins` equal bins (clamped).
-pub fn bin(value: f64, max: f64, bins: usize) -> usize {
+/// The colour tag of `value` in `[0, max]`: 0..=65535 across the range (clamped; 0 for NaN or
+/// an empty range), which the element shader maps through the palette.
+pub fn tag(value: f64, max: f64) -> u32 {
     if max.is_nan() || max <= 0.0 || !value.is_finite() {
         return 0;
     }
-    ((value / max * bins as f64) as usize).min(bins - 1)
+    ((value / max).clamp(0.0, 1.0) * 65535.0).round() as u32
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn tags_span_the_range() {
+        assert_eq!(tag(0.0, 2.0), 0);
+        assert_eq!(tag(1.0, 2.0), 32768);
+        assert_eq!(tag(2.0, 2.0), 65535);
+        assert_eq!(tag(5.0, 2.0), 65535);
+        assert_eq!(tag(f64::NAN, 2.0), 0);
+        assert_eq!(tag(1.0, 0.0), 0);
+    }
 
     #[test]
     fn ends_and_midpoint() {
@@ -57,12 +69,5 @@ mod tests {
         for k in 0..100 {
             assert!(luma(viridis(k as f64 / 100.0)) < luma(viridis((k + 1) as f64 / 100.0)));
         }
-    }
-
-    #[test]
-    fn bins_clamp() {
-        assert_eq!(bin(0.5, 1.0, 64), 32);
-        assert_eq!(bin(2.0, 1.0, 64), 63);
-        assert_eq!(bin(1.0, 0.0, 64), 0);
     }
 }
