@@ -46,7 +46,7 @@ fn quick_elastic_report_writes_its_outputs_and_converges() {
     }
     // Every table's header row is followed by its rule.
     let lines: Vec<&str> = md.lines().collect();
-    for (k, l) in lines.iter().enumerate().filter(|(_, l)| l.starts_with("| through")) {
+    for (k, _) in lines.iter().enumerate().filter(|(_, l)| l.starts_with("| through")) {
         assert!(lines.get(k + 1).is_some_and(|n| n.starts_with("|---")), "table header without its rule at line {k}:\n{md}");
     }
     let csv = std::fs::read_to_string(out.join("elastic.csv")).unwrap();
