@@ -82,6 +82,42 @@ pub struct CaseResult {
     pub specimen_error: Option<f64>,
 }
 
+/// How a run was solved: its resolution, method, safety factor, steps (or force evaluations)
+/// and time step.
+struct Solved {
+    through: f64,
+    method: &'static str,
+    safety: Option<f64>,
+    steps: u64,
+    dt: Option<f64>,
+}
+
+impl CaseResult {
+    /// A run's result: `values` = (analytic, DEM); the wall time counts from `t0`.
+    fn of(case: &str, quantity: &'static str, solved: Solved, w: &World, mat: &MaterialReport, t0: Instant, values: (f64, f64)) -> Self {
+        let (analytic, dem) = values;
+        Self {
+            case: case.into(),
+            quantity,
+            through: solved.through,
+            method: solved.method,
+            safety: solved.safety,
+            elements: w.elements.len(),
+            beams: w.beams.len(),
+            dt: solved.dt,
+            steps: solved.steps,
+            wall_time_s: t0.elapsed().as_secs_f64(),
+            young: mat.calibrated.young,
+            poisson: mat.calibrated.poisson,
+            analytic,
+            dem,
+            error: (dem - analytic) / analytic,
+            specimen_young: None,
+            specimen_error: None,
+        }
+    }
+}
+
 /// Kirchhoff stiffness of a circular plate under a central point force [N/m]: `16πD/a²`
 /// clamped, `× (1+ν)/(3+ν)` simply supported, `D = E h³ / (12 (1−ν²))`.
 pub fn kirchhoff_plate_stiffness(young: f64, nu: f64, h: f64, a: f64, support: Support) -> f64 {
@@ -199,25 +235,7 @@ pub fn plate_case(support: Support, n: f64, method: Method, seed: u64) -> Result
         Support::Clamped => "plate_clamped",
         Support::SimplySupported => "plate_simply_supported",
     };
-    Ok(CaseResult {
-        case: case.into(),
-        quantity: "stiffness [N/m]",
-        through: n,
-        method: name,
-        safety,
-        elements: w.elements.len(),
-        beams: w.beams.len(),
-        dt,
-        steps,
-        wall_time_s: t0.elapsed().as_secs_f64(),
-        young,
-        poisson: nu,
-        analytic,
-        dem,
-        error: (dem - analytic) / analytic,
-        specimen_young: None,
-        specimen_error: None,
-    })
+    Ok(CaseResult::of(case, "stiffness [N/m]", Solved { through: n, method: name, safety, steps, dt }, &w, &mat, t0, (analytic, dem)))
 }
 
 /// Stiffness of a circular plate with the transverse shear deflection of Mindlin's theory
@@ -306,24 +324,11 @@ pub fn bar_case(n: f64, safety: f64, seed: u64) -> Result<CaseResult, String> {
         return Err(format!("the front did not reach the stations by {:.3e} s", w.time));
     };
     let dem = (stations[1] - stations[0]) / (t2 - t1);
+    let solved = Solved { through: n, method: "explicit", safety: Some(safety), steps: w.step, dt: Some(w.dt) };
     Ok(CaseResult {
-        case: "bar_pulse".into(),
-        quantity: "front speed [m/s]",
-        through: n,
-        method: "explicit",
-        safety: Some(safety),
-        elements: w.elements.len(),
-        beams: w.beams.len(),
-        dt: Some(w.dt),
-        steps: w.step,
-        wall_time_s: t0.elapsed().as_secs_f64(),
-        young: mat.calibrated.young,
-        poisson: mat.calibrated.poisson,
-        analytic: c_bar,
-        dem,
-        error: (dem - c_bar) / c_bar,
         specimen_young: own,
         specimen_error: own.map(|e| (dem - (e / DENSITY).sqrt()) / (e / DENSITY).sqrt()),
+        ..CaseResult::of("bar_pulse", "front speed [m/s]", solved, &w, &mat, t0, (c_bar, dem))
     })
 }
 
@@ -386,25 +391,7 @@ pub fn sphere_case(n: f64, method: Method, seed: u64) -> Result<CaseResult, Stri
     let p: f64 = top.iter().map(|&k| w.elements.force[k].z).sum();
     let dem = p / delta;
     let analytic = 0.5 * reissner_pole_stiffness(young, nu, e_wall, r_m);
-    Ok(CaseResult {
-        case: "sphere_rt080".into(),
-        quantity: "stiffness [N/m]",
-        through: n,
-        method: name,
-        safety,
-        elements: w.elements.len(),
-        beams: w.beams.len(),
-        dt,
-        steps,
-        wall_time_s: t0.elapsed().as_secs_f64(),
-        young,
-        poisson: nu,
-        analytic,
-        dem,
-        error: (dem - analytic) / analytic,
-        specimen_young: None,
-        specimen_error: None,
-    })
+    Ok(CaseResult::of("sphere_rt080", "stiffness [N/m]", Solved { through: n, method: name, safety, steps, dt }, &w, &mat, t0, (analytic, dem)))
 }
 
 /// Penalty stiffness of the platens of the sphere case [N/m]: about a hundred times the
@@ -442,25 +429,7 @@ pub fn sphere_platens_case(n: f64, method: Method, seed: u64) -> Result<CaseResu
     let (steps, dt) = equilibrate(&mut w, method, rate, 1e-4 * analytic * delta)?;
     let f = 0.5 * (w.platen_force[0].length() + w.platen_force[1].length());
     let dem = f / delta;
-    Ok(CaseResult {
-        case: "sphere_rt080_platens".into(),
-        quantity: "stiffness [N/m]",
-        through: n,
-        method: name,
-        safety,
-        elements: w.elements.len(),
-        beams: w.beams.len(),
-        dt,
-        steps,
-        wall_time_s: t0.elapsed().as_secs_f64(),
-        young,
-        poisson: nu,
-        analytic,
-        dem,
-        error: (dem - analytic) / analytic,
-        specimen_young: None,
-        specimen_error: None,
-    })
+    Ok(CaseResult::of("sphere_rt080_platens", "stiffness [N/m]", Solved { through: n, method: name, safety, steps, dt }, &w, &mat, t0, (analytic, dem)))
 }
 
 /// One planned run of the report.
