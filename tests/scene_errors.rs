@@ -25,13 +25,19 @@ fn every_bad_scene_fails_with_its_expected_message() {
 
 #[test]
 fn every_shipped_scene_is_valid() {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes");
-    for e in std::fs::read_dir(dir).unwrap() {
-        let p = e.unwrap().path();
-        if p.extension().is_some_and(|e| e == "ron") {
-            let loaded = load_scene(&p, &[]).unwrap_or_else(|e| panic!("{e}"));
-            build_scene(&loaded).unwrap_or_else(|e| panic!("{e}"));
+    // The scenes, and the validation scenes of `report elastic`.
+    for sub in ["scenes", "scenes/validation"] {
+        let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join(sub);
+        let mut n = 0;
+        for e in std::fs::read_dir(dir).unwrap() {
+            let p = e.unwrap().path();
+            if p.extension().is_some_and(|e| e == "ron") {
+                let loaded = load_scene(&p, &[]).unwrap_or_else(|e| panic!("{e}"));
+                build_scene(&loaded).unwrap_or_else(|e| panic!("{e}"));
+                n += 1;
+            }
         }
+        assert!(n >= 3, "{sub}: only {n} scenes");
     }
 }
 

@@ -9,18 +9,19 @@
 use crate::dem::{Motion, World};
 use crate::report::{Series, Style, plot_png};
 use crate::scene::build::{MaterialReport, measured_material, packing_recipe};
+use crate::dem::BeamMaterial;
+use crate::scene::schema::{DomainSpec, Geometry, GroupMotion, Material, Scene, Shell};
 use crate::scene::{build_scene, parse_scene};
 use plotters::style::RGBColor;
 use std::f64::consts::PI;
 use std::path::Path;
 use std::time::Instant;
 
-/// Young's modulus of the beams in every case [Pa].
-const BEAM_YOUNG: f64 = 4.5e9;
-/// Density [kg/m³].
-const DENSITY: f64 = 2150.0;
-/// Delaunay gap of every case [-] (the packing default).
-const GAP: f64 = 0.15;
+/// The validation scenes: geometry, material and lattice; the report sets the resolution and
+/// the time step by overrides and applies the loading in code.
+const PLATE_SCENE: (&str, &str) = ("scenes/validation/plate_kirchhoff.ron", include_str!("../../scenes/validation/plate_kirchhoff.ron"));
+const BAR_SCENE: (&str, &str) = ("scenes/validation/bar_pulse.ron", include_str!("../../scenes/validation/bar_pulse.ron"));
+const SPHERE_SCENE: (&str, &str) = ("scenes/validation/sphere_reissner.ron", include_str!("../../scenes/validation/sphere_reissner.ron"));
 /// Static tolerance: ‖unbalanced load‖ / ‖beam forces‖ [-].
 const STATIC_TOL: f64 = 1e-7;
 
@@ -135,17 +136,30 @@ pub fn reissner_pole_stiffness(young: f64, nu: f64, e: f64, r_m: f64) -> f64 {
     4.0 * young * e * e / (r_m * (3.0 * (1.0 - nu * nu)).sqrt())
 }
 
-/// A scene from its text, built, with the lattice's measured moduli.
-fn build(text: &str) -> Result<(World, MaterialReport), String> {
-    let loaded = parse_scene(text, Path::new("report_elastic.ron"), &[]).map_err(|e| e.to_string())?;
+/// A validation scene with `overrides`, built, with the lattice's measured moduli (tension
+/// tests on its packing recipe) and the scene itself.
+fn build(scene: (&str, &str), overrides: &[String]) -> Result<(World, MaterialReport, Scene), String> {
+    let loaded = parse_scene(scene.1, Path::new(scene.0), overrides).map_err(|e| e.to_string())?;
+    let Material::Beam { young, poisson, radius_ratio, density } = loaded.scene.material else {
+        return Err(format!("{}: the validations use a Beam material", scene.0));
+    };
+    let recipe = packing_recipe(&loaded.scene, poisson).ok_or_else(|| format!("{}: the validations use a packing", scene.0))?;
     let built = build_scene(&loaded).map_err(|e| e.to_string())?;
-    let recipe = packing_recipe(&loaded.scene, 0.3).ok_or("a packing scene")?;
-    let m = crate::dem::BeamMaterial { young: BEAM_YOUNG, poisson: 0.3, radius_ratio: 0.6 };
-    Ok((built.world, measured_material(&recipe, &m, DENSITY)))
+    let mat = measured_material(&recipe, &BeamMaterial { young, poisson, radius_ratio }, density);
+    Ok((built.world, mat, loaded.scene))
 }
 
-fn material_text() -> String {
-    format!("Beam(young: {BEAM_YOUNG}, poisson: 0.3, radius_ratio: 0.6, density: {DENSITY})")
+/// The overrides every case sets: elements through the thickness and the time-step safety.
+fn resolution(n: f64, safety: f64) -> Vec<String> {
+    vec![format!("geometry.element=ThroughThickness({n})"), format!("time_step.safety={safety}")]
+}
+
+/// The scene's packed domain.
+fn domain(s: &Scene) -> Result<DomainSpec, String> {
+    match &s.geometry {
+        Geometry::Packing { domain, .. } => Ok(domain.clone()),
+        _ => Err("the validations use a packing".into()),
+    }
 }
 
 /// Brings `w` to equilibrium by `method`; returns (steps or evaluations, dt) or an error.
@@ -184,18 +198,21 @@ fn method_parts(method: Method) -> (&'static str, Option<f64>, f64) {
 /// shear deflection added (about 2 % at h/a = 0.05).
 pub fn plate_case(support: Support, n: f64, method: Method, seed: u64) -> Result<CaseResult, String> {
     let t0 = Instant::now();
-    let (a, h) = (10e-3, 0.5e-3);
     let (name, safety, s) = method_parts(method);
+    let mut overrides = resolution(n, s);
+    overrides.push(format!("geometry.seed={seed}"));
+    let scene = parse_scene(PLATE_SCENE.1, Path::new(PLATE_SCENE.0), &overrides).map_err(|e| e.to_string())?.scene;
+    let DomainSpec::Disc { radius: a, thickness: h } = domain(&scene)? else {
+        return Err(format!("{}: the plate case needs a Disc", PLATE_SCENE.0));
+    };
     let clamped = support == Support::Clamped;
     // A clamp is a held annulus h wide outside r = a (holding one ring of elements would
     // leave the rim free to rotate against a few beams); a simple support is the outer ring
     // held in z.
-    let packed = if clamped { a + h } else { a };
-    let text = format!(
-        "(version: 1, material: {}, geometry: Packing(domain: Disc(radius: {packed}, thickness: {h}), element: ThroughThickness({n}), seed: {seed}, lattice: Delaunay(gap: {GAP})), time_step: (safety: {s}), run: Steps(1))",
-        material_text()
-    );
-    let (mut w, mat) = build(&text)?;
+    if clamped {
+        overrides.push(format!("geometry.domain.radius={}", a + h));
+    }
+    let (mut w, mat, _) = build(PLATE_SCENE, &overrides)?;
     let (young, nu) = (mat.calibrated.young, mat.calibrated.poisson);
     let rbar = h / (2.0 * n);
     let w0 = 1e-6;
@@ -226,7 +243,8 @@ pub fn plate_case(support: Support, n: f64, method: Method, seed: u64) -> Result
     w.compute_forces();
     // Critical damping of the first mode: ω₁ = 10.2/a² √(D/ρh), rate 2ω₁.
     let d = young * h.powi(3) / (12.0 * (1.0 - nu * nu));
-    let omega1 = 10.2 / (a * a) * (d / (DENSITY * h)).sqrt();
+    let rho = young / (mat.wave_speeds.c_bar * mat.wave_speeds.c_bar);
+    let omega1 = 10.2 / (a * a) * (d / (rho * h)).sqrt();
     let (steps, dt) = equilibrate(&mut w, method, 2.0 * omega1, 1e-4)?;
     let p: f64 = centre.iter().map(|&k| w.elements.force[k].z).sum();
     let dem = p / w0;
@@ -287,17 +305,19 @@ pub fn axial_modulus(w: &World, length: f64, grip: f64, area: f64) -> Result<f64
 /// softness of a thin lattice.
 pub fn bar_case(n: f64, safety: f64, seed: u64) -> Result<CaseResult, String> {
     let t0 = Instant::now();
-    let (l, b) = (40e-3, 2e-3);
+    let mut overrides = resolution(n, safety);
+    overrides.push(format!("geometry.seed={seed}"));
+    let scene = parse_scene(BAR_SCENE.1, Path::new(BAR_SCENE.0), &overrides).map_err(|e| e.to_string())?.scene;
+    let DomainSpec::Box { size: [l, b, _], .. } = domain(&scene)? else {
+        return Err(format!("{}: the bar case needs a Box", BAR_SCENE.0));
+    };
+    let GroupMotion::Velocity([v0, _, _]) = scene.groups.first().map(|g| g.motion.clone()).ok_or_else(|| format!("{}: the driven end is its first group", BAR_SCENE.0))? else {
+        return Err(format!("{}: the driven end moves at a velocity", BAR_SCENE.0));
+    };
     let rbar = b / (2.0 * n);
-    let v0 = 0.01;
-    let text = format!(
-        "(version: 1, material: {}, geometry: Packing(domain: Box(size: ({l}, {b}, {b})), element: ThroughThickness({n}), seed: {seed}, lattice: Delaunay(gap: {GAP})),
-          groups: [(region: Slab(axis: X, min: -1.0, max: {}), motion: Velocity(({v0}, 0.0, 0.0)))],
-          time_step: (safety: {safety}), run: Steps(1))",
-        material_text(),
-        2.0 * rbar
-    );
-    let (mut w, mat) = build(&text)?;
+    // The driven end: one layer of elements.
+    overrides.push(format!("groups.0.region=Slab(axis: X, min: -1.0, max: {})", 2.0 * rbar));
+    let (mut w, mat, _) = build(BAR_SCENE, &overrides)?;
     let c_bar = mat.wave_speeds.c_bar;
     // A bar only two elements across may hold a floppy element that a static tension cannot
     // settle: its own modulus is then not known, and the front speed still is.
@@ -327,13 +347,18 @@ pub fn bar_case(n: f64, safety: f64, seed: u64) -> Result<CaseResult, String> {
     let solved = Solved { through: n, method: "explicit", safety: Some(safety), steps: w.step, dt: Some(w.dt) };
     Ok(CaseResult {
         specimen_young: own,
-        specimen_error: own.map(|e| (dem - (e / DENSITY).sqrt()) / (e / DENSITY).sqrt()),
+        specimen_error: own.map(|e| (dem - c_bar * (e / mat.calibrated.young).sqrt()) / (c_bar * (e / mat.calibrated.young).sqrt())),
         ..CaseResult::of("bar_pulse", "front speed [m/s]", solved, &w, &mat, t0, (c_bar, dem))
     })
 }
 
-/// The validation sphere: outer radius [m] and Rt = e / r_m [-].
-const SPHERE: (f64, f64) = (14.85e-3, 0.08);
+/// Outer radius [m] and Rt = e / r_m [-] of the validation sphere.
+fn sphere_of(s: &Scene) -> Result<(f64, f64), String> {
+    match domain(s)? {
+        DomainSpec::HollowSphere { outer_radius, shell: Shell::Ratio(rt) } => Ok((outer_radius, rt)),
+        _ => Err(format!("{}: the sphere case needs a HollowSphere with shell: Ratio(..)", SPHERE_SCENE.0)),
+    }
+}
 
 /// Mid-surface radius r_m and wall thickness e of a sphere of outer radius `r_ext` and
 /// Rt = e / r_m [m]: `r_ext = r_m + e/2`.
@@ -358,13 +383,11 @@ pub fn shell_shear_ratio(young: f64, nu: f64, e: f64, r_m: f64, c: f64) -> f64 {
 /// `K_pole / 2` (the load spread over the same patch radius e/2 as the plate's).
 pub fn sphere_case(n: f64, method: Method, seed: u64) -> Result<CaseResult, String> {
     let t0 = Instant::now();
-    let (r_ext, rt) = SPHERE;
     let (name, safety, s) = method_parts(method);
-    let text = format!(
-        "(version: 1, material: {}, geometry: Packing(domain: HollowSphere(outer_radius: {r_ext}, shell: Ratio({rt})), element: ThroughThickness({n}), seed: {seed}, lattice: Delaunay(gap: {GAP})), time_step: (safety: {s}), run: Steps(1))",
-        material_text()
-    );
-    let (mut w, mat) = build(&text)?;
+    let mut overrides = resolution(n, s);
+    overrides.extend([format!("geometry.seed={seed}"), "platens=[]".to_string()]);
+    let (mut w, mat, scene) = build(SPHERE_SCENE, &overrides)?;
+    let (r_ext, rt) = sphere_of(&scene)?;
     let (young, nu) = (mat.calibrated.young, mat.calibrated.poisson);
     let (r_m, e_wall) = shell_dimensions(r_ext, rt);
     let delta = 1e-6;
@@ -394,27 +417,21 @@ pub fn sphere_case(n: f64, method: Method, seed: u64) -> Result<CaseResult, Stri
     Ok(CaseResult::of("sphere_rt080", "stiffness [N/m]", Solved { through: n, method: name, safety, steps, dt }, &w, &mat, t0, (analytic, dem)))
 }
 
-/// Penalty stiffness of the platens of the sphere case [N/m]: about a hundred times the
-/// stiffness of one beam, so that the contact spring adds little to the compliance.
-const PLATEN_STIFFNESS: f64 = 1e8;
-
-/// The same sphere squeezed between two rigid frictionless platens (penalty contact,
-/// `PLATEN_STIFFNESS`): both platens placed touching it, then each moved 0.5 µm towards the
+/// The same sphere squeezed between the scene's two rigid frictionless platens (penalty
+/// contact, 1e8 N/m in the scene): both placed touching it, then each moved 0.5 µm towards the
 /// centre and held; after equilibrium the stiffness is the platen force (the readout of
 /// physics.md §5) over their 1 µm approach, against Reissner's two poles in series. Unlike the
 /// caps, this includes the local indentation under the contacts.
 pub fn sphere_platens_case(n: f64, method: Method, seed: u64) -> Result<CaseResult, String> {
     let t0 = Instant::now();
-    let (r_ext, rt) = SPHERE;
     let (name, safety, s) = method_parts(method);
-    let platen = |z: f64| format!("(point: (0.0, 0.0, {z}), normal: (0.0, 0.0, {}), velocity: (0.0, 0.0, 0.0), stiffness: {PLATEN_STIFFNESS}, touch: true)", -z.signum());
-    let text = format!(
-        "(version: 1, material: {}, geometry: Packing(domain: HollowSphere(outer_radius: {r_ext}, shell: Ratio({rt})), element: ThroughThickness({n}), seed: {seed}, lattice: Delaunay(gap: {GAP})), platens: [{}, {}], time_step: (safety: {s}), run: Steps(1))",
-        material_text(),
-        platen(r_ext),
-        platen(-r_ext)
-    );
-    let (mut w, mat) = build(&text)?;
+    let mut overrides = resolution(n, s);
+    overrides.push(format!("geometry.seed={seed}"));
+    let (mut w, mat, scene) = build(SPHERE_SCENE, &overrides)?;
+    let (r_ext, rt) = sphere_of(&scene)?;
+    if w.platens.len() != 2 {
+        return Err(format!("{}: the platen case needs two platens", SPHERE_SCENE.0));
+    }
     let (young, nu) = (mat.calibrated.young, mat.calibrated.poisson);
     let (r_m, e_wall) = shell_dimensions(r_ext, rt);
     let delta = 1e-6;
@@ -580,7 +597,7 @@ fn reference_of(case: &str) -> &'static str {
 
 fn markdown(rows: &[CaseResult], failed: &[Failed], quick: bool, total: f64) -> String {
     let mut md = format!(
-        "# Elastic validation report{}\n\nEach case measures the lattice's E and ν by tension tests on its packing recipe (beams E_μ = 4.5 GPa, r_μ = 0.6, ν_μ = 0.3; Delaunay, gap {GAP}) and compares the DEM value with the analytic one at that E and ν (physics.md §8). `static`: the Newton–CG solver (steps = force evaluations, no time step); `relax`: damped explicit dynamics until the largest free force is 1e-4 of the largest reaction (between platens, of the force Reissner expects); `explicit`: the undamped time integration. Wall time includes building the lattice and the tension tests. Total {total:.0} s on this machine.\n",
+        "# Elastic validation report{}\n\nEach case measures the lattice's E and ν by tension tests on its packing recipe (the scenes in `scenes/validation/`: beams E_μ = 4.5 GPa, r_μ = 0.6, ν_μ = 0.3; Delaunay, gap 0.15) and compares the DEM value with the analytic one at that E and ν (physics.md §8). `static`: the Newton–CG solver (steps = force evaluations, no time step); `relax`: damped explicit dynamics until the largest free force is 1e-4 of the largest reaction (between platens, of the force Reissner expects); `explicit`: the undamped time integration. Wall time includes building the lattice and the tension tests. Total {total:.0} s on this machine.\n",
         if quick { " (quick mode)" } else { "" }
     );
     let mut cases: Vec<&str> = rows.iter().map(|r| r.case.as_str()).collect();
@@ -598,7 +615,9 @@ fn markdown(rows: &[CaseResult], failed: &[Failed], quick: bool, total: f64) -> 
             first.quantity
         );
         if case == "sphere_rt080" {
-            let (r_m, e) = shell_dimensions(SPHERE.0, SPHERE.1);
+            // The embedded scene parses: every case above was built from it.
+            let sphere = parse_scene(SPHERE_SCENE.1, Path::new(SPHERE_SCENE.0), &[]).map_err(|e| e.to_string()).and_then(|l| sphere_of(&l.scene)).expect("the embedded sphere scene");
+            let (r_m, e) = shell_dimensions(sphere.0, sphere.1);
             md += &format!(
                 "Reissner's thin-shell theory leaves out transverse shear; estimated as for the plate over the shell's bending length, it would add {:.0} % to the compliance at this E and ν (the reference stiffness would be {:.0} % lower).\n\n",
                 100.0 * shell_shear_ratio(first.young, first.poisson, e, r_m, 0.5 * e),
