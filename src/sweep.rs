@@ -67,7 +67,6 @@ fn finished(dir: &Path) -> Option<serde_json::Value> {
 /// Runs every case not yet finished (in parallel), then writes `<out>/sweep.csv`. Returns the
 /// number of cases run now and skipped. `progress` gets one line per case.
 pub fn run_sweep(spec: &SweepSpec, sweep_file: &Path, out: &Path, progress: &(dyn Fn(String) + Sync)) -> Result<(usize, usize), String> {
-    use rayon::prelude::*;
     let scene = sweep_file.parent().unwrap_or(Path::new(".")).join(&spec.scene);
     let all = cases(spec);
     // Validate every case before running any.
@@ -78,29 +77,36 @@ pub fn run_sweep(spec: &SweepSpec, sweep_file: &Path, out: &Path, progress: &(dy
     let todo: Vec<&Case> = all.iter().filter(|c| finished(&out.join(&c.name)).is_none()).collect();
     let skipped = all.len() - todo.len();
     let n = all.len();
-    let errors: Vec<String> = todo
-        .par_iter()
-        .with_max_len(1)
-        .filter_map(|c| {
-            let dir: PathBuf = out.join(&c.name);
-            let run = || -> Result<String, String> {
-                let built = build_scene(&load_scene(&scene, &c.overrides).map_err(|e| e.to_string())?).map_err(|e| e.to_string())?;
-                std::fs::create_dir_all(&dir).map_err(|e| e.to_string())?;
-                std::fs::write(dir.join("case.json"), serde_json::to_string_pretty(&c.overrides).expect("serialises")).map_err(|e| e.to_string())?;
-                let o = run_headless(built, &HeadlessOptions { progress: false, vtk_dir: Some(dir.clone()) });
-                o.write(&dir).map_err(|e| e.to_string())?;
-                let ratio = o.fracture.as_ref().map_or(String::new(), |f| format!(", G_ID/G_I0 = {:.3}", f.ratio));
-                Ok(format!("{}: {} ({}) in {:.1} s{ratio}", c.name, o.summary.status, c.values.join(", "), o.summary.wall_time_s))
-            };
-            match run() {
-                Ok(line) => {
-                    progress(line);
-                    None
+    // Cases run on plain threads, each stepping its world on the shared rayon pool. Running
+    // them inside rayon tasks instead deadlocks on real scenes: a case's bevy app blocks its
+    // rayon worker while the DEM step waits for rayon workers that are all blocked the same way.
+    let next = std::sync::atomic::AtomicUsize::new(0);
+    let errors = std::sync::Mutex::new(Vec::new());
+    let workers = std::thread::available_parallelism().map_or(1, |n| n.get()).min(todo.len()).max(1);
+    std::thread::scope(|s| {
+        for _ in 0..workers {
+            s.spawn(|| {
+                while let Some(c) = todo.get(next.fetch_add(1, std::sync::atomic::Ordering::Relaxed)) {
+                    let dir: PathBuf = out.join(&c.name);
+                    let run = || -> Result<String, String> {
+                        let built = build_scene(&load_scene(&scene, &c.overrides).map_err(|e| e.to_string())?).map_err(|e| e.to_string())?;
+                        std::fs::create_dir_all(&dir).map_err(|e| e.to_string())?;
+                        std::fs::write(dir.join("case.json"), serde_json::to_string_pretty(&c.overrides).expect("serialises")).map_err(|e| e.to_string())?;
+                        let o = run_headless(built, &HeadlessOptions { progress: false, vtk_dir: Some(dir.clone()) });
+                        o.write(&dir).map_err(|e| e.to_string())?;
+                        let ratio = o.fracture.as_ref().map_or(String::new(), |f| format!(", G_ID/G_I0 = {:.3}", f.ratio));
+                        Ok(format!("{}: {} ({}) in {:.1} s{ratio}", c.name, o.summary.status, c.values.join(", "), o.summary.wall_time_s))
+                    };
+                    match run() {
+                        Ok(line) => progress(line),
+                        Err(e) => errors.lock().expect("not poisoned").push(format!("{}: {e}", c.name)),
+                    }
                 }
-                Err(e) => Some(format!("{}: {e}", c.name)),
-            }
-        })
-        .collect();
+            });
+        }
+    });
+    let mut errors = errors.into_inner().expect("not poisoned");
+    errors.sort();
     write_table(spec, &all, out)?;
     if !errors.is_empty() {
         return Err(errors.join("\n"));
