@@ -970,7 +970,7 @@ fn analysis_controls(ui: &mut egui::Ui, sim: &Simulation, state: &SceneState, an
         ui.label("G_I0 and the ratio: available once the crack stage has begun.");
         return;
     };
-    if let Some(_w) = &analysis.worker {
+    if analysis.worker.is_some() {
         let (done, all) = *analysis.progress.lock().expect("not poisoned");
         ui.add(egui::ProgressBar::new(if all > 0 { done as f32 / all as f32 } else { 0.0 }).text(format!("G_I0: quasi-static growth, {done} of {all} equilibria")));
         ui.ctx().request_repaint();

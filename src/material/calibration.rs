@@ -14,7 +14,7 @@
 //! r_μ (averaged over seeds), r_μ is interpolated for the target ν (or the nearest reachable ν
 //! is taken, and said), and E_μ is scaled for the target E.
 
-use crate::dem::{BeamMaterial, BeamSet, ElementSet, Motion, World};
+use crate::dem::{BeamMaterial, BeamSet, ElementSet, Motion, StaticSolve, World};
 use crate::geometry::{BeamRule, Domain, PackingParams, beam_pairs, pack};
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
@@ -92,20 +92,11 @@ pub fn tension_test(recipe: &Recipe, r_mu: f64, cells: f64, seed: u64) -> Tensio
 /// radius `r` [m] deep. Returns E over the beams' E_μ, and ν.
 pub fn tension_on(centres: &[DVec3], radii: &[f64], pairs: &[(usize, usize)], mat: &BeamMaterial, side: f64, r: f64) -> Tension {
     // Any density: the static result does not depend on the masses.
-    let mut elements = ElementSet::from_spheres(centres, radii, 1000.0);
+    let elements = ElementSet::from_spheres(centres, radii, 1000.0);
     let beams = BeamSet::from_pairs(&elements, pairs, mat);
-    let strain = 1e-4;
-    for k in 0..elements.len() {
-        let z = elements.position[k].z;
-        elements.position[k].z = z * (1.0 + strain);
-        if z <= r || z >= side - r {
-            elements.motion[k] = Motion::Slide { axis: 2, velocity: 0.0 };
-        }
-    }
     let mut w = World::new(elements, beams, 0.3);
-    let solve = w.solve_static(1e-9, 100_000);
+    let (solve, top) = pull(&mut w, 2, side, r, 1e-4);
     let e = &w.elements;
-    let top: f64 = (0..e.len()).filter(|&k| e.reference[k].z >= side - r).map(|k| -e.force[k].z).sum();
     let sigma = top / (side * side);
     let domain = Domain::Box { lo: DVec3::ZERO, hi: DVec3::splat(side) };
     let central: Vec<usize> = (0..e.len()).filter(|&k| domain.depth(e.reference[k]) > 2.0 * r).collect();
@@ -116,6 +107,25 @@ pub fn tension_on(centres: &[DVec3], radii: &[f64], pairs: &[(usize, usize)], ma
     };
     let (exx, eyy, ezz) = (axis_slope(0), axis_slope(1), axis_slope(2));
     Tension { young_ratio: sigma / ezz / mat.young, poisson: -(exx + eyy) / (2.0 * ezz), steps: solve.evaluations as u64, residual: solve.residual, elements: e.len() }
+}
+
+/// A static tension along `axis` (0, 1, 2) of the lattice in `w`, whose elements span
+/// `[0, length]` [m] along it: every element stretched by `strain` from 0, those within `grip`
+/// [m] of either end held along the axis (sliding grips), the rest free and at rest. Returns
+/// the solve and the far grip's reaction [N].
+pub fn pull(w: &mut World, axis: usize, length: f64, grip: f64, strain: f64) -> (StaticSolve, f64) {
+    let e = &mut w.elements;
+    for k in 0..e.len() {
+        let x = e.reference[k][axis];
+        e.position[k][axis] = x * (1.0 + strain);
+        e.velocity[k] = DVec3::ZERO;
+        e.motion[k] = if x <= grip || x >= length - grip { Motion::Slide { axis: axis as u8, velocity: 0.0 } } else { Motion::Free };
+    }
+    w.refresh_motions();
+    let solve = w.solve_static(1e-9, 100_000);
+    let e = &w.elements;
+    let far: f64 = (0..e.len()).filter(|&k| e.reference[k][axis] >= length - grip).map(|k| -e.force[k][axis]).sum();
+    (solve, far)
 }
 
 /// One row of a calibration table: the seed-averaged response at one r_μ.

@@ -280,20 +280,10 @@ pub fn crossing_time(t: &[f64], v: &[f64], level: f64) -> Option<f64> {
 pub fn axial_modulus(w: &World, length: f64, grip: f64, area: f64) -> Result<f64, String> {
     let mut w = w.clone();
     let strain = 1e-4;
-    let e = &mut w.elements;
-    for k in 0..e.len() {
-        let x = e.reference[k].x;
-        e.position[k].x = x * (1.0 + strain);
-        e.velocity[k] = glam::DVec3::ZERO;
-        e.motion[k] = if x <= grip || x >= length - grip { Motion::Slide { axis: 0, velocity: 0.0 } } else { Motion::Free };
-    }
-    w.refresh_motions();
-    let s = w.solve_static(1e-9, 100_000);
+    let (s, f) = crate::material::calibration::pull(&mut w, 0, length, grip, strain);
     if !s.converged && s.residual > 1e-6 {
         return Err(format!("the bar's tension solve stopped at residual {:.1e}", s.residual));
     }
-    let e = &w.elements;
-    let f: f64 = (0..e.len()).filter(|&k| e.reference[k].x >= length - grip).map(|k| -e.force[k].x).sum();
     Ok(f / area / strain)
 }
 
@@ -347,7 +337,8 @@ pub fn bar_case(n: f64, safety: f64, seed: u64) -> Result<CaseResult, String> {
     let solved = Solved { through: n, method: "explicit", safety: Some(safety), steps: w.step, dt: Some(w.dt) };
     Ok(CaseResult {
         specimen_young: own,
-        specimen_error: own.map(|e| (dem - c_bar * (e / mat.calibrated.young).sqrt()) / (c_bar * (e / mat.calibrated.young).sqrt())),
+        // √(E_bar/ρ) = c_bar √(E_bar/E)
+        specimen_error: own.map(|e| c_bar * (e / mat.calibrated.young).sqrt()).map(|c| (dem - c) / c),
         ..CaseResult::of("bar_pulse", "front speed [m/s]", solved, &w, &mat, t0, (c_bar, dem))
     })
 }
