@@ -79,16 +79,17 @@ fn abrupt_release_and_a_crack_at_095_c_r_stay_stable() {
 #[test]
 fn sphere_meridian_crack_from_the_pole_balances_energy() {
     // The Rt = 0.08 sphere one element thick (a hard case), squeezed, equilibrated, cracked
-    // both ways from the top pole. Its static equilibrium under frictionless platens converges
-    // slowly (the contact set keeps changing), so the test asks for 1e-2 and no G_I0.
+    // both ways from the top pole, with G_I0 from two quasi-static increments. Its static
+    // equilibria between frictionless platens converge only because the solver leaves out the
+    // sphere's free slide, spin and roll (before, they crept and the test asked for 1e-2).
     let text = r#"(version: 1,
         material: Beam(young: 18.8e9, poisson: 0.3, radius_ratio: 0.6, density: 2150.0),
         geometry: Packing(domain: HollowSphere(outer_radius: 14.85e-3, shell: Ratio(0.08)), element: ThroughThickness(1.0), seed: 1, lattice: Delaunay(gap: 0.2)),
         platens: [(point: (0.0, 0.0, 14.85e-3), normal: (0.0, 0.0, -1.0), stiffness: 2e6, touch: true),
                   (point: (0.0, 0.0, -14.85e-3), normal: (0.0, 0.0, 1.0), stiffness: 2e6, touch: true)],
         damping: Some(Viscous(rate: 2e4)),
-        crack: Some((path: Meridian(axis: (0.0, 0.0, 1.0), normal: (1.0, 0.0, 0.0)), fronts: Both, speed: Fraction(0.3), static_increments: 0)),
-        stages: [Squeeze(advance: 0.05e-3, speed: 1.0), Equilibrium(tolerance: 1e-2), Crack(Duration(20e-6))],
+        crack: Some((path: Meridian(axis: (0.0, 0.0, 1.0), normal: (1.0, 0.0, 0.0)), fronts: Both, speed: Fraction(0.3), static_increments: 2)),
+        stages: [Squeeze(advance: 0.05e-3, speed: 1.0), Equilibrium(), Crack(Duration(20e-6))],
         record: (every: 20))"#;
     let b = build_scene(&parse_scene(text, Path::new("sphere.ron"), &[]).unwrap()).unwrap();
     let o = run_headless(b, &HeadlessOptions::default());
@@ -102,5 +103,31 @@ fn sphere_meridian_crack_from_the_pole_balances_energy() {
     assert!(s.energy_balance_error < 1e-3, "balance error {}", s.energy_balance_error);
     assert_eq!(f.fronts, 2);
     assert!(s.energies.crack > 0.0 && f.g_id > 0.0);
-    assert!(f.g_i0.is_nan(), "no quasi-static growth was asked for");
+    assert!(s.stages.iter().any(|l| l.starts_with("equilibrium: converged")), "{:?}", s.stages);
+    assert!(f.static_max_residual <= 1e-6, "quasi-static growth residual {}", f.static_max_residual);
+    assert!(f.g_i0 > 0.0 && f.ratio > 0.0 && f.ratio < 1.0, "G_I0 {} ratio {}", f.g_i0, f.ratio);
+}
+
+#[test]
+fn planar_group_keeps_a_plate_in_its_plane() {
+    // A stretched plate held to its plane (Planar(Z)) and pulled apart by its crack: no
+    // element leaves its plane, while the crack opens it in y.
+    let text = r#"(version: 1,
+        material: Beam(young: 18.8e9, poisson: 0.3, radius_ratio: 0.6, density: 2150.0),
+        geometry: Packing(domain: Plate(size: (6e-3, 8e-3), thickness: 1e-3), element: ThroughThickness(2.0), seed: 3),
+        groups: [(region: All, motion: Planar(Z)),
+                 (region: Slab(axis: Y, min: -1.0, max: 0.5e-3), motion: Fixed),
+                 (region: Slab(axis: Y, min: 7.5e-3, max: 1.0), motion: Fixed)],
+        crack: Some((path: Plane(start: (0.0, 4e-3, 0.0), normal: (0.0, 1.0, 0.0), direction: (1.0, 0.0, 0.0)), speed: Fraction(0.5), initial_length: 1e-3, static_increments: 0)),
+        stages: [Stretch(axis: Y, strain: 1e-3), Equilibrium(), Crack(Duration(4e-6))])"#;
+    let b = build_scene(&parse_scene(text, Path::new("planar.ron"), &[]).unwrap()).unwrap();
+    let z0: Vec<f64> = b.world.elements.position.iter().map(|x| x.z).collect();
+    let held = b.world.elements.motion.iter().filter(|m| matches!(m, shellcrack::dem::Motion::Slide { axis: 2, .. })).count();
+    assert!(held > b.world.elements.len() / 2, "{held} of {} elements planar", b.world.elements.len());
+    let o = run_headless(b, &HeadlessOptions::default());
+    assert_eq!(o.summary.status, "completed", "{:?}", o.summary.message);
+    let w = &o.sim.world;
+    let moved = w.elements.position.iter().zip(&z0).map(|(x, z)| (x.z - z).abs()).fold(0.0, f64::max);
+    assert!(moved == 0.0, "an element left its plane by {moved} m");
+    assert!(w.energies().crack > 0.0);
 }

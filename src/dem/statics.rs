@@ -70,10 +70,12 @@ impl World {
             .collect()
     }
 
-    /// The rigid-body motions nothing resists, orthonormal: none when any element is held;
-    /// otherwise the translations along the platens and the rotation about their common
-    /// normal (all six for a free body). A sphere between frictionless platens may slide and
-    /// spin; a static solve must not chase those motions.
+    /// The rigid-body motions nothing (or almost nothing) resists, orthonormal: none when any
+    /// element is held; otherwise the translations along the platens, the rotation about
+    /// their common normal and the rotations about axes along them (all six for a free body).
+    /// A sphere between frictionless platens may slide, spin and roll; a static solve must
+    /// not chase those motions. Leaving out the rolling rotations amounts to a constraint
+    /// moment against rolling, as friction at the platens would give.
     fn free_rigid_modes(&self, mask: &Dofs) -> Vec<Dofs> {
         if mask.iter().any(|m| m[0] != DVec3::ONE || m[1] != DVec3::ONE) || mask.is_empty() {
             return Vec::new();
@@ -86,7 +88,12 @@ impl World {
             if normals.iter().all(|n| n.dot(axis).abs() < 1e-9) {
                 modes.push(vec![[axis, DVec3::ZERO]; e.len()]);
             }
-            if normals.iter().all(|n| n.cross(axis).length() < 1e-9) {
+            // A spin about the platens' normal; or a rotation about an axis along them, which
+            // between frictionless platens is nearly a free mode too: the body rolls, its
+            // flattened contacts travel round it, and only the lattice's randomness resists.
+            let spin = normals.iter().all(|n| n.cross(axis).length() < 1e-9);
+            let roll = !normals.is_empty() && normals.iter().all(|n| n.dot(axis).abs() < 1e-9);
+            if spin || roll {
                 modes.push(e.position.iter().map(|x| [axis.cross(*x - centre), axis]).collect());
             }
         }
@@ -384,6 +391,40 @@ mod tests {
         assert!((slope + 1.5 * delta / l).abs() < 1e-3 * 1.5 * delta / l, "slope {slope}");
         // The solve released energy, booked as damping.
         assert!(s.released > 0.0 && (w.flows.damping - s.released).abs() < 1e-30);
+    }
+
+    #[test]
+    fn free_modes_between_platens_are_slide_spin_and_roll() {
+        // Four elements of a tetrahedron, beams on all six edges.
+        let mut e = ElementSet::default();
+        for x in [DVec3::ZERO, DVec3::new(1e-3, 0.0, 0.0), DVec3::new(0.0, 1e-3, 0.0), DVec3::new(0.0, 0.0, 1e-3)] {
+            e.push(x, 0.4e-3, 1e-6);
+        }
+        let pairs = [(0, 1), (0, 2), (0, 3), (1, 2), (1, 3), (2, 3)];
+        let b = BeamSet::from_pairs(&e, &pairs, &BeamMaterial { young: 1e9, poisson: 0.3, radius_ratio: 0.5 });
+        let mut w = World::new(e, b, 0.3);
+        let modes = |w: &World| w.free_rigid_modes(&w.dof_masks());
+        // A free body: three translations and three rotations.
+        assert_eq!(modes(&w).len(), 6);
+        // Between two platens along z: no translation along z, the rest stays (the spin about
+        // z, and the rolls about x and y that frictionless platens hardly resist).
+        let platen = |z: f64, n: DVec3| crate::dem::Platen { origin: DVec3::new(0.0, 0.0, z), normal: n, velocity: DVec3::ZERO, stiffness: 1e5 };
+        w.set_platens(vec![platen(-0.4e-3, DVec3::Z), platen(1.4e-3, DVec3::NEG_Z)]);
+        let m = modes(&w);
+        assert_eq!(m.len(), 5);
+        for (a, x) in m.iter().enumerate() {
+            // Orthonormal, and none moves anything along z as a translation of the whole.
+            for (b, y) in m.iter().enumerate() {
+                let d = dot(x, y);
+                assert!((d - if a == b { 1.0 } else { 0.0 }).abs() < 1e-12, "modes {a}, {b}: {d}");
+            }
+            let net_z: f64 = x.iter().map(|v| v[0].z).sum();
+            assert!(net_z.abs() < 1e-9, "mode {a} translates along z: {net_z}");
+        }
+        // A held element: nothing is free.
+        w.elements.motion[0] = Motion::Fixed;
+        w.refresh_motions();
+        assert!(modes(&w).is_empty());
     }
 
     #[test]

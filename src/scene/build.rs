@@ -265,6 +265,7 @@ pub fn build_scene_with(loaded: &LoadedScene, progress: &dyn Fn(f64)) -> Result<
         let motion = match g.motion {
             GroupMotion::Fixed => Motion::Fixed,
             GroupMotion::Velocity(v) => Motion::Prescribed(v3(v)),
+            GroupMotion::Planar(axis) => Motion::Slide { axis: axis.index() as u8, velocity: 0.0 },
         };
         for k in 0..elements.len() {
             if region_contains(&g.region, elements.position[k]) {
@@ -376,7 +377,7 @@ fn install_crack(loaded: &LoadedScene, c: &CrackSpec, world: &mut World, domain:
     world.set_crack(crack);
     // Also at a_0 = 0: beams within Δ/2 of the start are partly released already.
     world.set_crack_length(c.initial_length);
-    Ok(FractureSetup { c_r, c_r_variant: variant, speed, window: c.window, static_increments: c.static_increments, static_tolerance: 1e-6 })
+    Ok(FractureSetup { c_r, c_r_variant: variant, speed, window: c.window, static_increments: c.static_increments, static_tolerance: c.static_tolerance })
 }
 
 /// Adds the initial velocity fields to the elements.

@@ -521,6 +521,9 @@ fn validate_crack(s: &Scene, c: &CrackSpec) -> Check {
     {
         return Err(("crack.window".into(), format!("must be two crack lengths a1 < a2, both ≥ 0 [m], got ({a1}, {a2})")));
     }
+    if !(c.static_tolerance > 0.0 && c.static_tolerance < 1.0) {
+        return Err(("crack.static_tolerance".into(), format!("must lie in (0, 1), got {}", c.static_tolerance)));
+    }
     if c.static_increments > 1000 {
         return Err(("crack.static_increments".into(), format!("at most 1000, got {}", c.static_increments)));
     }

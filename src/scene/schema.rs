@@ -386,6 +386,9 @@ pub enum GroupMotion {
     Fixed,
     /// translating at a constant velocity [m/s], orientation held
     Velocity([f64; 3]),
+    /// free but held along `axis` (its coordinate stays): a plate in plane stress, whose
+    /// elements move only in its plane
+    Planar(Axis),
 }
 
 /// A rigid platen: a plane through `point` with unit `normal` towards the specimen, moving
@@ -523,6 +526,10 @@ pub struct CrackSpec {
     /// crack-length increments of the quasi-static growth that gives G_I0 (0: no G_I0)
     #[serde(default = "default_increments")]
     pub static_increments: u32,
+    /// residual each equilibrium of that growth must reach: ‖unbalanced load‖ over ‖beam
+    /// forces‖ [-]
+    #[serde(default = "default_static_tolerance")]
+    pub static_tolerance: f64,
 }
 
 fn default_fronts() -> FrontsSpec {
