@@ -188,7 +188,6 @@ pub fn window_of(crack: &Crack, asked: Option<[f64; 2]>) -> ([f64; 2], f64, f64)
 /// stage began in the state `start`; `rows` are the run's recorded energies.
 pub fn analyse(start: &World, end: &World, rows: &[EnergyRow], settings: &AnalysisSettings, progress: &dyn Fn(usize, usize)) -> Option<Fracture> {
     let crack = end.crack.as_ref()?;
-    let history = &crack.history;
     let (window, a_s, a_e) = window_of(crack, settings.window);
     let lengths = growth_lengths(a_s, a_e, settings.increments.max(1), window);
     let t = std::time::Instant::now();
@@ -199,7 +198,19 @@ pub fn analyse(start: &World, end: &World, rows: &[EnergyRow], settings: &Analys
         let c = start.crack.as_ref()?;
         lengths.iter().map(|&a| StaticPoint { length: a, area: c.area(a), potential: f64::NAN, evaluations: 0, residual: f64::NAN }).collect()
     };
-    let static_wall_time_s = t.elapsed().as_secs_f64();
+    combine(end, rows, settings, &statics, t.elapsed().as_secs_f64())
+}
+
+/// The fracture result of the run that ended in `end` (energies `rows`) against a
+/// quasi-static growth `statics` of the same crack from the same start, which may have been
+/// computed once for several runs (`static_wall_time_s` is its wall time). Its points beyond
+/// the run's crack length are left out; the window's ends must be among its lengths.
+pub fn combine(end: &World, rows: &[EnergyRow], settings: &AnalysisSettings, statics: &[StaticPoint], static_wall_time_s: f64) -> Option<Fracture> {
+    let crack = end.crack.as_ref()?;
+    let history = &crack.history;
+    let (window, a_s, a_e) = window_of(crack, settings.window);
+    let tol = 1e-9 * a_e.abs().max(1e-12);
+    let statics: Vec<StaticPoint> = statics.iter().filter(|p| p.length >= a_s - tol && p.length <= a_e + tol).copied().collect();
     let d0 = history.first().map_or(0.0, |h| h.2);
     let mut out: Vec<FractureRow> = Vec::new();
     for (n, p) in statics.iter().enumerate() {
@@ -228,7 +239,7 @@ pub fn analyse(start: &World, end: &World, rows: &[EnergyRow], settings: &Analys
         }
         out.push(row);
     }
-    let at = |a: f64| out.iter().find(|r| (r.length - a).abs() <= 1e-9 * a_e.abs().max(1e-12)).copied();
+    let at = |a: f64| out.iter().find(|r| (r.length - a).abs() <= tol).copied();
     let (r1, r2) = (at(window[0])?, at(window[1])?);
     let da = r2.area - r1.area;
     let (g_id, g_i0) = if da > 0.0 { ((r2.crack_energy - r1.crack_energy) / da, -(r2.static_potential - r1.static_potential) / da) } else { (f64::NAN, f64::NAN) };
@@ -260,19 +271,47 @@ pub fn analyse(start: &World, end: &World, rows: &[EnergyRow], settings: &Analys
     })
 }
 
+/// G_I0 once for several runs of one scene that differ only in their crack speed, and so
+/// start their crack stage in the same state `start`: one quasi-static growth through the
+/// union of the runs' crack lengths (`settings.increments` steps up to the longest, plus each
+/// run's window ends), then each run `(end, rows)` combined with it. Returns the results in
+/// the runs' order and the growth.
+pub fn analyse_shared(start: &World, runs: &[(&World, &[EnergyRow])], settings: &AnalysisSettings, progress: &dyn Fn(usize, usize)) -> (Vec<Option<Fracture>>, Vec<StaticPoint>) {
+    let ends: Vec<([f64; 2], f64, f64)> = runs.iter().filter_map(|(w, _)| w.crack.as_ref().map(|c| window_of(c, settings.window))).collect();
+    let (Some(a_s), Some(a_e)) = (ends.iter().map(|e| e.1).reduce(f64::min), ends.iter().map(|e| e.2).reduce(f64::max)) else {
+        return (runs.iter().map(|_| None).collect(), Vec::new());
+    };
+    let mut lengths = growth_lengths(a_s, a_e, settings.increments.max(1), [a_s, a_e]);
+    for (w, _, e) in &ends {
+        lengths.extend([w[0], w[1], *e]);
+    }
+    lengths.sort_by(f64::total_cmp);
+    lengths.dedup_by(|a, b| (*a - *b).abs() <= 1e-9 * a_e.abs().max(1e-12));
+    let t = std::time::Instant::now();
+    let statics = quasi_static_growth(start, &lengths, settings.tolerance, progress);
+    let wall = t.elapsed().as_secs_f64();
+    (runs.iter().map(|(w, rows)| combine(w, rows, settings, &statics, wall)).collect(), statics)
+}
+
 /// Header of `fracture.csv`; each column's unit follows its last underscore.
 pub const FRACTURE_HEADER: &str = "a_m,t_s,D_J,A_m2,G_ID_J_m2,G_I0_J_m2,ratio_1,kinetic_J,elastic_J,static_potential_J";
+
+impl FractureRow {
+    /// The row as a line of `fracture.csv` (no newline).
+    pub fn csv(&self) -> String {
+        format!(
+            "{:.9e},{:.9e},{:.9e},{:.9e},{:.6e},{:.6e},{:.6e},{:.9e},{:.9e},{:.9e}",
+            self.length, self.time, self.crack_energy, self.area, self.g_id, self.g_i0, self.ratio, self.kinetic, self.elastic, self.static_potential
+        )
+    }
+}
 
 /// Writes the fracture curve.
 pub fn write_fracture(path: &Path, f: &Fracture) -> std::io::Result<()> {
     let mut out = std::io::BufWriter::new(std::fs::File::create(path)?);
     writeln!(out, "{FRACTURE_HEADER}")?;
     for r in &f.rows {
-        writeln!(
-            out,
-            "{:.9e},{:.9e},{:.9e},{:.9e},{:.6e},{:.6e},{:.6e},{:.9e},{:.9e},{:.9e}",
-            r.length, r.time, r.crack_energy, r.area, r.g_id, r.g_i0, r.ratio, r.kinetic, r.elastic, r.static_potential
-        )?;
+        writeln!(out, "{}", r.csv())?;
     }
     out.flush()
 }

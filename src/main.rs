@@ -187,7 +187,7 @@ fn main() -> ExitCode {
                 return fail(1, e);
             }
             let progress = !quiet && std::io::stderr().is_terminal();
-            let outcome = run_headless(built, &HeadlessOptions { progress, vtk_dir: Some(out.clone()) });
+            let outcome = run_headless(built, &HeadlessOptions { progress, vtk_dir: Some(out.clone()), ..Default::default() });
             if let Err(e) = outcome.write(&out) {
                 return fail(1, format!("cannot write results to {}: {e}", out.display()));
             }

@@ -92,7 +92,7 @@ pub fn run_sweep(spec: &SweepSpec, sweep_file: &Path, out: &Path, progress: &(dy
                         let built = build_scene(&load_scene(&scene, &c.overrides).map_err(|e| e.to_string())?).map_err(|e| e.to_string())?;
                         std::fs::create_dir_all(&dir).map_err(|e| e.to_string())?;
                         std::fs::write(dir.join("case.json"), serde_json::to_string_pretty(&c.overrides).expect("serialises")).map_err(|e| e.to_string())?;
-                        let o = run_headless(built, &HeadlessOptions { progress: false, vtk_dir: Some(dir.clone()) });
+                        let o = run_headless(built, &HeadlessOptions { progress: false, vtk_dir: Some(dir.clone()), ..Default::default() });
                         o.write(&dir).map_err(|e| e.to_string())?;
                         let ratio = o.fracture.as_ref().map_or(String::new(), |f| format!(", G_ID/G_I0 = {:.3}", f.ratio));
                         Ok(format!("{}: {} ({}) in {:.1} s{ratio}", c.name, o.summary.status, c.values.join(", "), o.summary.wall_time_s))

@@ -1,7 +1,8 @@
 //! Contract (issue 5): `shellcrack report fracture --quick --out DIR` runs the plate crack
-//! validation at two speeds (v/c_R = 0.4 and 0.5, a 15 × 20 mm plate) and writes a Markdown
-//! table, the numbers as CSV and a PNG plot; at those two speeds the DEM ratio G_ID/G_I0 lies
-//! within 0.05 of Freund's 1 − v/c_R (measured: −0.043 and −0.023).
+//! validation of `scenes/plate_crack.ron` at two speeds (v/c_R = 0.4 and 0.5; one pre-load and
+//! one quasi-static growth shared by both) and writes a Markdown table, the numbers as CSV and
+//! a PNG plot; at those two speeds the DEM ratio G_ID/G_I0 lies within 0.05 of Freund's
+//! 1 − v/c_R (measured: +0.032 and +0.033).
 
 use std::process::Command;
 
@@ -14,18 +15,66 @@ fn quick_fracture_report_writes_its_outputs_within_the_bound() {
     let md = std::fs::read_to_string(out.join("fracture.md")).unwrap();
     assert!(md.contains("| v/c_R | G_ID/G_I0 | 1 − v/c_R |") && md.contains("fracture_plate.png"), "{md}");
     let csv = std::fs::read_to_string(out.join("fracture_plate.csv")).unwrap();
-    let rows: Vec<Vec<f64>> = csv.lines().skip(1).map(|l| l.split(',').map(|c| c.parse().unwrap()).collect()).collect();
+    assert!(csv.starts_with("series,elements,beams,release_length_m,c_R_m_s,speed_over_c_R_1,ratio_1,one_minus_v_over_c_R_1,"), "{csv}");
+    // The series key, then numbers.
+    let rows: Vec<Vec<f64>> = csv.lines().skip(1).map(|l| l.split(',').skip(1).map(|c| c.parse().unwrap()).collect()).collect();
     assert_eq!(rows.len(), 2, "{csv}");
     for r in &rows {
-        let (v, ratio, reference) = (r[0], r[1], r[2]);
+        let (v, ratio, reference) = (r[4], r[5], r[6]);
         assert!((reference - (1.0 - v)).abs() < 1e-12);
         assert!((ratio - reference).abs() < 0.05, "v/c_R = {v}: ratio {ratio} vs {reference}");
     }
     // Falls with speed.
-    assert!(rows[1][1] < rows[0][1]);
+    assert!(rows[1][5] < rows[0][5]);
+    // Each speed's curve over the crack length, from a_0 to the end of its run.
+    let curves = std::fs::read_to_string(out.join("curves_plate_2_through.csv")).unwrap();
+    assert!(curves.starts_with("speed_over_c_R_1,a_m,t_s,D_J,"), "{curves}");
+    for v in ["0.4", "0.5"] {
+        let n = curves.lines().filter(|l| l.split(',').next() == Some(v)).count();
+        assert!(n >= 3, "{n} rows at v/c_R = {v}:\n{curves}");
+    }
     let png = image::open(out.join("fracture_plate.png")).unwrap().to_rgb8();
     assert_eq!(png.dimensions(), (1000, 700));
     // Not blank: the axes, the reference line and the markers are drawn.
     let dark = png.pixels().filter(|p| p.0.iter().all(|&c| c < 120)).count();
     assert!(dark > 2000, "plot looks empty: {dark} dark pixels");
+}
+
+/// A speed series (one pre-load, the crack stage from it at each speed, one quasi-static
+/// growth shared by all speeds) gives each speed the ratio of a plain run of the whole scene
+/// at that speed with its own growth.
+#[test]
+fn speed_series_matches_separate_runs() {
+    use shellcrack::app::{HeadlessOptions, run_headless};
+    use shellcrack::report::fracture::{CrackRun, SeriesPlan, speed_series};
+    use shellcrack::scene::{build_scene, parse_scene};
+    use std::path::Path;
+    let scene = include_str!("../scenes/plate_crack.ron");
+    let small: Vec<String> = [
+        "geometry.domain=Plate(size: (10e-3, 12e-3), thickness: 1e-3)",
+        "groups.2.region=Slab(axis: Y, min: 11.5e-3, max: 1.0)",
+        "crack.path=Plane(start: (0.0, 6e-3, 0.0), normal: (0.0, 1.0, 0.0), direction: (1.0, 0.0, 0.0))",
+        "crack.initial_length=3e-3",
+        "stages.2=Crack(Duration(6e-6))",
+        "crack.static_increments=3",
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .collect();
+    let plan = SeriesPlan { key: "t", label: "test", scene, file: "plate_crack.ron", overrides: small.clone(), speeds: vec![0.3, 0.6], run: CrackRun::AsScene };
+    let series = speed_series(&plan, &|_| {}).unwrap();
+    assert_eq!(series.points.len(), 2);
+    for p in &series.points {
+        let mut o = small.clone();
+        o.push(format!("crack.speed=Fraction({})", p.speed_over_c_r));
+        let run = run_headless(build_scene(&parse_scene(scene, Path::new("plate_crack.ron"), &o).unwrap()).unwrap(), &HeadlessOptions::default());
+        let f = run.fracture.unwrap();
+        eprintln!("v/c_R = {}: series {:.5} (G_ID {:.4}, G_I0 {:.4}), separate {:.5} (G_ID {:.4}, G_I0 {:.4})", p.speed_over_c_r, p.ratio, p.g_id, p.g_i0, f.ratio, f.g_id, f.g_i0);
+        assert_eq!(p.window, f.window);
+        // The same dynamics from the same pre-load: G_ID to rounding.
+        assert!((p.g_id - f.g_id).abs() <= 1e-9 * f.g_id.abs(), "G_ID {} vs {}", p.g_id, f.g_id);
+        // The same equilibria at the window's ends, reached from other crack lengths.
+        assert!((p.g_i0 - f.g_i0).abs() <= 1e-3 * f.g_i0.abs(), "G_I0 {} vs {}", p.g_i0, f.g_i0);
+    }
+    assert!(series.points[1].ratio < series.points[0].ratio);
 }

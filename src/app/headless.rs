@@ -17,6 +17,9 @@ pub struct HeadlessOptions {
     pub progress: bool,
     /// where to write the VTK series a scene asks for (`record.vtk_every`); none: not written
     pub vtk_dir: Option<std::path::PathBuf>,
+    /// leave out the quasi-static growth that gives G_I0 (the fracture result then has G_ID
+    /// only), for runs whose G_I0 is computed once for several (`fracture::analyse_shared`)
+    pub skip_quasi_static: bool,
 }
 
 /// What a headless run produced.
@@ -89,7 +92,7 @@ pub fn run_headless(built: Built, opts: &HeadlessOptions) -> RunOutcome {
     summary.material = built.calibration.as_ref().map(|c| serde_json::to_value(c).expect("serialises"));
     let fracture = match (&built.fracture, &sim.program.crack_start) {
         (Some(f), Some(start)) if sim.world.status() == &Status::Running => {
-            let settings = AnalysisSettings { c_r: f.c_r, c_r_variant: f.c_r_variant.to_string(), window: f.window, increments: f.static_increments, tolerance: f.static_tolerance };
+            let settings = AnalysisSettings { c_r: f.c_r, c_r_variant: f.c_r_variant.to_string(), window: f.window, increments: if opts.skip_quasi_static { 0 } else { f.static_increments }, tolerance: f.static_tolerance };
             let bar = if opts.progress { indicatif::ProgressBar::new(0) } else { indicatif::ProgressBar::hidden() };
             bar.set_style(indicatif::ProgressStyle::with_template("{spinner} [{elapsed_precise}] G_I0: quasi-static growth {pos}/{len} equilibria").expect("valid template"));
             let r = analyse(start, &sim.world, &sim.rows, &settings, &|done, all| {
