@@ -24,9 +24,14 @@ pub struct CurvePoint {
     pub ratio: f64,
 }
 
-/// Reads the curves of a sweep folder: every `case-*/summary.json` whose fracture has a finite
-/// ratio and a thickness ratio.
+/// Reads the curves of a `report fracture` folder (its `fracture_sphere.csv`) or of a sweep
+/// folder (every `case-*/summary.json` whose fracture has a finite ratio and a thickness
+/// ratio).
 pub fn read_curves(dir: &Path) -> Result<Vec<CurvePoint>, String> {
+    let report = dir.join("fracture_sphere.csv");
+    if report.is_file() {
+        return read_report_curves(&report);
+    }
     let mut out = Vec::new();
     let entries = std::fs::read_dir(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
     for e in entries.flatten() {
@@ -41,6 +46,34 @@ pub fn read_curves(dir: &Path) -> Result<Vec<CurvePoint>, String> {
     }
     if out.is_empty() {
         return Err(format!("{}: no completed crack runs with a ratio and a thickness ratio (case-*/summary.json from `shellcrack sweep` on a sphere crack scene)", dir.display()));
+    }
+    Ok(out)
+}
+
+/// The rows of a `report fracture` sphere CSV with a thickness ratio and a finite ratio.
+fn read_report_curves(path: &Path) -> Result<Vec<CurvePoint>, String> {
+    let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap_or_default().split(',').collect();
+    let column = |name: &str| header.iter().position(|h| *h == name).ok_or_else(|| format!("{}: no column {name}", path.display()));
+    let (rt, s, cr, r) = (column("thickness_ratio_1")?, column("speed_over_c_R_1")?, column("c_R_m_s")?, column("ratio_1")?);
+    let mut out = Vec::new();
+    for (n, line) in lines.enumerate() {
+        let cells: Vec<&str> = line.split(',').collect();
+        let num = |k: usize| -> Result<Option<f64>, String> {
+            match cells.get(k).map(|c| c.trim()) {
+                None | Some("") => Ok(None),
+                Some(c) => c.parse().map(Some).map_err(|_| format!("{}:{}: not a number: {c}", path.display(), n + 2)),
+            }
+        };
+        if let (Some(rt), Some(s), Some(cr), Some(r)) = (num(rt)?, num(s)?, num(cr)?, num(r)?)
+            && r.is_finite()
+        {
+            out.push(CurvePoint { thickness_ratio: rt, speed_over_c_r: s, c_r: cr, ratio: r });
+        }
+    }
+    if out.is_empty() {
+        return Err(format!("{}: no rows with a thickness ratio and a ratio", path.display()));
     }
     Ok(out)
 }
@@ -184,6 +217,22 @@ pub fn to_csv(rows: &[Corrected]) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn reads_the_curves_of_a_fracture_report() {
+        let dir = std::env::temp_dir().join(format!("shellcrack-correct-report-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let csv = "series,elements,beams,release_length_m,c_R_m_s,thickness_ratio_1,speed_over_c_R_1,ratio_1\n\
+                   sphere_rt080,1,1,1e-3,800.0,0.080000,0.1,0.5\n\
+                   sphere_rt080,1,1,1e-3,800.0,0.080000,0.3,NaN\n\
+                   sphere_rt043,1,1,1e-3,790.0,0.043000,0.2,0.3\n";
+        std::fs::write(dir.join("fracture_sphere.csv"), csv).unwrap();
+        let c = read_curves(&dir).unwrap();
+        assert_eq!(c, vec![CurvePoint { thickness_ratio: 0.08, speed_over_c_r: 0.1, c_r: 800.0, ratio: 0.5 }, CurvePoint { thickness_ratio: 0.043, speed_over_c_r: 0.2, c_r: 790.0, ratio: 0.3 }]);
+        std::fs::write(dir.join("fracture_sphere.csv"), "series,speed_over_c_R_1\n").unwrap();
+        assert!(read_curves(&dir).unwrap_err().contains("no column thickness_ratio_1"));
+        let _ = std::fs::remove_dir_all(&dir);
+    }
 
     fn curve() -> Vec<CurvePoint> {
         [(0.1, 0.9), (0.3, 0.7), (0.5, 0.4)].iter().map(|&(s, r)| CurvePoint { thickness_ratio: 0.08, speed_over_c_r: s, c_r: 800.0, ratio: r }).collect()

@@ -96,7 +96,8 @@ enum Command {
         /// tests (CSV): name, thickness_ratio, speed_m_s or speed_over_c_R, speed_sd, and
         /// G_I0_J_m2 + G_I0_sd_J_m2 or force_displacement + crack_area_m2 + crack_area_sd_m2
         tests: PathBuf,
-        /// sweep folder(s) with the simulated sphere crack runs (case-*/summary.json)
+        /// folder(s) with the simulated sphere curves: a `report fracture` folder (its
+        /// fracture_sphere.csv) or a sweep folder of sphere crack runs (case-*/summary.json)
         #[arg(long, required = true)]
         curves: Vec<PathBuf>,
         /// write the corrected table (CSV) here as well as printing it

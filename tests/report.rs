@@ -15,9 +15,17 @@ fn quick_fracture_report_writes_its_outputs_within_the_bound() {
     let md = std::fs::read_to_string(out.join("fracture.md")).unwrap();
     assert!(md.contains("| v/c_R | G_ID/G_I0 | 1 − v/c_R |") && md.contains("fracture_plate.png"), "{md}");
     let csv = std::fs::read_to_string(out.join("fracture_plate.csv")).unwrap();
-    assert!(csv.starts_with("series,elements,beams,release_length_m,c_R_m_s,speed_over_c_R_1,ratio_1,one_minus_v_over_c_R_1,"), "{csv}");
-    // The series key, then numbers.
-    let rows: Vec<Vec<f64>> = csv.lines().skip(1).map(|l| l.split(',').skip(1).map(|c| c.parse().unwrap()).collect()).collect();
+    assert!(csv.starts_with("series,elements,beams,release_length_m,c_R_m_s,thickness_ratio_1,speed_over_c_R_1,ratio_1,one_minus_v_over_c_R_1,"), "{csv}");
+    // The series key, numbers, no thickness ratio for a plate, numbers.
+    let rows: Vec<Vec<f64>> = csv
+        .lines()
+        .skip(1)
+        .map(|l| {
+            let cells: Vec<&str> = l.split(',').collect();
+            assert_eq!(cells[5], "", "{l}");
+            cells[1..5].iter().chain(&cells[6..]).map(|c| c.parse().unwrap()).collect()
+        })
+        .collect();
     assert_eq!(rows.len(), 2, "{csv}");
     for r in &rows {
         let (v, ratio, reference) = (r[4], r[5], r[6]);

@@ -239,15 +239,15 @@ fn sphere_plans(quick: bool) -> Vec<SeriesPlan<'static>> {
 const COLOURS: [RGBColor; 6] = [RGBColor(31, 119, 180), RGBColor(255, 127, 14), RGBColor(44, 160, 44), RGBColor(214, 39, 40), RGBColor(148, 103, 189), RGBColor(140, 86, 75)];
 
 /// Header of the report's CSV files; each column's unit follows its last underscore.
-pub const CSV_HEADER: &str = "series,elements,beams,release_length_m,c_R_m_s,speed_over_c_R_1,ratio_1,one_minus_v_over_c_R_1,difference_1,G_ID_J_m2,G_I0_J_m2,window_start_m,window_end_m,crack_steps,crack_wall_time_s,energy_balance_error_1";
+pub const CSV_HEADER: &str = "series,elements,beams,release_length_m,c_R_m_s,thickness_ratio_1,speed_over_c_R_1,ratio_1,one_minus_v_over_c_R_1,difference_1,G_ID_J_m2,G_I0_J_m2,window_start_m,window_end_m,crack_steps,crack_wall_time_s,energy_balance_error_1";
 
 fn csv_rows(series: &[SpeedSeries]) -> String {
     let mut csv = format!("{CSV_HEADER}\n");
     for s in series {
         for p in &s.points {
             csv += &format!(
-                "{},{},{},{:.6e},{:.3},{},{:.6},{:.6},{:.6},{:.6e},{:.6e},{:.6e},{:.6e},{},{:.3},{:.3e}\n",
-                s.key, s.elements, s.beams, s.release_length, s.c_r, p.speed_over_c_r, p.ratio, p.reference, p.ratio - p.reference, p.g_id, p.g_i0, p.window[0], p.window[1], p.crack_steps, p.wall_time_s, p.energy_balance_error
+                "{},{},{},{:.6e},{:.3},{},{},{:.6},{:.6},{:.6},{:.6e},{:.6e},{:.6e},{:.6e},{},{:.3},{:.3e}\n",
+                s.key, s.elements, s.beams, s.release_length, s.c_r, s.thickness_ratio.map_or(String::new(), |x| format!("{x:.6}")), p.speed_over_c_r, p.ratio, p.reference, p.ratio - p.reference, p.g_id, p.g_i0, p.window[0], p.window[1], p.crack_steps, p.wall_time_s, p.energy_balance_error
             );
         }
     }
