@@ -542,6 +542,16 @@ mod tests {
     )"#;
 
     #[test]
+    fn a_bare_crack_speed_is_a_fraction_of_c_r() {
+        let scene = include_str!("../../scenes/plate_crack.ron");
+        let speed = |v: &str| parse_scene(scene, Path::new("p.ron"), &[format!("crack.speed={v}")]).map(|l| l.scene.crack.unwrap().speed);
+        assert_eq!(speed("0.3").unwrap(), Speed::Fraction(0.3));
+        assert_eq!(speed("Fraction(0.4)").unwrap(), Speed::Fraction(0.4));
+        assert_eq!(speed("MetresPerSecond(250.0)").unwrap(), Speed::MetresPerSecond(250.0));
+        assert!(speed("Fast(2)").unwrap_err().to_string().contains("a crack speed: a fraction of c_R"));
+    }
+
+    #[test]
     fn minimal_scene_gets_defaults() {
         let s = parse_scene(MINIMAL, Path::new("m.ron"), &[]).unwrap().scene;
         assert_eq!(s.time_step.safety, 0.3);

@@ -576,13 +576,37 @@ pub enum FrontsSpec {
     Both,
 }
 
-/// A crack speed.
+/// A crack speed. A bare number is a fraction of c_R (`--set crack.speed=0.3`).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(from = "SpeedInput")]
 pub enum Speed {
     /// a fraction of the Rayleigh wave speed c_R [-]
     Fraction(f64),
     /// metres per second [m/s]
     MetresPerSecond(f64),
+}
+
+/// How a speed may be written: `Fraction(f)`, `MetresPerSecond(v)` or a bare fraction.
+#[derive(Deserialize)]
+#[serde(untagged, expecting = "a crack speed: a fraction of c_R (0.3 or Fraction(0.3)) or MetresPerSecond(v)")]
+enum SpeedInput {
+    Bare(f64),
+    Tagged(SpeedTagged),
+}
+
+#[derive(Deserialize)]
+enum SpeedTagged {
+    Fraction(f64),
+    MetresPerSecond(f64),
+}
+
+impl From<SpeedInput> for Speed {
+    fn from(s: SpeedInput) -> Self {
+        match s {
+            SpeedInput::Bare(f) | SpeedInput::Tagged(SpeedTagged::Fraction(f)) => Speed::Fraction(f),
+            SpeedInput::Tagged(SpeedTagged::MetresPerSecond(v)) => Speed::MetresPerSecond(v),
+        }
+    }
 }
 
 /// Which Rayleigh speed: plane stress (thin plates and shells) or 3D.
