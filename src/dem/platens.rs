@@ -14,6 +14,8 @@ pub struct Platen {
     pub velocity: DVec3,
     /// penalty stiffness [N/m]
     pub stiffness: f64,
+    /// the point its advance is measured from (where it started) [m]
+    pub start: DVec3,
 }
 
 impl Platen {
@@ -22,9 +24,10 @@ impl Platen {
         self.origin + self.velocity * t
     }
 
-    /// Its displacement along the normal since t = 0, towards the specimen positive [m].
+    /// Its displacement along the normal from `start`, towards the specimen positive [m]: it
+    /// stays when the platen stops.
     pub fn advance(&self, t: f64) -> f64 {
-        self.velocity.dot(self.normal) * t
+        (self.point(t) - self.start).dot(self.normal)
     }
 }
 
@@ -48,7 +51,7 @@ mod tests {
 
     #[test]
     fn contact_by_hand() {
-        let p = Platen { origin: DVec3::ZERO, normal: DVec3::Z, velocity: DVec3::new(0.0, 0.0, 2.0), stiffness: 100.0 };
+        let mut p = Platen { origin: DVec3::ZERO, normal: DVec3::Z, velocity: DVec3::new(0.0, 0.0, 2.0), stiffness: 100.0, start: DVec3::ZERO };
         // A sphere of radius 1 at z = 0.9 overlaps by 0.1: force 10 N up, energy 0.5 J.
         let (f, u) = contact(DVec3::new(3.0, 4.0, 0.9), 1.0, p.point(0.0), &p);
         assert!((f - DVec3::new(0.0, 0.0, 10.0)).length() < 1e-12);
@@ -57,5 +60,9 @@ mod tests {
         assert_eq!(contact(DVec3::new(0.0, 0.0, 1.5), 1.0, p.point(0.0), &p).0, DVec3::ZERO);
         assert_eq!(p.point(0.5), DVec3::new(0.0, 0.0, 1.0));
         assert_eq!(p.advance(0.5), 1.0);
+        // Stopped there (as a squeeze ends), it has still advanced by 1.
+        p.origin = p.point(0.5);
+        p.velocity = DVec3::ZERO;
+        assert_eq!(p.advance(0.7), 1.0);
     }
 }

@@ -75,7 +75,9 @@ impl World {
     /// their common normal and the rotations about axes along them (all six for a free body).
     /// A sphere between frictionless platens may slide, spin and roll; a static solve must
     /// not chase those motions. Leaving out the rolling rotations amounts to a constraint
-    /// moment against rolling, as friction at the platens would give.
+    /// moment against rolling, as friction at the platens would give (on the squeezed
+    /// Rt = 0.08 sphere 6.4e-3 N·m against a platen force of 28 N; `SHELLCRACK_DEBUG_STATIC`
+    /// prints it).
     fn free_rigid_modes(&self, mask: &Dofs) -> Vec<Dofs> {
         if mask.iter().any(|m| m[0] != DVec3::ONE || m[1] != DVec3::ONE) || mask.is_empty() {
             return Vec::new();
@@ -336,6 +338,14 @@ impl World {
                 break;
             }
         }
+        if std::env::var_os("SHELLCRACK_DEBUG_STATIC").is_some() && !rigid.is_empty() {
+            // What leaving the free modes out holds: the net unbalanced force and moment.
+            let e = &self.elements;
+            let c = e.position.iter().fold(DVec3::ZERO, |a, x| a + *x) / n as f64;
+            let f: DVec3 = e.force.iter().sum();
+            let m: DVec3 = (0..n).map(|k| (e.position[k] - c).cross(e.force[k]) + e.torque[k]).sum();
+            eprintln!("static: net unbalanced force ({:.2e}, {:.2e}, {:.2e}) N and moment ({:.2e}, {:.2e}, {:.2e}) N·m held by leaving out {} free modes; residual {res:.3e} of {scale:.3e}", f.x, f.y, f.z, m.x, m.y, m.z, rigid.len());
+        }
         let released = before - self.elastic_energy() - self.kinetic_total();
         self.flows.damping += released;
         let residual = if scale > 0.0 { res / scale } else { 0.0 };
@@ -408,7 +418,7 @@ mod tests {
         assert_eq!(modes(&w).len(), 6);
         // Between two platens along z: no translation along z, the rest stays (the spin about
         // z, and the rolls about x and y that frictionless platens hardly resist).
-        let platen = |z: f64, n: DVec3| crate::dem::Platen { origin: DVec3::new(0.0, 0.0, z), normal: n, velocity: DVec3::ZERO, stiffness: 1e5 };
+        let platen = |z: f64, n: DVec3| crate::dem::Platen { origin: DVec3::new(0.0, 0.0, z), normal: n, velocity: DVec3::ZERO, stiffness: 1e5, start: DVec3::new(0.0, 0.0, z) };
         w.set_platens(vec![platen(-0.4e-3, DVec3::Z), platen(1.4e-3, DVec3::NEG_Z)]);
         let m = modes(&w);
         assert_eq!(m.len(), 5);
@@ -438,7 +448,7 @@ mod tests {
         let b = BeamSet::from_pairs(&e, &[(0, 1)], &BeamMaterial { young: 1e9, poisson: 0.3, radius_ratio: 0.5 });
         let mut w = World::new(e, b, 0.3);
         let (o, kp) = (1e-7, 2e5);
-        w.set_platens(vec![crate::dem::Platen { origin: DVec3::new(0.0, 0.0, 1.5e-3 - o), normal: DVec3::NEG_Z, velocity: DVec3::ZERO, stiffness: kp }]);
+        w.set_platens(vec![crate::dem::Platen { origin: DVec3::new(0.0, 0.0, 1.5e-3 - o), normal: DVec3::NEG_Z, velocity: DVec3::ZERO, stiffness: kp, start: DVec3::new(0.0, 0.0, 1.5e-3 - o) }]);
         let s = w.solve_static(1e-10, 200);
         assert!(s.converged, "{s:?}");
         let ka = w.beams.stiffness[0].k_axial;

@@ -749,7 +749,7 @@ mod tests {
         let mut w = World::new(e, BeamSet::default(), 0.05);
         w.dt = f64::INFINITY;
         w.dt_critical = f64::INFINITY;
-        w.set_platens(vec![Platen { origin: DVec3::ZERO, normal: DVec3::Z, velocity: DVec3::ZERO, stiffness: 1e4 }]);
+        w.set_platens(vec![Platen { origin: DVec3::ZERO, normal: DVec3::Z, velocity: DVec3::ZERO, stiffness: 1e4, start: DVec3::ZERO }]);
         // Only the contact sets the step: 2√(m/k) · 0.05.
         assert!((w.dt - 0.05 * 2.0 * (1e-6f64 / 1e4).sqrt()).abs() < 1e-15);
         let e0 = w.energies().balance();
@@ -766,7 +766,7 @@ mod tests {
         w.elements.motion[0] = Motion::Fixed;
         w.refresh_motions();
         // A platen approaching element 1 (at x = 1 mm, radius 0.5 mm) from +x at 1 mm/s.
-        w.set_platens(vec![Platen { origin: DVec3::new(1.5e-3, 0.0, 0.0), normal: DVec3::NEG_X, velocity: DVec3::new(-1e-3, 0.0, 0.0), stiffness: 1e5 }]);
+        w.set_platens(vec![Platen { origin: DVec3::new(1.5e-3, 0.0, 0.0), normal: DVec3::NEG_X, velocity: DVec3::new(-1e-3, 0.0, 0.0), stiffness: 1e5, start: DVec3::new(1.5e-3, 0.0, 0.0) }]);
         w.damping = None;
         w.run(20_000);
         let e = w.energies();

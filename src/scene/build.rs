@@ -287,7 +287,7 @@ pub fn build_scene_with(loaded: &LoadedScene, progress: &dyn Fn(f64)) -> Result<
                         let lowest = (0..e.len()).map(|k| (e.position[k] - origin).dot(normal) - e.radius[k]).fold(f64::INFINITY, f64::min);
                         origin += lowest * normal;
                     }
-                    Platen { origin, normal, velocity: v3(p.velocity), stiffness: p.stiffness }
+                    Platen { origin, normal, velocity: v3(p.velocity), stiffness: p.stiffness, start: origin }
                 })
                 .collect(),
         );
