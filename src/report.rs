@@ -32,8 +32,25 @@ pub struct Series<'a> {
     pub colour: RGBColor,
 }
 
+/// A plot's frame: title, axes and where the legend goes.
+pub struct Frame<'a> {
+    /// title
+    pub title: &'a str,
+    /// x axis label
+    pub x_label: &'a str,
+    /// y axis label
+    pub y_label: &'a str,
+    /// x range
+    pub x: (f64, f64),
+    /// y range
+    pub y: (f64, f64),
+    /// the legend in the upper right corner (else the lower left)
+    pub legend_upper_right: bool,
+}
+
 /// Writes a PNG plot (1000×700) with axes, labels and a legend.
-pub fn plot_png(path: &Path, title: &str, x_label: &str, y_label: &str, x: (f64, f64), y: (f64, f64), series: &[Series]) -> Result<(), String> {
+pub fn plot_png(path: &Path, frame: &Frame, series: &[Series]) -> Result<(), String> {
+    let Frame { title, x_label, y_label, x, y, legend_upper_right } = *frame;
     static FONT: std::sync::Once = std::sync::Once::new();
     FONT.call_once(|| {
         let font: &'static [u8] = include_bytes!("../assets/fonts/DejaVuSans.ttf");
@@ -71,7 +88,7 @@ pub fn plot_png(path: &Path, title: &str, x_label: &str, y_label: &str, x: (f64,
     }
     chart
         .configure_series_labels()
-        .position(SeriesLabelPosition::LowerLeft)
+        .position(if legend_upper_right { SeriesLabelPosition::UpperRight } else { SeriesLabelPosition::LowerLeft })
         .background_style(WHITE.mix(0.8))
         .border_style(BLACK)
         .label_font(("sans-serif", 18))

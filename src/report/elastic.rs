@@ -7,7 +7,7 @@
 //! (`measured_material`), so the analytic values use the moduli the lattice really has.
 
 use crate::dem::{Motion, World};
-use crate::report::{Series, Style, plot_png};
+use crate::report::{Frame, Series, Style, plot_png};
 use crate::scene::build::{MaterialReport, measured_material, packing_recipe};
 use crate::dem::BeamMaterial;
 use crate::scene::schema::{DomainSpec, Geometry, GroupMotion, Material, Scene, Shell};
@@ -690,7 +690,8 @@ fn plot(path: &Path, rows: &[CaseResult]) -> Result<(), String> {
     let emin = series.iter().flat_map(|s| s.points.iter().map(|p| p.1)).fold(0.0f64, f64::min);
     // Room below the lowest point for the legend (lower left).
     let ymin = (emin - 1.2).floor().max(-6.0);
-    plot_png(path, "Elastic validations: error against wall time", "log10 wall time [s]", "log10 |relative error|", (tmin, tmax), (ymin, 0.0), &series)
+    let frame = Frame { title: "Elastic validations: error against wall time", x_label: "log10 wall time [s]", y_label: "log10 |relative error|", x: (tmin, tmax), y: (ymin, 0.0), legend_upper_right: false };
+    plot_png(path, &frame, &series)
 }
 
 #[cfg(test)]

@@ -5,7 +5,7 @@
 //! g(v) ≈ 1 − v/c_R (physics.md §8) at three release lengths and two resolutions; the sphere
 //! series give the project's own curves for Rt = 0.08 and 0.043.
 
-use super::{Series, Style, plot_png};
+use super::{Frame, Series, Style, plot_png};
 use crate::app::{HeadlessOptions, run_headless};
 use crate::dem::{Action, Program, Status};
 use crate::fracture::{AnalysisSettings, FRACTURE_HEADER, FractureRow, analyse_shared};
@@ -303,12 +303,14 @@ fn md_table(s: &SpeedSeries, with_reference: bool) -> String {
     md + "\n"
 }
 
-fn plot(path: &Path, title: &str, series: &[SpeedSeries]) -> Result<(), String> {
+/// The ratio against v/c_R of `series` with 1 − v/c_R; the legend where the curves are not
+/// (upper right when they lie low, as the spheres' do).
+fn plot(path: &Path, title: &str, series: &[SpeedSeries], legend_upper_right: bool) -> Result<(), String> {
     let mut lines = vec![Series { name: "1 − v/c_R (Freund, infinite plate)", points: vec![(0.0, 1.0), (1.0, 0.0)], style: Style::Line, colour: RGBColor(80, 80, 80) }];
     for (s, c) in series.iter().zip(COLOURS.iter().cycle()) {
         lines.push(Series { name: &s.label, points: s.points.iter().map(|p| (p.speed_over_c_r, p.ratio)).collect(), style: Style::LineMarkers, colour: *c });
     }
-    plot_png(path, title, "v / c_R", "G_ID / G_I0", (0.0, 1.0), (0.0, 1.1), &lines)
+    plot_png(path, &Frame { title, x_label: "v / c_R", y_label: "G_ID / G_I0", x: (0.0, 1.0), y: (0.0, 1.1), legend_upper_right }, &lines)
 }
 
 /// What `report_fracture` measured.
@@ -356,7 +358,7 @@ fn write_report(dir: &Path, quick: bool, r: &FractureReport, total: f64, partial
     }
     if !r.plates.is_empty() {
         std::fs::write(dir.join("fracture_plate.csv"), csv_rows(&r.plates)).map_err(|e| e.to_string())?;
-        plot(&dir.join("fracture_plate.png"), "Edge crack in a plate: dynamic correction ratio", &r.plates)?;
+        plot(&dir.join("fracture_plate.png"), "Edge crack in a plate: dynamic correction ratio", &r.plates, false)?;
     }
     if !r.spheres.is_empty() {
         md += "## Hollow spheres\n\nSqueezed between frictionless platens, brought to equilibrium, then cracked along a meridian from the top pole both ways; every speed runs until each front has grown by the same length (40 % of the way to the bottom pole on the thicker shell's mean radius), so the window covers the same crack at every speed.\n\n![G_ID/G_I0 against v/c_R, spheres](fracture_sphere.png)\n\n";
@@ -364,7 +366,7 @@ fn write_report(dir: &Path, quick: bool, r: &FractureReport, total: f64, partial
             md += &md_table(s, false);
         }
         std::fs::write(dir.join("fracture_sphere.csv"), csv_rows(&r.spheres)).map_err(|e| e.to_string())?;
-        plot(&dir.join("fracture_sphere.png"), "Hollow spheres: dynamic correction ratio", &r.spheres)?;
+        plot(&dir.join("fracture_sphere.png"), "Hollow spheres: dynamic correction ratio", &r.spheres, true)?;
     }
     std::fs::write(dir.join("fracture.md"), md).map_err(|e| e.to_string())
 }
