@@ -500,7 +500,8 @@ fn plans(quick: bool) -> Vec<Plan> {
     for &n in if quick { &[2.0][..] } else { &[1.0, 2.0, 3.0, 4.0][..] } {
         p.push(Plan::Sphere(n, Static));
     }
-    // Between platens by relaxation (the static solver creeps on a changing contact set).
+    // Between platens by relaxation: with one or two elements in contact the static solver
+    // stalls (at 6.5e-5 on the 1-through shell).
     if !quick {
         for n in [1.0, 2.0] {
             for s in [0.3, 0.9] {
