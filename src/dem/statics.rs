@@ -11,8 +11,9 @@
 //! Degrees of freedom: translation and rotation of free elements, all but the prescribed axis
 //! of sliding ones; held and driven elements stay where they are.
 //!
-//! With the environment variable `SHELLCRACK_DEBUG_STATIC` set, every solve prints its start
-//! and each Newton step's residual to stderr.
+//! With the environment variable `SHELLCRACK_DEBUG_STATIC` set, every solve prints its start,
+//! each Newton step's residual and, where free modes are left out, the net force and moment
+//! that leaves unbalanced, to stderr.
 
 use super::elements::Motion;
 use super::integrator::rotate;
