@@ -45,11 +45,12 @@ pub fn quasi_static_growth(start: &World, lengths: &[f64], tol: f64, progress: &
 }
 
 /// The crack lengths of the quasi-static growth: `increments` equal steps from `a_start` to
-/// `a_end`, plus the window's ends.
-pub fn growth_lengths(a_start: f64, a_end: f64, increments: u32, window: [f64; 2]) -> Vec<f64> {
+/// `a_end`, plus the `extra` lengths (a window's ends, other runs' ends), sorted, without
+/// duplicates.
+pub fn growth_lengths(a_start: f64, a_end: f64, increments: u32, extra: &[f64]) -> Vec<f64> {
     let n = increments.max(1);
     let mut v: Vec<f64> = (0..=n).map(|k| a_start + (a_end - a_start) * k as f64 / n as f64).collect();
-    v.extend(window);
+    v.extend(extra);
     v.sort_by(f64::total_cmp);
     v.dedup_by(|a, b| (*a - *b).abs() <= 1e-9 * a_end.abs().max(1e-12));
     v
@@ -189,7 +190,7 @@ pub fn window_of(crack: &Crack, asked: Option<[f64; 2]>) -> ([f64; 2], f64, f64)
 pub fn analyse(start: &World, end: &World, rows: &[EnergyRow], settings: &AnalysisSettings, progress: &dyn Fn(usize, usize)) -> Option<Fracture> {
     let crack = end.crack.as_ref()?;
     let (window, a_s, a_e) = window_of(crack, settings.window);
-    let lengths = growth_lengths(a_s, a_e, settings.increments.max(1), window);
+    let lengths = growth_lengths(a_s, a_e, settings.increments.max(1), &window);
     let t = std::time::Instant::now();
     let statics = if settings.increments > 0 {
         quasi_static_growth(start, &lengths, settings.tolerance, progress)
@@ -281,12 +282,8 @@ pub fn analyse_shared(start: &World, runs: &[(&World, &[EnergyRow])], settings: 
     let (Some(a_s), Some(a_e)) = (ends.iter().map(|e| e.1).reduce(f64::min), ends.iter().map(|e| e.2).reduce(f64::max)) else {
         return (runs.iter().map(|_| None).collect(), Vec::new());
     };
-    let mut lengths = growth_lengths(a_s, a_e, settings.increments.max(1), [a_s, a_e]);
-    for (w, _, e) in &ends {
-        lengths.extend([w[0], w[1], *e]);
-    }
-    lengths.sort_by(f64::total_cmp);
-    lengths.dedup_by(|a, b| (*a - *b).abs() <= 1e-9 * a_e.abs().max(1e-12));
+    let extra: Vec<f64> = ends.iter().flat_map(|(w, _, e)| [w[0], w[1], *e]).collect();
+    let lengths = growth_lengths(a_s, a_e, settings.increments.max(1), &extra);
     let t = std::time::Instant::now();
     let statics = quasi_static_growth(start, &lengths, settings.tolerance, progress);
     let wall = t.elapsed().as_secs_f64();
@@ -332,7 +329,7 @@ mod tests {
 
     #[test]
     fn growth_lengths_include_the_window() {
-        let v = growth_lengths(1.0, 3.0, 4, [1.2, 3.0]);
+        let v = growth_lengths(1.0, 3.0, 4, &[1.2, 3.0]);
         assert_eq!(v, vec![1.0, 1.2, 1.5, 2.0, 2.5, 3.0]);
     }
 }

@@ -155,7 +155,7 @@ struct Look {
 /// Reports.
 #[derive(Clone, Copy, clap::ValueEnum)]
 enum ReportKind {
-    /// the plate crack validation: G_ID/G_I0 against 1 − v/c_R (fracture.md, fracture_plate.csv, fracture_plate.png)
+    /// G_ID/G_I0 against v/c_R: the plate validation against 1 − v/c_R and the hollow spheres' curves (fracture.md, fracture_plate.csv/png, fracture_sphere.csv/png, curves_*.csv)
     Fracture,
     /// the elastic validations (plate, bar, sphere) at several resolutions: error against wall time (elastic.md, elastic.csv, elastic.png)
     Elastic,

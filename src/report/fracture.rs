@@ -163,7 +163,9 @@ pub fn speed_series(plan: &SeriesPlan, progress: &dyn Fn(&str)) -> Result<SpeedS
     let settings = AnalysisSettings { c_r: Some(c_r), c_r_variant: setup.c_r_variant.to_string(), window: setup.window, increments: setup.static_increments.max(1), tolerance: setup.static_tolerance };
     let ends: Vec<_> = runs.iter().map(|r| (&r.3.sim.world, r.3.sim.rows.as_slice())).collect();
     let (results, statics) = analyse_shared(&start, &ends, &settings, &|done, all| progress(&format!("{label}: G_I0, quasi-static growth {done}/{all}")));
-    let static_wall_time_s = results.iter().flatten().map(|f| f.static_wall_time_s).next().unwrap_or(0.0);
+    // What every result shares: the growth's wall time and the crack's release length and
+    // thickness ratio.
+    let (static_wall_time_s, release_length, thickness_ratio) = results.iter().flatten().map(|f| (f.static_wall_time_s, f.release_length, f.thickness_ratio)).next().ok_or_else(|| format!("{label}: no fracture result"))?;
     let mut points = Vec::new();
     let mut curves = Vec::new();
     for ((v, steps, wall, r), f) in runs.iter().zip(results) {
@@ -182,18 +184,14 @@ pub fn speed_series(plan: &SeriesPlan, progress: &dyn Fn(&str)) -> Result<SpeedS
             energy_balance_error: r.sim.balance.relative_error(),
         });
     }
-    let crack = start.crack.as_ref().ok_or("no crack")?;
     Ok(SpeedSeries {
         key: key.to_string(),
         label: label.to_string(),
         elements,
         beams,
-        release_length: crack.release_length,
+        release_length,
         c_r,
-        thickness_ratio: match crack.path {
-            crate::dem::CrackPath::Meridian { radius, .. } => Some(crack.thickness / radius),
-            crate::dem::CrackPath::Plane { .. } => None,
-        },
+        thickness_ratio,
         points,
         preload_wall_time_s,
         static_wall_time_s,
