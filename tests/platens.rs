@@ -118,6 +118,22 @@ fn static_squeeze_matches_a_damped_squeeze_and_its_equilibrium() {
         "{}",
         o.summary.energy_balance_error
     );
+    // Quasi-static: the platens' work is ∫F·dδ (the trapezoid over the steps, both platens, to
+    // the quadrature's error) and all of it is stored; nothing is dissipated.
+    let e = o.sim.world.energies();
+    let trapezoid: f64 = rows
+        .windows(2)
+        .map(|p| (p[1].platens[0].0 - p[0].platens[0].0) * (p[0].platens[0].1 + p[1].platens[0].1))
+        .sum();
+    assert!(
+        (e.external_work - trapezoid).abs() < 0.02 * trapezoid,
+        "work {} J, ∫F·dδ {trapezoid} J",
+        e.external_work
+    );
+    assert!(
+        (e.external_work - e.strain() - e.contact).abs() < 1e-9 * e.external_work && e.damping == 0.0,
+        "{e:?}"
+    );
     let f_static = o.sim.world.platen_force[0].length();
     // The same advance by a slow damped squeeze, then an equilibrium.
     let d = run_headless(

@@ -2,7 +2,7 @@
 //! lattice's wave speeds (2 through, held to its plane) and runs the K-field plate of
 //! `scenes/plate_kfield.ron` at 2 elements through and two speeds (v/c_R = 0.3 and 0.6; one
 //! pre-load and one quasi-static growth shared by both), and writes a Markdown table, the
-//! numbers as CSV and a PNG plot. At 2 through the ratio lies below Freund's exact g(v) (a
+//! numbers as CSV and a PNG plot; and c_R along the cut wall of the Rt = 0.08 sphere. At 2 through the ratio lies below Freund's exact g(v) (a
 //! lattice deficit that falls with the resolution: `report fracture` without `--quick`), by
 //! less than 0.2 (measured −0.07 and −0.15); it falls with the speed. The measured wave speeds
 //! lie between 0.6 and 1.05 of the calibrated ones (measured 0.75–0.91).
@@ -66,12 +66,17 @@ fn quick_fracture_report_writes_its_outputs_within_the_bound() {
         let n = curves.lines().filter(|l| l.split(',').next() == Some(v)).count();
         assert!(n >= 3, "{n} rows at v/c_R = {v}:\n{curves}");
     }
-    // The wave speeds: P, S and Rayleigh of the 2-through plate held to its plane.
+    // The wave speeds: P, S and Rayleigh of the 2-through plate held to its plane, and
+    // Rayleigh along the cut wall of the Rt = 0.08 sphere.
     let waves = std::fs::read_to_string(out.join("waves.csv")).unwrap();
+    let wheader: Vec<&str> = waves.lines().next().unwrap().split(',').collect();
+    let wcol = |name: &str| wheader.iter().position(|h| *h == name).unwrap();
     let wrows: Vec<Vec<&str>> = waves.lines().skip(1).map(|l| l.split(',').collect()).collect();
-    assert_eq!(wrows.len(), 3, "{waves}");
+    assert_eq!(wrows.len(), 4, "{waves}");
+    let bodies: Vec<&str> = wrows.iter().map(|w| w[wcol("body")]).collect();
+    assert_eq!(bodies, ["plate", "plate", "plate", "shell_rt080"], "{waves}");
     for w in &wrows {
-        let rel: f64 = w[6].parse().unwrap();
+        let rel: f64 = w[wcol("speed_over_calibrated_1")].parse().unwrap();
         assert!((0.6..1.05).contains(&rel), "{w:?}");
     }
     let png = image::open(out.join("fracture_plate.png")).unwrap().to_rgb8();

@@ -35,7 +35,8 @@ pub enum Action {
         /// the displacement of each element [m]
         by: std::sync::Arc<Vec<DVec3>>,
     },
-    /// platens advance by `advance` [m] in `increments` steps, a static equilibrium after each
+    /// platens advance by `advance` [m] in `increments` steps, a static equilibrium after each;
+    /// the platens' work is the elastic energy the body stores (quasi-static: ∫F·dδ)
     StaticSqueeze {
         /// advance of each platen [m]
         advance: f64,
@@ -208,15 +209,19 @@ impl Program {
                     tolerance,
                 } => {
                     let t = std::time::Instant::now();
-                    let before = w.contact_energy();
+                    let (stored, kinetic, damping) = (w.elastic_energy(), w.kinetic_total(), w.flows.damping);
                     for p in w.platens.iter_mut() {
                         p.velocity = DVec3::ZERO;
                         p.origin += (advance / increments as f64) * p.normal;
                     }
                     w.compute_forces();
-                    // The platens did the work of the contact energy their move added.
-                    w.flows.external_work += w.contact_energy() - before;
                     let s = w.solve_static(tolerance, MAX_STATIC_EVALUATIONS);
+                    // Quasi-static loading: along a path of equilibria the platens' work
+                    // ∫F·dδ is what the body stores, and nothing is dissipated but the kinetic
+                    // energy a dynamic stage may have left (the solve booked the jump of the
+                    // step's sudden move as damping; that jump is the scheme's, not the load's).
+                    w.flows.damping = damping + kinetic;
+                    w.flows.external_work += w.elastic_energy() - stored;
                     self.squeeze_done += 1;
                     let (done, of) = (self.squeeze_done, increments);
                     let forces: Vec<String> = w
@@ -232,6 +237,12 @@ impl Program {
                     );
                     if !self.log_static(&what, w, &s, t) {
                         return None;
+                    }
+                    if let Some(line) = self.log.last_mut() {
+                        *line = line.replace(
+                            " (booked as damping)",
+                            " by the sudden move (the platens' work is booked as the energy stored)",
+                        );
                     }
                     if done == of {
                         self.squeeze_done = 0;

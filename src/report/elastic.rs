@@ -36,7 +36,7 @@ const STATIC_TOL: f64 = 1e-7;
 /// How the equilibrium of a stiffness case is found.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Method {
-    /// Newton–CG static solver (no time step)
+    /// the static solver of the world (by default the direct one; no time step)
     Static,
     /// damped explicit dynamics at this time-step safety factor, until the largest free force
     /// is 1e-4 of the largest reaction (between platens: of the force Reissner expects)
@@ -728,7 +728,7 @@ fn reference_of(case: &str) -> &'static str {
 
 fn markdown(rows: &[CaseResult], failed: &[Failed], quick: bool, total: f64) -> String {
     let mut md = format!(
-        "# Elastic validation report{}\n\nEach case measures the lattice's E and ν by tension tests on its packing recipe (the scenes in `scenes/validation/`: beams E_μ = 4.5 GPa, r_μ = 0.6, ν_μ = 0.3; Delaunay, gap 0.15) and compares the DEM value with the analytic one at that E and ν (physics.md §8). `static`: the Newton–CG solver (steps = force evaluations, no time step); `relax`: damped explicit dynamics until the largest free force is 1e-4 of the largest reaction (between platens, of the force Reissner expects); `explicit`: the undamped time integration. Wall time includes building the lattice and the tension tests. Total {total:.0} s on this machine.\n",
+        "# Elastic validation report{}\n\nEach case measures the lattice's E and ν by tension tests on its packing recipe (the scenes in `scenes/validation/`, on the crack scenes' recipe: `Calibrated(young: 4.5e9, poisson: 0.25)`, dispersion 0.2, solid fraction 0.6, Delaunay gap 0.2, the beams from its calibration) and compares the DEM value with the analytic one at that E and ν (physics.md §8). `static`: the static solver, assembled tangent and sparse Cholesky (steps = force evaluations, no time step); `relax`: damped explicit dynamics until the largest free force is 1e-4 of the largest reaction (between platens, of the force Reissner expects); `explicit`: the undamped time integration. Wall time includes building the lattice and the tension tests. Total {total:.0} s on this machine.\n",
         if quick { " (quick mode)" } else { "" }
     );
     let mut cases: Vec<&str> = rows.iter().map(|r| r.case.as_str()).collect();

@@ -19,7 +19,7 @@ use crate::app::{HeadlessOptions, run_headless};
 use crate::dem::{Action, Program, Status};
 use crate::fracture::reference::{freund_g, plane_strain_equivalent};
 use crate::fracture::{FRACTURE_HEADER, FractureRow, analyse_shared};
-use crate::material::lattice_waves::{MeasuredWave, PLATE, WaveKind, measure};
+use crate::material::lattice_waves::{MeasuredWave, PLATE, ShellCut, WaveKind, measure, measure_shell_edge};
 use crate::scene::{build_scene, parse_scene};
 use plotters::style::RGBColor;
 use std::path::Path;
@@ -610,6 +610,8 @@ pub struct WaveRow {
     pub through: u32,
     /// held to its plane (plane strain) or free out of plane (plane stress)
     pub held: bool,
+    /// measured along the cut wall of the Rt = 0.08 crack sphere, not in the plate
+    pub shell: bool,
     /// the measurement
     pub wave: MeasuredWave,
     /// the calibrated speed of the same wave in the same plane state [m/s]
@@ -617,8 +619,9 @@ pub struct WaveRow {
 }
 
 /// The lattice's wave speeds: the K-field plate's recipe held to its plane at 2, 3 and 4
-/// through and free out of plane at 2 through, pulses of width Δ = 0.75 mm and 4Δ (quick: 2
-/// through held, width Δ).
+/// through and free out of plane at 2 through, and c_R along the cut wall of the Rt = 0.08
+/// crack sphere at 2 through, pulses of width Δ = 0.75 mm and 4Δ (quick: 2 through held and
+/// the shell, width Δ).
 pub fn wave_rows(quick: bool, progress: &dyn Fn(&str)) -> Result<Vec<WaveRow>, String> {
     let cases: Vec<(u32, bool)> = if quick {
         vec![(2, true)]
@@ -671,11 +674,74 @@ pub fn wave_rows(quick: bool, progress: &dyn Fn(&str)) -> Result<Vec<WaveRow>, S
                 rows.push(WaveRow {
                     through,
                     held,
+                    shell: false,
                     wave,
                     calibrated,
                 });
             }
         }
+    }
+    rows.extend(shell_wave_rows(widths, progress)?);
+    Ok(rows)
+}
+
+/// c_R along the wall of the Rt = 0.08 crack sphere at 2 through: the shell cut in two along
+/// its crack's meridian plane, a pulse at the equator on the cut (`measure_shell_edge`).
+fn shell_wave_rows(widths: &[f64], progress: &dyn Fn(&str)) -> Result<Vec<WaveRow>, String> {
+    let set: Vec<String> = vec![
+        "platens=[]".into(),
+        // Never run: the built world is only the lattice, cut along the crack's plane below.
+        "stages=[Crack(Steps(1))]".into(),
+        "crack.initial_length=0.0".into(),
+    ];
+    let file = "scenes/sphere_rt080_crack.ron";
+    let built = build_scene(&parse_scene(SPHERE_080, Path::new(file), &set).map_err(|e| e.to_string())?)
+        .map_err(|e| e.to_string())?;
+    let calibrated = built
+        .calibration
+        .as_ref()
+        .ok_or("the sphere recipe is calibrated")?
+        .wave_speeds
+        .c_r_plane_stress;
+    let mut world = built.world;
+    let crack = world.crack.as_ref().ok_or("the sphere scene has a crack")?;
+    let all = crack.path_length() + crack.release_length;
+    let crate::dem::CrackPath::Meridian {
+        center,
+        axis,
+        normal,
+        radius,
+    } = crack.path
+    else {
+        return Err("the sphere's crack runs along a meridian".into());
+    };
+    world.set_crack_length(all);
+    // The equator point on the cut, 90° from the pole the crack starts at; stations towards it.
+    let cut = ShellCut {
+        centre: center,
+        normal,
+        source: normal.cross(axis).normalize(),
+        towards: axis,
+        radius,
+    };
+    let mut rows = Vec::new();
+    for &width in widths {
+        let t = Instant::now();
+        let wave = measure_shell_edge(world.clone(), &cut, width, calibrated);
+        progress(&format!(
+            "waves: Rt = 0.08 shell wall, 2 through, Rayleigh along the cut, width {:.2} mm: {:.0} m/s ({:.3} of the calibrated {calibrated:.0}), {:.1} s",
+            width * 1e3,
+            wave.speed,
+            wave.speed / calibrated,
+            t.elapsed().as_secs_f64()
+        ));
+        rows.push(WaveRow {
+            through: 2,
+            held: false,
+            shell: true,
+            wave,
+            calibrated,
+        });
     }
     Ok(rows)
 }
@@ -735,14 +801,15 @@ fn csv_rows(series: &[SpeedSeries]) -> String {
 }
 
 /// Header of `waves.csv`.
-pub const WAVES_HEADER: &str = "through,held_to_plane,wave,pulse_width_m,speed_m_s,calibrated_m_s,speed_over_calibrated_1,arrival_1_s,arrival_2_s,arrival_3_s";
+pub const WAVES_HEADER: &str = "body,through,held_to_plane,wave,pulse_width_m,speed_m_s,calibrated_m_s,speed_over_calibrated_1,arrival_1_s,arrival_2_s,arrival_3_s";
 
 fn waves_csv(rows: &[WaveRow]) -> String {
     let mut csv = format!("{WAVES_HEADER}\n");
     for r in rows {
         let a = &r.wave.arrivals;
         csv += &format!(
-            "{},{},{:?},{:.3e},{:.1},{:.1},{:.4},{:.6e},{:.6e},{:.6e}\n",
+            "{},{},{},{:?},{:.3e},{:.1},{:.1},{:.4},{:.6e},{:.6e},{:.6e}\n",
+            if r.shell { "shell_rt080" } else { "plate" },
             r.through,
             r.held,
             r.wave.kind,
@@ -831,16 +898,18 @@ fn md_table(s: &SpeedSeries) -> String {
 
 fn waves_md(rows: &[WaveRow]) -> String {
     let mut md = String::from(
-        "| through | plate | wave | pulse width [mm] | measured [m/s] | calibrated [m/s] | measured / calibrated |\n|---|---|---|---|---|---|---|\n",
+        "| through | body | wave | pulse width [mm] | measured [m/s] | calibrated [m/s] | measured / calibrated |\n|---|---|---|---|---|---|---|\n",
     );
     for r in rows {
         md += &format!(
             "| {} | {} | {:?} | {:.2} | {:.0} | {:.0} | {:.3} |\n",
             r.through,
-            if r.held {
-                "held to its plane"
+            if r.shell {
+                "Rt = 0.08 sphere's wall, cut along its crack's meridian"
+            } else if r.held {
+                "plate held to its plane"
             } else {
-                "free out of plane"
+                "plate free out of plane"
             },
             r.wave.kind,
             r.wave.width * 1e3,
@@ -852,10 +921,17 @@ fn waves_md(rows: &[WaveRow]) -> String {
     // The Rayleigh speed a crack face inside the lattice would have: from the measured c_d
     // and c_s (the free edge of a packing is a softer layer than a released crack path).
     md += "\nc_R inferred from the measured c_d and c_s (the Rayleigh equation), per case and pulse width:\n\n| through | plate | pulse width [mm] | c_R from c_d, c_s [m/s] | over the calibrated |\n|---|---|---|---|---|\n";
-    for r in rows.iter().filter(|r| r.wave.kind == WaveKind::Dilatational) {
+    for r in rows
+        .iter()
+        .filter(|r| !r.shell && r.wave.kind == WaveKind::Dilatational)
+    {
         let same = |k: WaveKind| {
             rows.iter().find(|q| {
-                q.through == r.through && q.held == r.held && q.wave.kind == k && q.wave.width == r.wave.width
+                !q.shell
+                    && q.through == r.through
+                    && q.held == r.held
+                    && q.wave.kind == k
+                    && q.wave.width == r.wave.width
             })
         };
         if let (Some(s), Some(rl)) = (same(WaveKind::Shear), same(WaveKind::Rayleigh)) {
@@ -1024,7 +1100,7 @@ fn kfield_measured_md(kfield: &[SpeedSeries], waves: &[WaveRow]) -> String {
         let long = |k: WaveKind| {
             waves
                 .iter()
-                .filter(|r| r.through == n && r.held && r.wave.kind == k)
+                .filter(|r| !r.shell && r.through == n && r.held && r.wave.kind == k)
                 .max_by(|a, b| a.wave.width.total_cmp(&b.wave.width))
         };
         let (Some(d), Some(sh), Some(r)) = (
@@ -1215,7 +1291,7 @@ fn write_report(dir: &Path, quick: bool, r: &FractureReport, total: f64, partial
         },
         if partial { " (partial: still running)" } else { "" }
     );
-    md += "## The lattice's own wave speeds\n\nPulses in a 60 × 40 mm plate of the K-field plate's recipe (material::lattice_waves): c_d and c_s from an explosion and a twist at its centre (rings at 4, 8, 12 mm), c_R along its free edge (10, 20, 30 mm). The crack-speed unit stays the calibrated c_R: it is the material's, the same at every resolution, and the lattice's own speeds tend to it as the resolution grows.\n\n";
+    md += "## The lattice's own wave speeds\n\nPulses in a 60 × 40 mm plate of the K-field plate's recipe (material::lattice_waves): c_d and c_s from an explosion and a twist at its centre (rings at 4, 8, 12 mm), c_R along its free edge (10, 20, 30 mm); and c_R along the wall of the 2-through Rt = 0.08 crack sphere, cut in two along its crack's meridian plane, from a pulse at the equator on the cut (stations 10, 20, 30 mm along it). The crack-speed unit stays the calibrated c_R: it is the material's, the same at every resolution, and the lattice's own speeds tend to it as the resolution grows.\n\n";
     md += &waves_md(&r.waves);
     if !r.waves.is_empty() {
         write("waves.csv", waves_csv(&r.waves))?;
@@ -1284,6 +1360,7 @@ fn write_report(dir: &Path, quick: bool, r: &FractureReport, total: f64, partial
     }
     if !r.spheres.is_empty() {
         md += "## Hollow spheres\n\nSqueezed quasi-statically between frictionless platens, then cracked along a meridian from the top pole both ways; every speed runs until each front has grown by the same length (40 % of the way to the bottom pole on the thicker shell's mean radius). Three definitions of the ratio: over the window (a_0 + 2Δ to the end), ΔD/(−ΔΠ) over the whole crack (what a test's G_I0 = ∫F dδ over the crack area matches), and D/U_0 (crack energy over the strain energy at the crack start).\n\n![G_ID/G_I0 against v/c_R, spheres](fracture_sphere.png)\n\n";
+        md += &shell_speed_md(&r.waves);
         for s in &r.spheres {
             md += &md_table(s);
         }
@@ -1305,6 +1382,32 @@ fn write_report(dir: &Path, quick: bool, r: &FractureReport, total: f64, partial
         plot_speed_error(&dir.join("fracture_speed_error.png"), &se)?;
     }
     write("fracture.md", md)
+}
+
+/// The spheres' speeds in the wall's own c_R, measured along the cut wall of the 2-through
+/// Rt = 0.08 shell (both pulse widths).
+fn shell_speed_md(waves: &[WaveRow]) -> String {
+    let own: Vec<&WaveRow> = waves.iter().filter(|r| r.shell).collect();
+    if own.is_empty() {
+        return String::new();
+    }
+    let each: Vec<String> = own
+        .iter()
+        .map(|r| {
+            format!(
+                "{:.0} m/s with a {:.2} mm pulse ({:.3} of the calibrated {:.0} m/s: v/c_R,own = {:.2} v/c_R)",
+                r.wave.speed,
+                r.wave.width * 1e3,
+                r.wave.speed / r.calibrated,
+                r.calibrated,
+                r.calibrated / r.wave.speed
+            )
+        })
+        .collect();
+    format!(
+        "The crack-speed unit is the calibrated plane-stress c_R. Along the cut wall of the 2-through Rt = 0.08 shell, the lattice's own c_R is {} (waves above).\n\n",
+        each.join(", and ")
+    )
 }
 
 /// The thickness factor, Rt = 0.08 over Rt = 0.043, of each ratio definition at each speed

@@ -505,8 +505,9 @@ pub enum Stage {
     },
     /// every platen advances along its normal by `advance` [m] in `increments` equal steps,
     /// each followed by a static equilibrium (quasi-static loading, physics.md §5; no time
-    /// passes); the contact energy each step adds is booked as external work, what the
-    /// equilibrium releases as damping. Each step records a row (energies.csv, platens.csv)
+    /// passes); the platens' work is booked as the elastic energy the body stores (∫F·dδ
+    /// along the path of equilibria: nothing is dissipated). Each step records a row
+    /// (energies.csv, platens.csv)
     StaticSqueeze {
         /// advance of each platen [m]
         advance: f64,

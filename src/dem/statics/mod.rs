@@ -778,7 +778,8 @@ impl World {
         })
     }
 
-    fn kinetic_total(&self) -> f64 {
+    /// Kinetic energy, translational and rotational [J].
+    pub fn kinetic_total(&self) -> f64 {
         let (t, r) = self.kinetic_energy();
         t + r
     }
