@@ -1,7 +1,8 @@
 //! A small reader from RON value text to a JSON value tree in serde's externally tagged enum
 //! form, for `--set path=value`: `Fcc` → `"Fcc"`, `Steps(5)` → `{"Steps": 5}`,
 //! `Viscous(rate: 2)` → `{"Viscous": {"rate": 2}}`, `(1, 2, 3)` → `[1, 2, 3]`,
-//! `(a: 1)` → `{"a": 1}`, `Some(x)` → `x`, `None` → `null`.
+//! `(a: 1)` → `{"a": 1}`, `Equilibrium()` → `{"Equilibrium": {}}`, `Some(x)` → `x`, `None` →
+//! `null`.
 
 use serde_json::{Map, Value};
 
@@ -77,7 +78,9 @@ impl Parser<'_> {
                     _ => {}
                 }
                 if self.eat(b'(') {
-                    let inner = self.paren()?;
+                    let empty = self.eat(b')');
+                    // `Equilibrium()`: a struct variant with every field at its default.
+                    let inner = if empty { Value::Object(Map::new()) } else { self.paren()? };
                     if id == "Some" {
                         return Ok(inner);
                     }
@@ -197,6 +200,10 @@ mod tests {
             json!([{"Uniform": {"region": "All", "velocity": [0, 0, 1]}}])
         );
         assert_eq!(ron_to_json("\"a b\"").unwrap(), json!("a b"));
+        assert_eq!(
+            ron_to_json("[Squeeze(advance: 1e-4), Equilibrium()]").unwrap(),
+            json!([{"Squeeze": {"advance": 1e-4}}, {"Equilibrium": {}}])
+        );
         assert!(ron_to_json("(1, 2").is_err());
         assert!(ron_to_json("1 2").is_err());
     }
