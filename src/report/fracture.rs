@@ -156,6 +156,8 @@ pub struct SpeedSeries {
     pub factor_bytes: Option<usize>,
     /// the process's peak resident memory when the series ended [bytes]
     pub peak_memory_bytes: Option<u64>,
+    /// that peak is the series' own (the peak was reset when it began), not the process's so far
+    pub peak_memory_own: bool,
     /// each speed's curve over the crack length (the rows of `fracture.csv`)
     #[serde(skip)]
     pub curves: Vec<Vec<FractureRow>>,
@@ -191,6 +193,7 @@ pub fn speed_series(plan: &SeriesPlan, progress: &dyn Fn(&str)) -> Result<SpeedS
         reference,
     } = *plan;
     let t0 = Instant::now();
+    let peak_memory_own = crate::bench_static::reset_peak_memory();
     let loaded = parse_scene(scene, Path::new(file), overrides).map_err(|e| e.to_string())?;
     let plane_strain = matches!(
         loaded.scene.crack.as_ref().map(|c| c.rayleigh),
@@ -339,6 +342,7 @@ pub fn speed_series(plan: &SeriesPlan, progress: &dyn Fn(&str)) -> Result<SpeedS
         static_max_residual: statics.iter().map(|s| s.residual).fold(0.0, f64::max),
         factor_bytes: loaded_state.direct_solver_stats().map(|d| d.factor_bytes),
         peak_memory_bytes: crate::bench_static::peak_memory(),
+        peak_memory_own,
         curves,
     })
 }
@@ -853,8 +857,13 @@ fn md_table(s: &SpeedSeries) -> String {
         s.static_wall_time_s,
         match (s.factor_bytes, s.peak_memory_bytes) {
             (Some(f), Some(m)) => format!(
-                " The static solver's factor {:.2} GiB; the process's peak memory by then {:.2} GiB.",
+                " The static solver's factor {:.2} GiB; {} {:.2} GiB.",
                 f as f64 / 1073741824.0,
+                if s.peak_memory_own {
+                    "the series' peak memory"
+                } else {
+                    "the process's peak memory by then"
+                },
                 m as f64 / 1073741824.0
             ),
             _ => String::new(),

@@ -80,7 +80,11 @@ impl Parser<'_> {
                 if self.eat(b'(') {
                     let empty = self.eat(b')');
                     // `Equilibrium()`: a struct variant with every field at its default.
-                    let inner = if empty { Value::Object(Map::new()) } else { self.paren()? };
+                    let inner = if empty {
+                        Value::Object(Map::new())
+                    } else {
+                        self.paren()?
+                    };
                     if id == "Some" {
                         return Ok(inner);
                     }
