@@ -51,6 +51,14 @@ fn plate_crack_balances_energy_and_releases_less_than_static() {
     );
     // A running crack gets less energy than a quasi-static one (g(0.3) ≈ 0.7).
     assert!(f.g_i0 > 0.0 && f.ratio > 0.4 && f.ratio < 0.95, "ratio {}", f.ratio);
+    // The reference beside it: Freund's exact g at the lattice's ν, as a plane-stress sheet.
+    let nu = s.material.as_ref().unwrap()["poisson"].as_f64().unwrap();
+    let g = shellcrack::fracture::reference::freund_g(0.3, nu / (1.0 + nu));
+    assert!(
+        (f.reference_freund_g.unwrap() - g).abs() < 1e-12 && (g - 0.699).abs() < 0.005,
+        "g = {:?}, expected {g} (ν = {nu})",
+        f.reference_freund_g
+    );
 }
 
 #[test]

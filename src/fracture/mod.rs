@@ -214,7 +214,10 @@ pub struct Fracture {
     pub d_over_u0: f64,
     /// the share of the run's D that came from path beams in compression [-]
     pub compressive_share: f64,
-    /// 1 − v/c_R, the approximation of Freund's g(v) [-]
+    /// Freund's exact g(v) = A(v) k(v)² at this v/c_R and the lattice's ν (plane strain for a
+    /// `3d` c_R, a plane-stress sheet otherwise): the reference of an unbounded body [-]
+    pub reference_freund_g: Option<f64>,
+    /// 1 − v/c_R, the first-order approximation of g(v) [-]
     pub reference_one_minus_v_over_c_r: Option<f64>,
     /// crack lengths [a1, a2] per front of the window [m]
     pub window: [f64; 2],
@@ -267,6 +270,8 @@ pub struct AnalysisSettings {
     pub c_r: Option<f64>,
     /// its variant
     pub c_r_variant: String,
+    /// the plane-strain Poisson ratio of Freund's g(v) for that variant, if known [-]
+    pub freund_nu: Option<f64>,
     /// the window, None for the default (a_0 + 2Δ to the end)
     pub window: Option<[f64; 2]>,
     /// increments of the quasi-static growth (0: no G_I0)
@@ -398,6 +403,9 @@ pub fn combine(
         ratio_whole_crack,
         d_over_u0: d_run / u0,
         compressive_share,
+        reference_freund_g: v_over
+            .zip(settings.freund_nu)
+            .map(|(x, nu)| if x < 1.0 { reference::freund_g(x, nu) } else { 0.0 }),
         reference_one_minus_v_over_c_r: v_over.map(|x| 1.0 - x),
         window,
         lengths: [a_s, a_e],

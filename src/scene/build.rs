@@ -52,6 +52,9 @@ pub struct FractureSetup {
     pub c_r: Option<f64>,
     /// "plane_stress" or "3d"
     pub c_r_variant: &'static str,
+    /// the plane-strain Poisson ratio of Freund's g(v) for that variant (the lattice's ν in
+    /// 3d, ν/(1 + ν) in plane stress), if the material is known [-]
+    pub freund_nu: Option<f64>,
     /// front speed [m/s]
     pub speed: f64,
     /// averaging window [a1, a2] per front [m], None for the default
@@ -71,6 +74,7 @@ impl FractureSetup {
         crate::fracture::AnalysisSettings {
             c_r: self.c_r,
             c_r_variant: self.c_r_variant.to_string(),
+            freund_nu: self.freund_nu,
             window: self.window,
             increments,
             tolerance: self.static_tolerance,
@@ -713,9 +717,14 @@ fn install_crack(
     world.set_crack(crack);
     // Also at a_0 = 0: beams within Δ/2 of the start are partly released already.
     world.set_crack_length(c.initial_length);
+    let freund_nu = material.map(|m| match c.rayleigh {
+        RayleighVariant::PlaneStress => crate::fracture::reference::plane_strain_equivalent(m.calibrated.poisson),
+        RayleighVariant::ThreeD => m.calibrated.poisson,
+    });
     Ok(FractureSetup {
         c_r,
         c_r_variant: variant,
+        freund_nu,
         speed,
         window: c.window,
         static_increments: c.static_increments,
