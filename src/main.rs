@@ -181,7 +181,7 @@ enum SolverArg {
 /// Reports.
 #[derive(Clone, Copy, clap::ValueEnum)]
 enum ReportKind {
-    /// G_ID/G_I0 against v/c_R: the plate validation against 1 − v/c_R and the hollow spheres' curves (fracture.md, fracture_plate.csv/png, fracture_sphere.csv/png, curves_*.csv)
+    /// G_ID/G_I0 against v/c_R: the K-field plate against Freund's exact g(v), the lattice's wave speeds, the strip plate against its continuum answer, the release-law study and the hollow spheres' curves (fracture.md, fracture_plate.csv/png, fracture_sphere.csv/png, waves.csv, curves_*.csv)
     Fracture,
     /// the elastic validations (plate, bar, sphere) at several resolutions: error against wall time (elastic.md, elastic.csv, elastic.png)
     Elastic,

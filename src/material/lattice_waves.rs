@@ -248,8 +248,8 @@ pub struct ShellCut {
 /// Measures the Rayleigh (edge) wave along the wall of a shell cut in two along `cut`: `w`
 /// is the shell, at rest and unloaded, with every beam across the cut already released. A
 /// pulse `v = A n exp(−|x − x₀|²/2w²)` (n the cut's normal, tangent to the wall there and
-/// normal to the edge, as `v_y` at a plate's free edge) starts at the edge point x₀ = centre
-/// + radius · source on the measured half, and is timed by the mean velocity along n of the
+/// normal to the edge, as `v_y` at a plate's free edge) starts at the edge point
+/// `x₀ = centre + radius · source` on the measured half, and is timed by the mean velocity along n of the
 /// elements within one diameter of the cut at arc lengths 10, 20 and 30 mm from x₀ along the
 /// edge. The curved edge couples the pulse to the wall's bending: the stations see a
 /// dispersing train whose lobes separate as it travels, so each arrival is the peak of the

@@ -755,14 +755,18 @@ fn rayleigh_from(c_d: f64, c_s: f64) -> f64 {
     c_s * crate::material::rayleigh_ratio(c_s / c_d)
 }
 
-/// tab10 colours for the series.
-const COLOURS: [RGBColor; 6] = [
+/// tab10 colours for the series (the release study has nine).
+const COLOURS: [RGBColor; 10] = [
     RGBColor(31, 119, 180),
     RGBColor(255, 127, 14),
     RGBColor(44, 160, 44),
     RGBColor(214, 39, 40),
     RGBColor(148, 103, 189),
     RGBColor(140, 86, 75),
+    RGBColor(227, 119, 194),
+    RGBColor(127, 127, 127),
+    RGBColor(188, 189, 34),
+    RGBColor(23, 190, 207),
 ];
 
 /// Header of the report's CSV files of series; each column's unit follows its last underscore.
