@@ -51,6 +51,8 @@ fn plate_crack_balances_energy_and_releases_less_than_static() {
     );
     // A running crack gets less energy than a quasi-static one (g(0.3) ≈ 0.7).
     assert!(f.g_i0 > 0.0 && f.ratio > 0.4 && f.ratio < 0.95, "ratio {}", f.ratio);
+    // A crack opened by tension releases stretched beams.
+    assert!(f.compressive_share < 0.1, "{}", f.compressive_share);
     // The reference beside it: Freund's exact g at the lattice's ν, as a plane-stress sheet.
     let nu = s.material.as_ref().unwrap()["poisson"].as_f64().unwrap();
     let g = shellcrack::fracture::reference::freund_g(0.3, nu / (1.0 + nu));
@@ -155,6 +157,19 @@ fn sphere_meridian_crack_from_the_pole_balances_energy() {
         "G_I0 {} ratio {}",
         f.g_i0,
         f.ratio
+    );
+    // The squeezed pole releases shortened beams; their axial energy is a part of theirs.
+    eprintln!(
+        "shares of D from compressed path beams: {:.3}, of it axial {:.3}",
+        f.compressive_share, f.axial_compressive_share
+    );
+    assert!(
+        0.0 < f.axial_compressive_share
+            && f.axial_compressive_share < f.compressive_share
+            && f.compressive_share <= 1.0,
+        "{} {}",
+        f.compressive_share,
+        f.axial_compressive_share
     );
 }
 

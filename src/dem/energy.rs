@@ -16,8 +16,11 @@ pub struct Flows {
     /// energy removed by releasing beams (crack energy D) [J]
     pub crack: f64,
     /// of it, removed from beams shorter than their rest length (path beams in compression,
-    /// as near a squeezed pole) [J]
+    /// as near a squeezed pole), their whole energy [J]
     pub crack_compressive: f64,
+    /// of that, the axial part: the energy of the compressive axial force alone, which a
+    /// frictionless contact between the released faces would keep to first order [J]
+    pub crack_axial_compressive: f64,
 }
 
 /// One snapshot of all energies [J].
@@ -137,6 +140,7 @@ mod tests {
                 damping: 0.5,
                 crack: 1.0,
                 crack_compressive: 0.2,
+                crack_axial_compressive: 0.1,
             },
         );
         // 1.5 + 2.5 + 1 + 0.5 − 3 = 2.5

@@ -572,9 +572,10 @@ impl World {
         let (lo, hi) = (c.length.min(a), c.length.max(a));
         c.length = a;
         let range = c.affected(lo, hi);
-        let (released, compressive) = release_to(c, &mut self.beams, &self.elements, range, 0.0);
+        let (released, compressive, axial) = release_to(c, &mut self.beams, &self.elements, range, 0.0);
         self.flows.crack += released;
         self.flows.crack_compressive += compressive;
+        self.flows.crack_axial_compressive += axial;
         if released != 0.0 {
             // The stiffness changed where the beams were released: a factorisation of the
             // tangent before it would only slow the next static solve down.
@@ -596,19 +597,26 @@ impl World {
         let a0 = c.length;
         c.length += c.speed * dt;
         let range = c.affected(a0.min(c.length), a0.max(c.length));
-        let (released, compressive) = release_to(c, &mut self.beams, &self.elements, range, 0.5 * dt);
+        let (released, compressive, axial) = release_to(c, &mut self.beams, &self.elements, range, 0.5 * dt);
         self.flows.crack += released;
         self.flows.crack_compressive += compressive;
+        self.flows.crack_axial_compressive += axial;
         c.history.push((self.time + dt, c.length, self.flows.crack));
     }
 }
 
 /// Sets the factor of the path beams at positions `range` to the release law at the crack's
 /// length; returns the energy removed, `Σ U_b (λ_old − λ_new)` [J], `U_b` taken `back` [s]
-/// before the current state along the current velocities (0: the current state), and the part
-/// of it from beams shorter than their rest length [J].
-fn release_to(c: &Crack, beams: &mut BeamSet, e: &ElementSet, range: std::ops::Range<usize>, back: f64) -> (f64, f64) {
-    let (mut removed, mut compressive) = (0.0, 0.0);
+/// before the current state along the current velocities (0: the current state), the part
+/// of it from beams shorter than their rest length, and of that the axial part [J].
+fn release_to(
+    c: &Crack,
+    beams: &mut BeamSet,
+    e: &ElementSet,
+    range: std::ops::Range<usize>,
+    back: f64,
+) -> (f64, f64, f64) {
+    let (mut removed, mut compressive, mut axial) = (0.0, 0.0, 0.0);
     for n in range {
         let b = c.beams[n] as usize;
         let new = c.factor(n, c.length);
@@ -620,16 +628,18 @@ fn release_to(c: &Crack, beams: &mut BeamSet, e: &ElementSet, range: std::ops::R
                     rotate(e.orientation[k], e.angular_velocity[k], -back),
                 )
             };
-            let u = intact_load_with(beams, b, at).energy.total();
+            let energy = intact_load_with(beams, b, at).energy;
+            let u = energy.total();
             removed += u * (old - new);
             let (xi, xj) = (at(beams.i[b] as usize).0, at(beams.j[b] as usize).0);
             if (xj - xi).length() < beams.stiffness[b].l0 {
                 compressive += u * (old - new);
+                axial += energy.axial * (old - new);
             }
             beams.factor[b] = new;
         }
     }
-    (removed, compressive)
+    (removed, compressive, axial)
 }
 
 /// How a static relaxation ended.

@@ -212,8 +212,12 @@ pub struct Fracture {
     /// D/U_0 [-]
     #[serde(rename = "D_over_U0")]
     pub d_over_u0: f64,
-    /// the share of the run's D that came from path beams in compression [-]
+    /// the share of the run's D that came from path beams in compression, their whole
+    /// energy [-]
     pub compressive_share: f64,
+    /// the share of the run's D that was the axial energy of path beams in compression: what
+    /// a frictionless contact between the released faces would keep, to first order [-]
+    pub axial_compressive_share: f64,
     /// Freund's exact g(v) = A(v) k(v)² at this v/c_R and the lattice's ν (plane strain for a
     /// `3d` c_R, a plane-stress sheet otherwise): the reference of an unbounded body [-]
     pub reference_freund_g: Option<f64>,
@@ -391,6 +395,7 @@ pub fn combine(
     let d_run = end.flows.crack - start.flows.crack;
     let u0 = start.elastic_energy();
     let compressive_share = (end.flows.crack_compressive - start.flows.crack_compressive) / d_run;
+    let axial_compressive_share = (end.flows.crack_axial_compressive - start.flows.crack_axial_compressive) / d_run;
     let v_over = settings.c_r.map(|c| crack.speed / c);
     Some(Fracture {
         c_r: settings.c_r,
@@ -403,6 +408,7 @@ pub fn combine(
         ratio_whole_crack,
         d_over_u0: d_run / u0,
         compressive_share,
+        axial_compressive_share,
         reference_freund_g: v_over
             .zip(settings.freund_nu)
             .map(|(x, nu)| if x < 1.0 { reference::freund_g(x, nu) } else { 0.0 }),

@@ -107,6 +107,8 @@ pub struct SpeedPoint {
     pub d_over_u0: f64,
     /// the share of D from path beams in compression [-]
     pub compressive_share: f64,
+    /// the share of D that was those beams' axial energy [-]
+    pub axial_compressive_share: f64,
     /// mean G_ID over the window [J/m²]
     pub g_id: f64,
     /// mean G_I0 over the window [J/m²]
@@ -317,6 +319,7 @@ pub fn speed_series(plan: &SeriesPlan, progress: &dyn Fn(&str)) -> Result<SpeedS
             ratio_whole_crack: f.ratio_whole_crack,
             d_over_u0: f.d_over_u0,
             compressive_share: f.compressive_share,
+            axial_compressive_share: f.axial_compressive_share,
             g_id: f.g_id,
             g_i0: f.g_i0,
             window: f.window,
@@ -770,7 +773,7 @@ const COLOURS: [RGBColor; 10] = [
 ];
 
 /// Header of the report's CSV files of series; each column's unit follows its last underscore.
-pub const CSV_HEADER: &str = "series,elements,beams,release_length_m,release_exponent_1,c_R_m_s,thickness_ratio_1,speed_over_c_R_1,ratio_1,reference_1,difference_1,one_minus_v_over_c_R_1,ratio_whole_crack_1,D_over_U0_1,compressive_share_1,G_ID_J_m2,G_I0_J_m2,window_start_m,window_end_m,crack_steps,crack_wall_time_s,energy_balance_error_1,series_wall_time_s";
+pub const CSV_HEADER: &str = "series,elements,beams,release_length_m,release_exponent_1,c_R_m_s,thickness_ratio_1,speed_over_c_R_1,ratio_1,reference_1,difference_1,one_minus_v_over_c_R_1,ratio_whole_crack_1,D_over_U0_1,compressive_share_1,axial_compressive_share_1,G_ID_J_m2,G_I0_J_m2,window_start_m,window_end_m,crack_steps,crack_wall_time_s,energy_balance_error_1,series_wall_time_s";
 
 fn csv_rows(series: &[SpeedSeries]) -> String {
     let mut csv = format!("{CSV_HEADER}\n");
@@ -778,7 +781,7 @@ fn csv_rows(series: &[SpeedSeries]) -> String {
     for s in series {
         for p in &s.points {
             csv += &format!(
-                "{},{},{},{:.6e},{},{:.3},{},{},{:.6},{},{},{:.6},{:.6},{:.6},{:.6},{:.6e},{:.6e},{:.6e},{:.6e},{},{:.3},{:.3e},{:.1}\n",
+                "{},{},{},{:.6e},{},{:.3},{},{},{:.6},{},{},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6e},{:.6e},{:.6e},{:.6e},{},{:.3},{:.3e},{:.1}\n",
                 s.key,
                 s.elements,
                 s.beams,
@@ -794,6 +797,7 @@ fn csv_rows(series: &[SpeedSeries]) -> String {
                 p.ratio_whole_crack,
                 p.d_over_u0,
                 p.compressive_share,
+                p.axial_compressive_share,
                 p.g_id,
                 p.g_i0,
                 p.window[0],
@@ -875,15 +879,15 @@ fn md_table(s: &SpeedSeries) -> String {
     );
     let sphere = s.thickness_ratio.is_some();
     if sphere {
-        md += "| v/c_R | G_ID/G_I0 (window) | ΔD/(−ΔΠ), whole crack | D/U_0 | D from compressed beams | G_ID [J/m²] | G_I0 [J/m²] | window [mm] | crack steps | wall time [s] | ledger error |\n|---|---|---|---|---|---|---|---|---|---|---|\n";
+        md += "| v/c_R | G_ID/G_I0 (window) | ΔD/(−ΔΠ), whole crack | D/U_0 | D from compressed beams | of it axial | G_ID [J/m²] | G_I0 [J/m²] | window [mm] | crack steps | wall time [s] | ledger error |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     } else {
         md += "| v/c_R | G_ID/G_I0 | reference | difference | 1 − v/c_R | G_ID [J/m²] | G_I0 [J/m²] | window [mm] | crack steps | wall time [s] | ledger error |\n|---|---|---|---|---|---|---|---|---|---|---|\n";
     }
     for p in &s.points {
         let middle = if sphere {
             format!(
-                "{:.3} | {:.4} | {:.3} |",
-                p.ratio_whole_crack, p.d_over_u0, p.compressive_share
+                "{:.3} | {:.4} | {:.3} | {:.3} |",
+                p.ratio_whole_crack, p.d_over_u0, p.compressive_share, p.axial_compressive_share
             )
         } else {
             format!(
