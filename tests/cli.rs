@@ -116,6 +116,19 @@ fn bad_input_exits_with_code_2_and_a_message() {
     let o = bin().args(["run", "no_such.ron", "--out"]).arg(&out).output().unwrap();
     assert_eq!(o.status.code(), Some(2));
     assert!(text(&o).contains("no_such.ron: cannot read"), "{}", text(&o));
+    // The version is the file's: an override of it is refused, as a file with `version: 2` is.
+    let o = bin()
+        .arg("check")
+        .arg(scene("pulled_bar.ron"))
+        .args(["--set", "version=2"])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        text(&o).contains("--set version=2: the version is the scene file's own"),
+        "{}",
+        text(&o)
+    );
 }
 
 #[test]

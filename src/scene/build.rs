@@ -45,6 +45,9 @@ pub struct Built {
     pub fracture: Option<FractureSetup>,
 }
 
+/// The most time steps a run may ask for (1e12: years at the step rates of this project).
+pub const MAX_STEPS: u64 = 1_000_000_000_000;
+
 /// What the fracture analysis of a crack scene needs besides the run.
 #[derive(Clone, Debug, PartialEq)]
 pub struct FractureSetup {
@@ -505,12 +508,25 @@ pub fn build_scene_with(loaded: &LoadedScene, progress: &dyn Fn(f64)) -> Result<
         None => None,
     };
     let dt = world.dt;
-    let steps_of = |r: &RunLength| match *r {
-        RunLength::Steps(n) => n,
-        RunLength::Duration(t) => (t / dt).ceil().max(1.0) as u64,
+    let steps_of = |r: &RunLength, field: &str| -> Result<u64, SceneError> {
+        let n = match *r {
+            RunLength::Steps(n) => n as f64,
+            RunLength::Duration(t) => (t / dt).ceil().max(1.0),
+        };
+        if n > MAX_STEPS as f64 {
+            return Err(SceneError::Invalid {
+                file: loaded.file.clone(),
+                line: None,
+                field: field.into(),
+                message: format!("{n:.3e} steps of {dt:.3e} s: more than {MAX_STEPS:.0e}, which would run for years"),
+            });
+        }
+        Ok(n as u64)
     };
     let actions: Vec<Action> = match &s.run {
-        Some(r) => vec![Action::Run { steps: steps_of(r) }],
+        Some(r) => vec![Action::Run {
+            steps: steps_of(r, "run")?,
+        }],
         None => s
             .stages
             .iter()
@@ -548,8 +564,12 @@ pub fn build_scene_with(loaded: &LoadedScene, progress: &dyn Fn(f64)) -> Result<
                         tolerance: *tolerance,
                     },
                     Stage::Equilibrium { tolerance } => Action::Equilibrium { tolerance: *tolerance },
-                    Stage::Run(r) => Action::Run { steps: steps_of(r) },
-                    Stage::Crack(r) => Action::Crack { steps: steps_of(r) },
+                    Stage::Run(r) => Action::Run {
+                        steps: steps_of(r, "stages")?,
+                    },
+                    Stage::Crack(r) => Action::Crack {
+                        steps: steps_of(r, "stages")?,
+                    },
                 })
             })
             .collect::<Result<_, SceneError>>()?,
@@ -712,6 +732,18 @@ fn install_crack(
             ));
         }
     };
+    if let (Speed::MetresPerSecond(v), Some(cr)) = (c.speed, c_r)
+        && v > cr
+    {
+        // The lattice's c_R is known only now: the same bound as Fraction(f ≤ 1).
+        return Err(invalid(
+            "crack.speed",
+            format!(
+                "{v} m/s is {:.3} c_R (c_R = {cr:.1} m/s here): a crack runs below the Rayleigh speed",
+                v / cr
+            ),
+        ));
+    }
     crack.speed = speed;
     crack.initial_length = c.initial_length;
     world.set_crack(crack);

@@ -177,6 +177,12 @@ pub fn apply_overrides(scene: Scene, overrides: &[String]) -> Result<Scene, Scen
         let (path, value) = spec
             .split_once('=')
             .ok_or_else(|| bad("expected path=value, e.g. time_step.safety=0.2".into()))?;
+        if path.trim() == "version" {
+            // The version says how the file is written; an override cannot change that.
+            return Err(bad(format!(
+                "the version is the scene file's own (this build reads version {SCENE_VERSION}); it cannot be overridden"
+            )));
+        }
         let value = parse_value(value.trim()).map_err(bad)?;
         set_path(&mut tree, path.trim(), value).map_err(bad)?;
         // Re-type after each override so a bad one is reported as itself.
