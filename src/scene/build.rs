@@ -576,6 +576,30 @@ pub fn build_scene_with(loaded: &LoadedScene, progress: &dyn Fn(f64)) -> Result<
     };
     let program = Program::new(actions, world.damping);
     let steps = program.total_steps();
+    if let (Some(f), Some(c), Some(w)) = (&fracture, &world.crack, s.crack.as_ref().and_then(|c| c.window)) {
+        // Where the fronts will be when the crack stages end: a window past it would be
+        // clamped to nothing and give no G_ID.
+        let crack_steps: u64 = program
+            .actions
+            .iter()
+            .map(|a| match a {
+                Action::Crack { steps } => *steps,
+                _ => 0,
+            })
+            .sum();
+        let end = (c.initial_length + f.speed * world.dt * crack_steps as f64).min(c.path_length());
+        if w[0] >= end {
+            return Err(SceneError::Invalid {
+                file: loaded.file.clone(),
+                line: None,
+                field: "crack.window".into(),
+                message: format!(
+                    "it starts at {:.4e} m, but the fronts end at {end:.4e} m (a_0 + v t, or the path's end): lengthen the crack stage or move the window",
+                    w[0]
+                ),
+            });
+        }
+    }
     Ok(Built {
         world,
         steps,
