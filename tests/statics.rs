@@ -12,6 +12,13 @@ use shellcrack::dem::{BeamMaterial, BeamSet, ElementSet, Motion, Platen, StaticS
 use shellcrack::scene::{build_scene, parse_scene};
 use std::path::Path;
 
+/// The beams of the hand-checked cases (cantilever, spring on a platen).
+const BEAMS: BeamMaterial = BeamMaterial {
+    young: 1e9,
+    poisson: 0.3,
+    radius_ratio: 0.5,
+};
+
 fn solver(s: StaticSolver) -> StaticSettings {
     StaticSettings {
         solver: s,
@@ -117,15 +124,7 @@ fn cantilever(s: StaticSolver) -> (World, f64) {
     }
     e.motion[0] = Motion::Fixed;
     let pairs: Vec<(usize, usize)> = (0..10).map(|k| (k, k + 1)).collect();
-    let b = BeamSet::from_pairs(
-        &e,
-        &pairs,
-        &BeamMaterial {
-            young: 1e9,
-            poisson: 0.3,
-            radius_ratio: 0.5,
-        },
-    );
+    let b = BeamSet::from_pairs(&e, &pairs, &BEAMS);
     let mut w = World::new(e, b, 0.3);
     w.statics = solver(s);
     let delta = 1e-5;
@@ -159,15 +158,7 @@ fn both_solvers_give_the_spring_on_a_platen() {
         e.push(DVec3::ZERO, 0.5e-3, 1e-6);
         e.push(DVec3::new(0.0, 0.0, 1e-3), 0.5e-3, 1e-6);
         e.motion[0] = Motion::Fixed;
-        let b = BeamSet::from_pairs(
-            &e,
-            &[(0, 1)],
-            &BeamMaterial {
-                young: 1e9,
-                poisson: 0.3,
-                radius_ratio: 0.5,
-            },
-        );
+        let b = BeamSet::from_pairs(&e, &[(0, 1)], &BEAMS);
         let mut w = World::new(e, b, 0.3);
         w.statics = solver(s);
         let (o, kp) = (1e-7, 2e5);

@@ -198,7 +198,7 @@ impl Program {
                 Action::Equilibrium { tolerance } => {
                     let t = std::time::Instant::now();
                     let s = w.solve_static(tolerance, MAX_STATIC_EVALUATIONS);
-                    if !self.log_static("equilibrium:", w, &s, t) {
+                    if !self.log_static("equilibrium:", "(booked as damping)", w, &s, t) {
                         return None;
                     }
                     self.current += 1;
@@ -235,14 +235,9 @@ impl Program {
                         w.platens.first().map_or(0.0, |p| p.advance(w.time)),
                         forces.join(", ")
                     );
-                    if !self.log_static(&what, w, &s, t) {
+                    let booked = "by the sudden move (the platens' work is booked as the energy stored)";
+                    if !self.log_static(&what, booked, w, &s, t) {
                         return None;
-                    }
-                    if let Some(line) = self.log.last_mut() {
-                        *line = line.replace(
-                            " (booked as damping)",
-                            " by the sudden move (the platens' work is booked as the energy stored)",
-                        );
                     }
                     if done == of {
                         self.squeeze_done = 0;
@@ -278,15 +273,23 @@ impl Program {
         }
     }
 
-    /// Logs a static solve under `what`; a refused one fails the world (returns false).
-    fn log_static(&mut self, what: &str, w: &mut World, s: &super::StaticSolve, t: std::time::Instant) -> bool {
+    /// Logs a static solve under `what`, saying after the energy it released how that was
+    /// `booked`; a refused one fails the world (returns false).
+    fn log_static(
+        &mut self,
+        what: &str,
+        booked: &str,
+        w: &mut World,
+        s: &super::StaticSolve,
+        t: std::time::Instant,
+    ) -> bool {
         if let Some(why) = &s.refused {
             self.log.push(format!("{what} {why}"));
             w.fail(why.clone());
             return false;
         }
         self.log.push(format!(
-            "{what} {} in {} force evaluations ({} Newton steps, {} factorisations, {:?}), residual {:.2e}, {:.2} s, released {:.3e} J (booked as damping)",
+            "{what} {} in {} force evaluations ({} Newton steps, {} factorisations, {:?}), residual {:.2e}, {:.2} s, released {:.3e} J {booked}",
             if s.converged { "converged" } else { "NOT converged" },
             s.evaluations,
             s.newton_steps,

@@ -899,38 +899,4 @@ mod tests {
         w.refresh_motions();
         assert!(modes(&w).is_empty());
     }
-
-    #[test]
-    fn spring_against_a_platen_by_hand() {
-        // Element 1 on an axial beam above the fixed element 0, pressed down by a platen that
-        // overlaps it by o: equilibrium k_a u = k_p (o − u), u = k_p o / (k_a + k_p).
-        let mut e = ElementSet::default();
-        e.push(DVec3::ZERO, 0.5e-3, 1e-6);
-        e.push(DVec3::new(0.0, 0.0, 1e-3), 0.5e-3, 1e-6);
-        e.motion[0] = Motion::Fixed;
-        let b = BeamSet::from_pairs(
-            &e,
-            &[(0, 1)],
-            &BeamMaterial {
-                young: 1e9,
-                poisson: 0.3,
-                radius_ratio: 0.5,
-            },
-        );
-        let mut w = World::new(e, b, 0.3);
-        let (o, kp) = (1e-7, 2e5);
-        w.set_platens(vec![crate::dem::Platen {
-            origin: DVec3::new(0.0, 0.0, 1.5e-3 - o),
-            normal: DVec3::NEG_Z,
-            velocity: DVec3::ZERO,
-            stiffness: kp,
-            start: DVec3::new(0.0, 0.0, 1.5e-3 - o),
-        }]);
-        let s = w.solve_static(1e-10, 200);
-        assert!(s.converged, "{s:?}");
-        let ka = w.beams.stiffness[0].k_axial;
-        let u = 1e-3 - w.elements.position[1].z;
-        let expected = kp * o / (ka + kp);
-        assert!((u - expected).abs() < 1e-6 * expected, "u = {u}, expected {expected}");
-    }
 }
