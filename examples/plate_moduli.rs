@@ -26,7 +26,8 @@ fn main() {
     // The crack scene without grips and with its crack closed (it is needed for c_R).
     let overrides = [
         "groups=[]".to_string(),
-        "stages=[Crack(Steps(1))]".into(),
+        // Never run (a crack needs a stage that loads before it, here one that loads nothing).
+        "stages=[Stretch(axis: Y, strain: 0.0), Crack(Steps(1))]".into(),
         "crack.initial_length=0.0".into(),
         format!("geometry.domain=Plate(size: ({lx}, {ly}), thickness: {h})"),
         "crack.path=Plane(start: (0.0, 10e-3, 0.0), normal: (0.0, 1.0, 0.0), direction: (1.0, 0.0, 0.0))".into(),

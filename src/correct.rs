@@ -24,7 +24,8 @@ pub struct CurvePoint {
     pub ratio: f64,
 }
 
-/// Reads the curves of a `report fracture` folder (its `fracture_sphere.csv`) or of a sweep
+/// Reads the curves of a `report fracture` folder (its `fracture_sphere.csv`: per thickness
+/// ratio the series with the most elements, series without face contact left out) or of a sweep
 /// folder (every `case-*/summary.json` whose fracture has a finite ratio and a thickness
 /// ratio).
 pub fn read_curves(dir: &Path) -> Result<Vec<CurvePoint>, String> {
@@ -84,7 +85,9 @@ fn read_report_curves(path: &Path) -> Result<Vec<CurvePoint>, String> {
         column("c_R_m_s")?,
         column("ratio_1")?,
     );
-    let mut out = Vec::new();
+    // Per row: its series and element count, where the file names them.
+    let (series, elements) = (column("series").ok(), column("elements").ok());
+    let mut rows: Vec<(String, f64, CurvePoint)> = Vec::new();
     for (n, line) in lines.enumerate() {
         let cells: Vec<&str> = line.split(',').collect();
         let num = |k: usize| -> Result<Option<f64>, String> {
@@ -96,17 +99,37 @@ fn read_report_curves(path: &Path) -> Result<Vec<CurvePoint>, String> {
                     .map_err(|_| format!("{}:{}: not a number: {c}", path.display(), n + 2)),
             }
         };
+        let name = series.and_then(|k| cells.get(k)).map_or("", |c| c.trim()).to_string();
+        let size = match elements {
+            Some(k) => num(k)?.unwrap_or(0.0),
+            None => 0.0,
+        };
         if let (Some(rt), Some(s), Some(cr), Some(r)) = (num(rt)?, num(s)?, num(cr)?, num(r)?)
             && r.is_finite()
+            && !name.ends_with("_without_contact")
         {
-            out.push(CurvePoint {
+            let point = CurvePoint {
                 thickness_ratio: rt,
                 speed_over_c_r: s,
                 c_r: cr,
                 ratio: r,
-            });
+            };
+            rows.push((name, size, point));
         }
     }
+    // A report holds each sphere at several resolutions: per thickness ratio, the series with
+    // the most elements (the finest) is the curve.
+    let finest = |p: &CurvePoint| {
+        rows.iter()
+            .filter(|q| (q.2.thickness_ratio - p.thickness_ratio).abs() <= 5e-3 * p.thickness_ratio)
+            .max_by(|a, b| a.1.total_cmp(&b.1))
+            .map(|q| q.0.clone())
+    };
+    let out: Vec<CurvePoint> = rows
+        .iter()
+        .filter(|(name, _, p)| finest(p).as_ref() == Some(name))
+        .map(|r| r.2)
+        .collect();
     if out.is_empty() {
         return Err(format!(
             "{}: no rows with a thickness ratio and a ratio",
@@ -215,33 +238,62 @@ pub struct Corrected {
 
 /// Corrects every test of `tests` (the tests CSV file) with `curves`.
 pub fn correct(tests: &Path, curves: &[CurvePoint]) -> Result<Vec<Corrected>, String> {
-    let text = std::fs::read_to_string(tests).map_err(|e| format!("{}: {e}", tests.display()))?;
-    let mut lines = text
-        .lines()
-        .enumerate()
-        .filter(|(_, l)| !l.trim().is_empty() && !l.trim_start().starts_with('#'));
-    let (_, header) = lines.next().ok_or_else(|| format!("{}: empty", tests.display()))?;
-    let cols: Vec<String> = header.split(',').map(|c| c.trim().to_string()).collect();
+    let bytes = std::fs::read(tests).map_err(|e| format!("{}: {e}", tests.display()))?;
+    let mut reader = csv::ReaderBuilder::new()
+        .comment(Some(b'#'))
+        .trim(csv::Trim::All)
+        .from_reader(bytes.as_slice());
+    let cols: Vec<String> = reader
+        .headers()
+        .map_err(|e| csv_error(tests, &e))?
+        .iter()
+        .map(String::from)
+        .collect();
+    if cols.iter().all(|c| c.is_empty()) {
+        return Err(format!("{}: empty", tests.display()));
+    }
+    if cols.len() == 1 && cols[0].contains(';') {
+        return Err(format!(
+            "{}: the cells are separated by ';', as a spreadsheet with decimal commas writes them: save it with ',' between cells and '.' in numbers",
+            tests.display()
+        ));
+    }
     let mut out = Vec::new();
-    for (n, line) in lines {
-        let at = |m: String| format!("{}:{}: {m}", tests.display(), n + 1);
-        let cells: Vec<&str> = line.split(',').map(str::trim).collect();
+    for record in reader.records() {
+        let record = record.map_err(|e| csv_error(tests, &e))?;
+        let line = record.position().map_or(0, |p| p.line());
+        let at = |m: String| format!("{}:{line}: {m}", tests.display());
         let row: HashMap<&str, &str> = cols
             .iter()
             .map(String::as_str)
-            .zip(cells.iter().copied())
+            .zip(record.iter())
             .filter(|(_, v)| !v.is_empty())
             .collect();
         let num = |k: &str| -> Result<Option<f64>, String> {
             row.get(k)
-                .map(|v| v.parse::<f64>().map_err(|_| at(format!("{k}: not a number: {v}"))))
+                .map(|v| {
+                    v.parse::<f64>().map_err(|_| {
+                        if v.replace(',', ".").parse::<f64>().is_ok() {
+                            at(format!("{k}: {v} has a decimal comma: write {}", v.replace(',', ".")))
+                        } else {
+                            at(format!("{k}: not a number: {v}"))
+                        }
+                    })
+                })
                 .transpose()
+        };
+        // Uncertainties are standard deviations: never negative.
+        let sd = |k: &str| -> Result<f64, String> {
+            match num(k)? {
+                Some(v) if v < 0.0 => Err(at(format!("{k} is a standard deviation, so not negative: got {v}"))),
+                v => Ok(v.unwrap_or(0.0)),
+            }
         };
         let name = row
             .get("name")
-            .map_or_else(|| format!("row {}", n + 1), |s| s.to_string());
+            .map_or_else(|| format!("line {line}"), |s| s.to_string());
         let rt = num("thickness_ratio")?.ok_or_else(|| at("thickness_ratio is missing".into()))?;
-        let speed_sd = num("speed_sd")?.unwrap_or(0.0);
+        let speed_sd = sd("speed_sd")?;
         // The speed as v/c_R; a speed in m/s needs the curve's c_R.
         let (s, s_sd) = match (num("speed_over_c_R")?, num("speed_m_s")?) {
             (Some(s), None) => (s, speed_sd),
@@ -257,7 +309,8 @@ pub fn correct(tests: &Path, curves: &[CurvePoint]) -> Result<Vec<Corrected>, St
         };
         let (ratio, slope) = interpolate(curves, rt, s).map_err(at)?;
         let g_i0 = match (num("G_I0_J_m2")?, row.get("force_displacement")) {
-            (Some(g), None) => (g, num("G_I0_sd_J_m2")?.unwrap_or(0.0)),
+            (Some(g), None) if g <= 0.0 => return Err(at(format!("G_I0_J_m2 must be positive, got {g}"))),
+            (Some(g), None) => (g, sd("G_I0_sd_J_m2")?),
             (None, Some(file)) => {
                 let work = work_from_file(&tests.parent().unwrap_or(Path::new(".")).join(file)).map_err(at)?;
                 let area = num("crack_area_m2")?
@@ -266,7 +319,10 @@ pub fn correct(tests: &Path, curves: &[CurvePoint]) -> Result<Vec<Corrected>, St
                     return Err(at(format!("crack_area_m2 must be positive, got {area}")));
                 }
                 let g = work / area;
-                (g, g * num("crack_area_sd_m2")?.unwrap_or(0.0) / area)
+                if g <= 0.0 {
+                    return Err(at(format!("∫F dδ over the crack area must be positive, got {g} J/m²")));
+                }
+                (g, g * sd("crack_area_sd_m2")? / area)
             }
             _ => {
                 return Err(at(
@@ -289,28 +345,46 @@ pub fn correct(tests: &Path, curves: &[CurvePoint]) -> Result<Vec<Corrected>, St
     Ok(out)
 }
 
+/// A CSV reading error of `path`, with its line and what it means here.
+fn csv_error(path: &Path, e: &csv::Error) -> String {
+    let line = e.position().map_or(String::new(), |p| format!(":{}", p.line()));
+    match e.kind() {
+        csv::ErrorKind::UnequalLengths { expected_len, len, .. } => format!(
+            "{}{line}: {len} cells where the header has {expected_len}{}",
+            path.display(),
+            if len > expected_len {
+                " (decimal commas? write 0.043, not 0,043)"
+            } else {
+                ""
+            }
+        ),
+        _ => format!("{}{line}: {e}", path.display()),
+    }
+}
+
 /// Header of the corrected table; units after the last underscore.
 pub const CORRECTED_HEADER: &str = "name,thickness_ratio_1,speed_over_c_R_1,speed_over_c_R_sd_1,G_I0_J_m2,G_I0_sd_J_m2,ratio_1,ratio_sd_1,G_Idc_J_m2,G_Idc_sd_J_m2";
 
 /// The corrected table as CSV text.
 pub fn to_csv(rows: &[Corrected]) -> String {
-    let mut s = format!("{CORRECTED_HEADER}\n");
-    for r in rows {
-        s += &format!(
-            "{},{},{:.6},{:.6},{:.6e},{:.6e},{:.6},{:.6},{:.6e},{:.6e}\n",
-            r.name,
-            r.thickness_ratio,
-            r.speed_over_c_r.0,
-            r.speed_over_c_r.1,
-            r.g_i0.0,
-            r.g_i0.1,
-            r.ratio.0,
-            r.ratio.1,
-            r.g_idc.0,
-            r.g_idc.1
-        );
-    }
-    s
+    let header: Vec<&str> = CORRECTED_HEADER.split(',').collect();
+    crate::output::csv_text(
+        &header,
+        rows.iter().map(|r| {
+            vec![
+                r.name.clone(),
+                r.thickness_ratio.to_string(),
+                format!("{:.6}", r.speed_over_c_r.0),
+                format!("{:.6}", r.speed_over_c_r.1),
+                format!("{:.6e}", r.g_i0.0),
+                format!("{:.6e}", r.g_i0.1),
+                format!("{:.6}", r.ratio.0),
+                format!("{:.6}", r.ratio.1),
+                format!("{:.6e}", r.g_idc.0),
+                format!("{:.6e}", r.g_idc.1),
+            ]
+        }),
+    )
 }
 
 #[cfg(test)]
@@ -321,10 +395,14 @@ mod tests {
     fn reads_the_curves_of_a_fracture_report() {
         let dir = std::env::temp_dir().join(format!("shellcrack-correct-report-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
+        // Rt = 0.08 at two resolutions (the finer is the curve) and without face contact
+        // (left out).
         let csv = "series,elements,beams,release_length_m,c_R_m_s,thickness_ratio_1,speed_over_c_R_1,ratio_1\n\
-                   sphere_rt080,1,1,1e-3,800.0,0.080000,0.1,0.5\n\
-                   sphere_rt080,1,1,1e-3,800.0,0.080000,0.3,NaN\n\
-                   sphere_rt043,1,1,1e-3,790.0,0.043000,0.2,0.3\n";
+                   sphere_rt080_2_through,1,1,1e-3,810.0,0.080000,0.1,0.4\n\
+                   sphere_rt080_3_through,5,1,1e-3,800.0,0.080000,0.1,0.5\n\
+                   sphere_rt080_3_through,5,1,1e-3,800.0,0.080000,0.3,NaN\n\
+                   sphere_rt080_9_through_without_contact,9,1,1e-3,800.0,0.080000,0.1,0.2\n\
+                   sphere_rt043_2_through,1,1,1e-3,790.0,0.043000,0.2,0.3\n";
         std::fs::write(dir.join("fracture_sphere.csv"), csv).unwrap();
         let c = read_curves(&dir).unwrap();
         assert_eq!(
@@ -414,6 +492,61 @@ mod tests {
                 .unwrap_err()
                 .contains("bad.csv:2: speed v/c_R = 0.9000 lies outside")
         );
+        std::fs::remove_dir_all(dir).unwrap();
+    }
+
+    #[test]
+    fn spreadsheet_csv_is_read_and_careless_csv_refused_with_the_reason() {
+        let dir = std::env::temp_dir().join(format!("shellcrack-correct-csv-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let run = |name: &str, text: &str| {
+            let p = dir.join(name);
+            std::fs::write(&p, text).unwrap();
+            correct(&p, &curve())
+        };
+        // A byte-order mark, CRLF line ends, a quoted name with a comma, a comment line.
+        let rows = run(
+            "excel.csv",
+            "\u{feff}name,thickness_ratio,speed_over_c_R,G_I0_J_m2\r\n# tests of 12 May\r\n\"sphere 3, batch B\",0.08,0.2,100\r\n",
+        )
+        .unwrap();
+        assert_eq!(rows.len(), 1);
+        assert_eq!(rows[0].name, "sphere 3, batch B");
+        assert!((rows[0].g_idc.0 - 80.0).abs() < 1e-9);
+        // The output quotes it back.
+        assert!(
+            to_csv(&rows)
+                .lines()
+                .nth(1)
+                .unwrap()
+                .starts_with("\"sphere 3, batch B\",0.08,")
+        );
+        let err = |name: &str, text: &str| run(name, text).unwrap_err();
+        let header = "name,thickness_ratio,speed_over_c_R,G_I0_J_m2\n";
+        let e = err("commas.csv", &format!("{header}a,0,08,0,2,100\n"));
+        assert!(
+            e.contains("commas.csv:2: 6 cells where the header has 4 (decimal commas?"),
+            "{e}"
+        );
+        let e = err("quoted_comma.csv", &format!("{header}a,\"0,08\",0.2,100\n"));
+        assert!(
+            e.contains("thickness_ratio: 0,08 has a decimal comma: write 0.08"),
+            "{e}"
+        );
+        let e = err(
+            "semicolons.csv",
+            "name;thickness_ratio;speed_over_c_R;G_I0_J_m2\na;0,08;0,2;100\n",
+        );
+        assert!(e.contains("separated by ';'"), "{e}");
+        let e = err("extra.csv", &format!("{header}a,0.08,0.2,100,7\n"));
+        assert!(e.contains("5 cells where the header has 4"), "{e}");
+        let e = err("negative.csv", &format!("{header}a,0.08,0.2,-100\n"));
+        assert!(e.contains("G_I0_J_m2 must be positive, got -100"), "{e}");
+        let e = err(
+            "negative_sd.csv",
+            "name,thickness_ratio,speed_over_c_R,speed_sd,G_I0_J_m2\na,0.08,0.2,-0.01,100\n",
+        );
+        assert!(e.contains("speed_sd is a standard deviation, so not negative"), "{e}");
         std::fs::remove_dir_all(dir).unwrap();
     }
 }

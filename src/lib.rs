@@ -12,6 +12,7 @@ pub mod dem;
 pub mod fracture;
 pub mod geometry;
 pub mod material;
+pub mod memory;
 pub mod output;
 pub mod report;
 pub mod scene;

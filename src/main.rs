@@ -14,6 +14,10 @@ use std::process::ExitCode;
 struct Cli {
     #[command(subcommand)]
     command: Option<Command>,
+    /// refuse a scene whose elements would need more memory than this [GiB] (default: this
+    /// machine's memory)
+    #[arg(long, global = true, value_name = "GIB")]
+    memory_limit: Option<f64>,
 }
 
 /// A scene in, results out: the arguments `run` and `build` share.
@@ -103,6 +107,9 @@ enum Command {
         /// write the corrected table (CSV) here as well as printing it
         #[arg(long)]
         out: Option<PathBuf>,
+        /// overwrite an existing --out file
+        #[arg(long)]
+        force: bool,
     },
     /// Run a validation report and write its table (Markdown), numbers (CSV) and plot (PNG).
     Report {
@@ -115,6 +122,11 @@ enum Command {
         /// a smaller, faster version (minutes)
         #[arg(long)]
         quick: bool,
+        /// `report fracture` only: run the series of this key, or else every series whose key
+        /// contains this text (repeatable; `waves` for the wave speeds), e.g. `--only
+        /// sphere_rt080` (the keys: `--only list`)
+        #[arg(long, value_name = "KEY")]
+        only: Vec<String>,
     },
     /// Validate a scene and print what it builds, without running it.
     Check {
@@ -193,8 +205,26 @@ fn fail(code: u8, msg: impl std::fmt::Display) -> ExitCode {
     ExitCode::from(code)
 }
 
+/// Prints a scene's warnings.
+fn warn(loaded: &shellcrack::scene::LoadedScene) {
+    for w in &loaded.warnings {
+        eprintln!("warning: {w}");
+    }
+}
+
+/// The most solver threads worth asking for: more than four per core only costs.
+fn max_threads() -> usize {
+    4 * std::thread::available_parallelism().map_or(1, |n| n.get())
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    if let Some(gib) = cli.memory_limit {
+        if !(gib > 0.0 && gib.is_finite()) {
+            return fail(2, format!("--memory-limit {gib}: must be a positive number of GiB"));
+        }
+        shellcrack::memory::set_limit(gib * 1073741824.0);
+    }
     match cli.command.unwrap_or(Command::View {
         scene: None,
         set: vec![],
@@ -215,6 +245,17 @@ fn main() -> ExitCode {
             threads,
         } => {
             if let Some(t) = threads
+                && (t == 0 || t > max_threads())
+            {
+                return fail(
+                    2,
+                    format!(
+                        "--threads {t}: must lie in 1..={} (four per core of this machine)",
+                        max_threads()
+                    ),
+                );
+            }
+            if let Some(t) = threads
                 && let Err(e) = rayon::ThreadPoolBuilder::new().num_threads(t).build_global()
             {
                 return fail(1, format!("cannot start {t} threads: {e}"));
@@ -223,6 +264,8 @@ fn main() -> ExitCode {
                 Ok(l) => l,
                 Err(e) => return fail(2, e),
             };
+            warn(&loaded);
+            let loaded_warnings = loaded.warnings.len();
             let built = match build_scene(&loaded) {
                 Ok(b) => b,
                 Err(e) => return fail(2, e),
@@ -243,6 +286,9 @@ fn main() -> ExitCode {
                 return fail(1, format!("cannot write results to {}: {e}", out.display()));
             }
             let s = &outcome.summary;
+            for w in s.warnings.iter().skip(loaded_warnings) {
+                eprintln!("warning: {w}");
+            }
             if let Some(msg) = &s.message {
                 return fail(
                     3,
@@ -277,6 +323,7 @@ fn main() -> ExitCode {
                 Ok(l) => l,
                 Err(e) => return fail(2, e),
             };
+            warn(&loaded);
             if let Err(e) = prepare_output_dir(&out, force) {
                 return fail(1, e);
             }
@@ -312,9 +359,25 @@ fn main() -> ExitCode {
         Command::Calibrate { scene, set, out } => calibrate(scene, set, out),
         Command::Report {
             which: ReportKind::Fracture,
+            only,
+            ..
+        } if only.iter().any(|k| k == "list") => {
+            for key in shellcrack::report::fracture::series_keys() {
+                println!("{key}");
+            }
+            ExitCode::SUCCESS
+        }
+        Command::Report {
+            which: ReportKind::Fracture,
+            only,
+            ..
+        } if let Err(e) = shellcrack::report::fracture::check_only(&only) => fail(2, e),
+        Command::Report {
+            which: ReportKind::Fracture,
             out,
             quick,
-        } => match shellcrack::report::report_fracture(&out, quick, &|line| eprintln!("{line}")) {
+            only,
+        } => match shellcrack::report::report_fracture(&out, quick, &only, &|line| eprintln!("{line}")) {
             Ok(_) => {
                 println!("fracture report in {}", out.join("fracture.md").display());
                 ExitCode::SUCCESS
@@ -323,8 +386,17 @@ fn main() -> ExitCode {
         },
         Command::Report {
             which: ReportKind::Elastic,
+            only,
+            ..
+        } if !only.is_empty() => fail(
+            2,
+            "--only selects series of `report fracture`; `report elastic` runs whole",
+        ),
+        Command::Report {
+            which: ReportKind::Elastic,
             out,
             quick,
+            ..
         } => match shellcrack::report::elastic::report_elastic(&out, quick, &|line| eprintln!("{line}")) {
             Ok((_, failed)) => {
                 if !failed.is_empty() {
@@ -338,7 +410,18 @@ fn main() -> ExitCode {
             }
             Err(e) => fail(1, e),
         },
-        Command::Correct { tests, curves, out } => {
+        Command::Correct {
+            tests,
+            curves,
+            out,
+            force,
+        } => {
+            if let Some(p) = &out
+                && p.exists()
+                && !force
+            {
+                return fail(1, format!("{} exists; pass --force to overwrite it", p.display()));
+            }
             let mut points = Vec::new();
             for dir in &curves {
                 match shellcrack::correct::read_curves(dir) {
@@ -364,6 +447,9 @@ fn main() -> ExitCode {
                 Ok(s) => s,
                 Err(e) => return fail(2, e),
             };
+            if let Err(e) = shellcrack::sweep::validate_cases(&spec, &sweep) {
+                return fail(2, e);
+            }
             let t = std::time::Instant::now();
             match shellcrack::sweep::run_sweep(&spec, &sweep, &out, &|line| eprintln!("{line}")) {
                 Ok((run, skipped)) => {
@@ -383,6 +469,7 @@ fn main() -> ExitCode {
                 Ok(l) => l,
                 Err(e) => return fail(2, e),
             };
+            warn(&loaded);
             match build_scene(&loaded) {
                 Ok(b) => {
                     println!(
@@ -453,6 +540,9 @@ fn main() -> ExitCode {
             if elements == 0 || steps == 0 {
                 return fail(2, "--elements and --steps must be at least 1");
             }
+            if let Err(e) = shellcrack::memory::check_elements(elements as f64) {
+                return fail(2, format!("--elements {elements}: {e}"));
+            }
             let results = shellcrack::bench::run_bench(elements, steps);
             if json {
                 println!("{}", serde_json::to_string_pretty(&results).expect("serialises"));
@@ -479,6 +569,7 @@ fn calibrate(scene: PathBuf, set: Vec<String>, out: Option<PathBuf>) -> ExitCode
         Ok(l) => l,
         Err(e) => return fail(2, e),
     };
+    warn(&loaded);
     let s = &loaded.scene;
     let (young, poisson, density, beam_poisson) = match &s.material {
         Material::Calibrated {

@@ -5,7 +5,6 @@
 use crate::app::{HeadlessOptions, run_headless};
 use crate::scene::{build_scene, load_scene};
 use serde::Deserialize;
-use std::io::Write;
 use std::path::{Path, PathBuf};
 
 /// A sweep file (RON): the scene, relative to the sweep file, and the parameter grid.
@@ -78,6 +77,20 @@ pub fn read_sweep(path: &Path) -> Result<SweepSpec, String> {
     Ok(spec)
 }
 
+/// The scene a sweep runs: its `scene`, relative to the sweep file.
+fn scene_of(spec: &SweepSpec, sweep_file: &Path) -> std::path::PathBuf {
+    sweep_file.parent().unwrap_or(Path::new(".")).join(&spec.scene)
+}
+
+/// Loads and validates the scene of every case (bad input: the first case that fails, and why).
+pub fn validate_cases(spec: &SweepSpec, sweep_file: &Path) -> Result<(), String> {
+    let scene = scene_of(spec, sweep_file);
+    for c in &cases(spec) {
+        load_scene(&scene, &c.overrides).map_err(|e| format!("{}: {e}", c.name))?;
+    }
+    Ok(())
+}
+
 /// A completed case's summary, if there is one.
 fn finished(dir: &Path) -> Option<serde_json::Value> {
     let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).ok()?).ok()?;
@@ -92,12 +105,9 @@ pub fn run_sweep(
     out: &Path,
     progress: &(dyn Fn(String) + Sync),
 ) -> Result<(usize, usize), String> {
-    let scene = sweep_file.parent().unwrap_or(Path::new(".")).join(&spec.scene);
+    let scene = scene_of(spec, sweep_file);
     let all = cases(spec);
-    // Validate every case before running any.
-    for c in &all {
-        load_scene(&scene, &c.overrides).map_err(|e| format!("{}: {e}", c.name))?;
-    }
+    validate_cases(spec, sweep_file)?;
     std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
     let todo: Vec<&Case> = all.iter().filter(|c| finished(&out.join(&c.name)).is_none()).collect();
     let skipped = all.len() - todo.len();
@@ -167,41 +177,29 @@ pub fn run_sweep(
 /// Writes `sweep.csv`: one row per case with its parameters and the summary's main figures.
 fn write_table(spec: &SweepSpec, all: &[Case], out: &Path) -> Result<(), String> {
     let path = out.join("sweep.csv");
-    let write = || -> std::io::Result<()> {
-        let mut f = std::io::BufWriter::new(std::fs::File::create(&path)?);
-        let params: Vec<String> = spec.parameters.iter().map(|(p, _)| p.clone()).collect();
-        let keys = ["speed_over_c_R", "speed_m_s", "G_ID", "G_I0", "ratio"];
-        writeln!(
-            f,
-            "case,{},status,elements,beams,steps,wall_time_s,energy_balance_error,speed_over_c_R,speed_m_s,G_ID_J_m2,G_I0_J_m2,ratio",
-            params.join(",")
-        )?;
-        for c in all {
-            let s = finished(&out.join(&c.name)).unwrap_or(serde_json::Value::Null);
-            let num = |v: &serde_json::Value| v.as_f64().map_or(String::new(), |x| format!("{x:.6e}"));
-            let quoted: Vec<String> = c
-                .values
-                .iter()
-                .map(|v| format!("\"{}\"", v.replace('"', "'")))
-                .collect();
-            let fr: Vec<String> = keys.iter().map(|k| num(&s["fracture"][k])).collect();
-            writeln!(
-                f,
-                "{},{},{},{},{},{},{},{},{}",
-                c.name,
-                quoted.join(","),
-                s["status"].as_str().unwrap_or("not run"),
-                s["elements"],
-                s["beams"],
-                s["steps"],
-                num(&s["wall_time_s"]),
-                num(&s["energy_balance_error"]),
-                fr.join(",")
-            )?;
+    let keys = ["speed_over_c_R", "speed_m_s", "G_ID", "G_I0", "ratio"];
+    let mut header: Vec<String> = vec!["case".into()];
+    header.extend(spec.parameters.iter().map(|(p, _)| p.clone()));
+    header.extend(
+        "status,elements,beams,steps,wall_time_s,energy_balance_error,speed_over_c_R,speed_m_s,G_ID_J_m2,G_I0_J_m2,ratio"
+            .split(',')
+            .map(String::from),
+    );
+    let rows = all.iter().map(|c| {
+        let s = finished(&out.join(&c.name)).unwrap_or(serde_json::Value::Null);
+        let num = |v: &serde_json::Value| v.as_f64().map_or(String::new(), |x| format!("{x:.6e}"));
+        let mut row = vec![c.name.clone()];
+        row.extend(c.values.iter().cloned());
+        row.push(s["status"].as_str().unwrap_or("not run").to_string());
+        for k in ["elements", "beams", "steps"] {
+            row.push(s[k].to_string());
         }
-        f.flush()
-    };
-    write().map_err(|e| format!("{}: {e}", path.display()))
+        row.push(num(&s["wall_time_s"]));
+        row.push(num(&s["energy_balance_error"]));
+        row.extend(keys.iter().map(|k| num(&s["fracture"][k])));
+        row
+    });
+    std::fs::write(&path, crate::output::csv_text(&header, rows)).map_err(|e| format!("{}: {e}", path.display()))
 }
 
 #[cfg(test)]

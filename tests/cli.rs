@@ -129,6 +129,29 @@ fn bad_input_exits_with_code_2_and_a_message() {
         "{}",
         text(&o)
     );
+    // `report fracture --only` takes series keys, listed by `--only list`.
+    let o = bin()
+        .args(["report", "fracture", "--only", "list", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(0));
+    let keys = String::from_utf8_lossy(&o.stdout).to_string();
+    for key in ["kfield_4_through", "sphere_rt080_2_through_without_contact", "waves"] {
+        assert!(keys.lines().any(|l| l == key), "{key} not in {keys}");
+    }
+    let o = bin()
+        .args(["report", "fracture", "--only", "sphere_rt999", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        text(&o).contains("--only sphere_rt999: no series key contains it"),
+        "{}",
+        text(&o)
+    );
+    assert!(!out.exists(), "no output for a refused report");
 }
 
 #[test]
@@ -246,7 +269,7 @@ fn sweep_runs_the_grid_once_and_resumes() {
     assert_eq!(lines.len(), 3, "{csv}");
     assert!(lines[0].starts_with("case,crack.speed,status"), "{}", lines[0]);
     assert!(
-        lines[1].contains("\"Fraction(0.2)\",completed") && lines[2].contains("\"Fraction(0.4)\",completed"),
+        lines[1].contains(",Fraction(0.2),completed") && lines[2].contains(",Fraction(0.4),completed"),
         "{csv}"
     );
     for d in ["case-000", "case-001"] {
@@ -261,6 +284,26 @@ fn sweep_runs_the_grid_once_and_resumes() {
         .output()
         .unwrap();
     assert!(text(&o).contains("0 cases run, 2 already done"), "{}", text(&o));
+    // A bad value in a case is bad input: exit 2, naming the case and the override.
+    std::fs::write(
+        dir.join("bad.ron"),
+        r#"(scene: "plate.ron", parameters: [("crack.speed", ["Fraction(0.2)", "Fraction(1.5)"])])"#,
+    )
+    .unwrap();
+    let o = bin()
+        .arg("sweep")
+        .arg(dir.join("bad.ron"))
+        .arg("--out")
+        .arg(dir.join("bad"))
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+    assert!(
+        text(&o).contains("case-001: --set crack.speed=Fraction(1.5): crack.speed:"),
+        "{}",
+        text(&o)
+    );
+    assert!(!dir.join("bad").exists(), "nothing run for a refused sweep");
 }
 
 #[test]
@@ -352,4 +395,108 @@ fn correct_reads_sweep_curves_and_refuses_extrapolation() {
         .unwrap();
     assert_eq!(o.status.code(), Some(2));
     assert!(text(&o).contains("outside the simulated range"), "{}", text(&o));
+    // --out never overwrites a file without --force.
+    let table = dir.join("corrected.csv");
+    std::fs::write(&table, "mine\n").unwrap();
+    let correct_to = |force: bool| {
+        let mut c = bin();
+        c.arg("correct")
+            .arg(dir.join("tests.csv"))
+            .arg("--curves")
+            .arg(&dir)
+            .arg("--out")
+            .arg(&table);
+        if force {
+            c.arg("--force");
+        }
+        c.output().unwrap()
+    };
+    let o = correct_to(false);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(
+        text(&o).contains("exists; pass --force to overwrite it"),
+        "{}",
+        text(&o)
+    );
+    assert_eq!(std::fs::read_to_string(&table).unwrap(), "mine\n");
+    assert!(correct_to(true).status.success());
+    assert!(
+        std::fs::read_to_string(&table)
+            .unwrap()
+            .starts_with("name,thickness_ratio_1")
+    );
+}
+
+#[test]
+fn careless_input_is_refused_or_warned_with_the_reason() {
+    let out = tmp("careless");
+    // Too large for the memory: refused before anything is allocated, the estimate named.
+    let o = bin().args(["bench", "--elements", "100000000000"]).output().unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        text(&o).contains("--elements 100000000000: about 1.000e11 elements (4 KiB each): about 3.815e5 GiB needed"),
+        "{}",
+        text(&o)
+    );
+    let o = bin()
+        .arg("check")
+        .arg(scene("packed_box.ron"))
+        .args(["--memory-limit", "0.01"])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        text(&o).contains("the memory limit is 0.010 GiB (--memory-limit)"),
+        "{}",
+        text(&o)
+    );
+    // The same with the limit raised, and an override named as the culprit.
+    let o = bin()
+        .arg("check")
+        .arg(scene("random_box.ron"))
+        .args(["--set", "geometry.spacing=1e-5"])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        text(&o).contains("--set geometry.spacing=1e-5: geometry: the scene would make about 2.048e9 elements"),
+        "{}",
+        text(&o)
+    );
+    // More threads than are worth having.
+    let o = bin()
+        .arg("run")
+        .arg(scene("random_box.ron"))
+        .arg("--out")
+        .arg(&out)
+        .args(["--threads", "100000"])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(text(&o).contains("--threads 100000: must lie in 1..="), "{}", text(&o));
+    // A safety factor close to the limit runs, with a warning on stderr and in summary.json.
+    let o = bin()
+        .arg("run")
+        .arg(scene("random_box.ron"))
+        .arg("--out")
+        .arg(&out)
+        .args(["--set", "time_step.safety=0.999", "--set", "run=Steps(20)"])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+    assert!(
+        text(&o).contains("warning: time_step.safety = 0.999: stable, but the energy balance error grows"),
+        "{}",
+        text(&o)
+    );
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert!(
+        summary["warnings"][0]
+            .as_str()
+            .unwrap()
+            .starts_with("time_step.safety = 0.999"),
+        "{summary}"
+    );
+    let _ = std::fs::remove_dir_all(&out);
 }

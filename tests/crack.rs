@@ -111,12 +111,11 @@ fn abrupt_release_and_a_crack_at_095_c_r_stay_stable() {
     }
 }
 
-#[test]
-fn sphere_meridian_crack_from_the_pole_balances_energy() {
-    // The Rt = 0.08 sphere one element thick (a hard case), squeezed, equilibrated, cracked
-    // both ways from the top pole, with G_I0 from two quasi-static increments. Its static
-    // equilibria between frictionless platens converge only because the solver leaves out the
-    // sphere's free slide, spin and roll (before, they crept and the test asked for 1e-2).
+/// The Rt = 0.08 sphere one element thick (a hard case), squeezed, equilibrated, cracked
+/// both ways from the top pole, with G_I0 from two quasi-static increments. Its static
+/// equilibria between frictionless platens converge only because the solver leaves out the
+/// sphere's free slide, spin and roll (before, they crept and the test asked for 1e-2).
+fn cracked_sphere(face_contact: bool) -> shellcrack::app::RunOutcome {
     let text = r#"(version: 1,
         material: Beam(young: 18.8e9, poisson: 0.3, radius_ratio: 0.6, density: 2150.0),
         geometry: Packing(domain: HollowSphere(outer_radius: 14.85e-3, shell: Ratio(0.08)), element: ThroughThickness(1.0), seed: 1, lattice: Delaunay(gap: 0.2)),
@@ -126,51 +125,93 @@ fn sphere_meridian_crack_from_the_pole_balances_energy() {
         crack: Some((path: Meridian(axis: (0.0, 0.0, 1.0), normal: (1.0, 0.0, 0.0)), fronts: Both, speed: Fraction(0.3), static_increments: 2)),
         stages: [Squeeze(advance: 0.05e-3, speed: 1.0), Equilibrium(), Crack(Duration(20e-6))],
         record: (every: 20))"#;
-    let b = build_scene(&parse_scene(text, Path::new("sphere.ron"), &[]).unwrap()).unwrap();
-    let o = run_headless(b, &HeadlessOptions::default());
-    let s = &o.summary;
-    assert_eq!(s.status, "completed", "{:?}", s.message);
-    let f = fracture(&o);
-    eprintln!(
-        "sphere crack: {} elements, balance error {:.2e}, D = {:.3e} J, G_ID = {:.2} J/m², G_I0 = {:.2} J/m², ratio {:.3}; stages {:?}",
-        s.elements, s.energy_balance_error, s.energies.crack, f.g_id, f.g_i0, f.ratio, s.stages
+    let set = [format!("crack.face_contact={face_contact}")];
+    let b = build_scene(&parse_scene(text, Path::new("sphere.ron"), &set).unwrap()).unwrap();
+    run_headless(b, &HeadlessOptions::default())
+}
+
+/// The largest compressive strain (L0 − L)/L0 of the fully released path beams [-].
+fn deepest_overlap(w: &shellcrack::dem::World) -> f64 {
+    let (e, b) = (&w.elements, &w.beams);
+    let c = w.crack.as_ref().unwrap();
+    c.beams
+        .iter()
+        .map(|&k| k as usize)
+        .filter(|&k| b.factor[k] == 0.0)
+        .map(|k| {
+            let l = (e.position[b.j[k] as usize] - e.position[b.i[k] as usize]).length();
+            (b.stiffness[k].l0 - l) / b.stiffness[k].l0
+        })
+        .fold(f64::NEG_INFINITY, f64::max)
+}
+
+#[test]
+fn sphere_meridian_crack_from_the_pole_balances_energy_with_and_without_face_contact() {
+    let mut results = Vec::new();
+    for face_contact in [true, false] {
+        let o = cracked_sphere(face_contact);
+        let s = &o.summary;
+        assert_eq!(s.status, "completed", "{:?}", s.message);
+        let f = fracture(&o).clone();
+        let overlap = deepest_overlap(&o.sim.world);
+        eprintln!(
+            "sphere crack, face contact {face_contact}: {} elements, balance error {:.2e}, D = {:.3e} J, G_ID = {:.2} J/m², G_I0 = {:.2} J/m², ratio {:.3}, contact energy {:.3e} J, deepest overlap {overlap:.2e}; shares of D from compressed path beams {:.3}, of it axial {:.3}; stages {:?}",
+            s.elements,
+            s.energy_balance_error,
+            s.energies.crack,
+            f.g_id,
+            f.g_i0,
+            f.ratio,
+            f.face_contact_energy,
+            f.compressive_share,
+            f.axial_compressive_share,
+            s.stages
+        );
+        assert!(
+            s.energy_balance_error < 1e-3,
+            "balance error {}",
+            s.energy_balance_error
+        );
+        assert_eq!((f.fronts, f.face_contact), (2, face_contact));
+        assert!(s.energies.crack > 0.0 && f.g_id > 0.0);
+        assert!(
+            s.stages.iter().any(|l| l.starts_with("equilibrium: converged")),
+            "{:?}",
+            s.stages
+        );
+        assert!(
+            f.static_max_residual <= 1e-6,
+            "quasi-static growth residual {}",
+            f.static_max_residual
+        );
+        assert!(
+            f.g_i0 > 0.0 && f.ratio > 0.0 && f.ratio < 1.0,
+            "G_I0 {} ratio {}",
+            f.g_i0,
+            f.ratio
+        );
+        assert!(f.compressive_share > 0.0 && f.compressive_share <= 1.0);
+        results.push((f, overlap));
+    }
+    let ((with, overlap_with), (without, overlap_without)) = (&results[0], &results[1]);
+    // The squeezed pole releases shortened beams. Without a contact their axial energy is a
+    // part of D; with it, it stays stored, in the pressed faces.
+    assert!(
+        0.0 < without.axial_compressive_share && without.axial_compressive_share < without.compressive_share,
+        "{without:?}"
     );
     assert!(
-        s.energy_balance_error < 1e-3,
-        "balance error {}",
-        s.energy_balance_error
+        with.axial_compressive_share.abs() < 1e-12,
+        "{}",
+        with.axial_compressive_share
     );
-    assert_eq!(f.fronts, 2);
-    assert!(s.energies.crack > 0.0 && f.g_id > 0.0);
+    assert!(with.face_contact_energy > 0.0 && without.face_contact_energy == 0.0);
     assert!(
-        s.stages.iter().any(|l| l.starts_with("equilibrium: converged")),
-        "{:?}",
-        s.stages
+        with.g_id < without.g_id && with.g_i0 < without.g_i0,
+        "{with:?} {without:?}"
     );
-    assert!(
-        f.static_max_residual <= 1e-6,
-        "quasi-static growth residual {}",
-        f.static_max_residual
-    );
-    assert!(
-        f.g_i0 > 0.0 && f.ratio > 0.0 && f.ratio < 1.0,
-        "G_I0 {} ratio {}",
-        f.g_i0,
-        f.ratio
-    );
-    // The squeezed pole releases shortened beams; their axial energy is a part of theirs.
-    eprintln!(
-        "shares of D from compressed path beams: {:.3}, of it axial {:.3}",
-        f.compressive_share, f.axial_compressive_share
-    );
-    assert!(
-        0.0 < f.axial_compressive_share
-            && f.axial_compressive_share < f.compressive_share
-            && f.compressive_share <= 1.0,
-        "{} {}",
-        f.compressive_share,
-        f.axial_compressive_share
-    );
+    // Released faces pressed together go deeper without the contact.
+    assert!(overlap_without > overlap_with, "{overlap_without} {overlap_with}");
 }
 
 #[test]

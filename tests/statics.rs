@@ -1,6 +1,6 @@
 //! Contract (issue 12): the assembled tangent stiffness is the derivative of the force field
-//! (entry by entry against central differences, release factors and platen contacts
-//! included); the direct static solver reaches the equilibria of the matrix-free Newton–CG one
+//! (entry by entry against central differences, release factors, crack-face contacts and
+//! platen contacts included); the direct static solver reaches the equilibria of the matrix-free Newton–CG one
 //! (a cantilever against 3EIδ/L³, a spring pressed by a platen, a plate under a central load,
 //! one growth increment of a cracked plate, the calibration's tension test); its
 //! regularisation does not change G_I0; and a body nothing holds is refused with a message.
@@ -56,6 +56,16 @@ fn the_tangent_is_the_derivative_of_the_force_field() {
     for k in (0..w.beams.len()).step_by(7) {
         w.beams.factor[k] = 0.5;
     }
+    // Released path beams that keep a face contact, fully and a quarter released; about half
+    // of them pressed together by the jitter.
+    let mut pressed = 0;
+    for k in (3..w.beams.len()).step_by(5) {
+        w.beams.contact[k] = true;
+        w.beams.factor[k] = if k % 2 == 0 { 0.0 } else { 0.75 };
+        let (i, j) = (w.beams.i[k] as usize, w.beams.j[k] as usize);
+        pressed += ((w.elements.position[j] - w.elements.position[i]).length() < w.beams.stiffness[k].l0) as usize;
+    }
+    assert!(pressed > 20, "{pressed} face contacts pressed");
     let corner = w
         .elements
         .position

@@ -98,6 +98,12 @@ pub fn run_headless(built: Built, opts: &HeadlessOptions) -> RunOutcome {
         .remove_resource::<Simulation>()
         .expect("simulation resource");
     let mut summary = summarise(&built.name, &sim);
+    summary.warnings = built.warnings.clone();
+    summary
+        .warnings
+        .extend(summary.stages.iter().filter(|l| l.contains("NOT converged")).map(|l| {
+            format!("a static solve did not reach its tolerance, so what follows starts from no equilibrium: {l}")
+        }));
     summary.material = built
         .calibration
         .as_ref()
@@ -160,6 +166,7 @@ pub fn summarise(name: &str, sim: &Simulation) -> Summary {
         energy_balance_error: sim.balance.relative_error(),
         status,
         message,
+        warnings: Vec::new(),
         material: None,
         stages: sim.program.log.clone(),
         fracture: None,

@@ -35,6 +35,9 @@ pub struct BeamSet {
     pub stiffness: Vec<BeamStiffness>,
     /// release factor λ ∈ [0, 1] multiplying the beam's load and energy (1: intact, 0: released)
     pub factor: Vec<f64>,
+    /// whether the released part `1 − λ` keeps a frictionless face contact (path beams of a
+    /// crack with `face_contact`; see `dem::face_contact`)
+    pub contact: Vec<bool>,
 }
 
 /// One entry of an element's beam list: the beam and which end the element is.
@@ -89,6 +92,7 @@ impl BeamSet {
         self.stiffness
             .push(BeamStiffness::circular(m.young, m.poisson, r_b, l0));
         self.factor.push(1.0);
+        self.contact.push(false);
         id
     }
 

@@ -132,6 +132,9 @@ pub struct Crack {
     pub exponent: f64,
     /// wall thickness e: crack area `A = e · fronts · (a − a_0)` [m]
     pub thickness: f64,
+    /// whether released path beams keep a frictionless contact between their elements while
+    /// they are pressed together (`dem::face_contact`); applied to the beams by `World::set_crack`
+    pub face_contact: bool,
     /// whether the fronts move (false before the crack stage starts)
     pub running: bool,
     /// per step while running: (time [s], crack length a [m], crack energy D [J])
@@ -173,6 +176,7 @@ impl Crack {
             release_length,
             exponent,
             thickness,
+            face_contact: false,
             running: false,
             history: Vec::new(),
         }

@@ -6,6 +6,7 @@ pub mod beams;
 pub mod crack;
 pub mod elements;
 pub mod energy;
+pub mod face_contact;
 pub mod integrator;
 pub mod platens;
 pub mod program;

@@ -11,6 +11,7 @@ use super::beams::{Adjacency, BeamSet};
 use super::crack::Crack;
 use super::elements::{ElementSet, Motion};
 use super::energy::{Energies, Flows};
+use super::face_contact::face_contact;
 use super::integrator::{drift, half_kick, rotate};
 use super::platens::Platen;
 use super::statics::StaticSettings;
@@ -549,6 +550,26 @@ impl World {
             .collect()
     }
 
+    /// Energy held by the face contacts of the released path beams, `Σ (1 − λ) U_c` [J]
+    /// (part of the axial strain energy).
+    pub fn face_contact_energy(&self) -> f64 {
+        let (e, b) = (&self.elements, &self.beams);
+        let Some(c) = &self.crack else { return 0.0 };
+        c.beams
+            .iter()
+            .map(|&k| k as usize)
+            .filter(|&k| b.contact[k])
+            .map(|k| {
+                let u = face_contact(
+                    e.position[b.i[k] as usize],
+                    e.position[b.j[k] as usize],
+                    &b.stiffness[k],
+                );
+                (1.0 - b.factor[k]) * u.energy.axial
+            })
+            .fold(0.0, |a, u| a + u)
+    }
+
     /// All energies now [J].
     pub fn energies(&self) -> Energies {
         let mut e = Energies::new(self.kinetic_energy(), self.strain_energy(), self.flows);
@@ -560,6 +581,10 @@ impl World {
 impl World {
     /// Installs a crack (its path beams found in the current configuration).
     pub fn set_crack(&mut self, crack: Crack) {
+        self.beams.contact.iter_mut().for_each(|c| *c = false);
+        for &b in &crack.beams {
+            self.beams.contact[b as usize] = crack.face_contact;
+        }
         self.crack = Some(crack);
         self.take_snapshot();
     }
@@ -606,7 +631,8 @@ impl World {
 }
 
 /// Sets the factor of the path beams at positions `range` to the release law at the crack's
-/// length; returns the energy removed, `Σ U_b (λ_old − λ_new)` [J], `U_b` taken `back` [s]
+/// length; returns the energy removed, `Σ (U_b − U_c,b) (λ_old − λ_new)` [J] (`U_c,b` the
+/// face contact's energy of a beam that keeps one, else 0), `U_b` and `U_c,b` taken `back` [s]
 /// before the current state along the current velocities (0: the current state), the part
 /// of it from beams shorter than their rest length, and of that the axial part [J].
 fn release_to(
@@ -629,12 +655,17 @@ fn release_to(
                 )
             };
             let energy = intact_load_with(beams, b, at).energy;
-            let u = energy.total();
-            removed += u * (old - new);
             let (xi, xj) = (at(beams.i[b] as usize).0, at(beams.j[b] as usize).0);
+            let kept = if beams.contact[b] {
+                face_contact(xi, xj, &beams.stiffness[b]).energy.axial
+            } else {
+                0.0
+            };
+            let u = energy.total() - kept;
+            removed += u * (old - new);
             if (xj - xi).length() < beams.stiffness[b].l0 {
                 compressive += u * (old - new);
-                axial += energy.axial * (old - new);
+                axial += (energy.axial - kept) * (old - new);
             }
             beams.factor[b] = new;
         }
@@ -741,15 +772,29 @@ fn half_kick_element(
     lost
 }
 
-/// The load of beam `k` in the elements' current state, scaled by its release factor.
+/// The load of beam `k` in the elements' current state: its law scaled by its release
+/// factor λ, plus `1 − λ` of its face contact where it keeps one.
 #[inline]
 fn beam_load_at(e: &ElementSet, b: &BeamSet, k: usize) -> BeamLoad {
     let f = b.factor[k];
-    if f == 0.0 {
-        return BeamLoad::default();
+    if f == 1.0 {
+        return intact_load_at(e, b, k);
     }
-    let l = intact_load_at(e, b, k);
-    if f == 1.0 { l } else { l.scaled(f) }
+    let mut l = if f == 0.0 {
+        BeamLoad::default()
+    } else {
+        intact_load_at(e, b, k).scaled(f)
+    };
+    if b.contact[k] {
+        let c = face_contact(
+            e.position[b.i[k] as usize],
+            e.position[b.j[k] as usize],
+            &b.stiffness[k],
+        );
+        l.force_i += (1.0 - f) * c.force_i;
+        l.energy.axial += (1.0 - f) * c.energy.axial;
+    }
+    l
 }
 
 /// The load of beam `k` as if it were intact (release factor 1).
@@ -805,6 +850,7 @@ fn check(x: DVec3, v: DVec3, w: DVec3, f: DVec3, t: DVec3, r: f64, dt: f64) -> O
 mod tests {
     use super::*;
     use crate::dem::beams::BeamMaterial;
+    use crate::dem::crack::{CrackPath, Fronts};
     use crate::dem::platens::Platen;
 
     fn two_elements() -> World {
@@ -823,6 +869,101 @@ mod tests {
             },
         );
         World::new(e, b, 0.3)
+    }
+
+    /// Two elements whose beam crosses the plane x = 0.5 mm, that beam fully released by a
+    /// crack with or without face contact.
+    fn released_pair(face_contact: bool) -> World {
+        let mut w = two_elements();
+        let path = CrackPath::Plane {
+            start: DVec3::new(0.5e-3, 0.0, 0.0),
+            normal: DVec3::X,
+            direction: DVec3::Y,
+        };
+        let mut c = Crack::new(path, Fronts::One, &w.beams, &w.elements.position, 0.0, 1.0, 1e-3);
+        c.face_contact = face_contact;
+        w.set_crack(c);
+        w.set_crack_length(1.0);
+        assert_eq!(w.beams.factor[0], 0.0);
+        w
+    }
+
+    #[test]
+    fn released_faces_with_contact_bounce_apart_and_without_close_in() {
+        let approach = |face_contact: bool| {
+            let mut w = released_pair(face_contact);
+            // A contact lasts π/ω; at a twentieth of the critical step that is about 30
+            // steps, so that entering and leaving it costs little energy.
+            w.dt = 0.05 * w.dt_critical;
+            w.elements.velocity[0].x = 0.01;
+            w.elements.velocity[1].x = -0.01;
+            let e0 = w.energies().balance();
+            let mut closest = f64::INFINITY;
+            for _ in 0..20_000 {
+                w.run(1);
+                closest = closest.min(w.elements.position[1].x - w.elements.position[0].x);
+            }
+            (w, e0, closest)
+        };
+        let (w, e0, closest) = approach(true);
+        // Elastic rebound: the velocities reversed, the energy kept (the contact's onset and
+        // end are where Verlet loses order), and the pair never closer than L0 by more than
+        // the contact's static overlap for this kinetic energy, v √(2m/k) · (1 + 5 %).
+        let k = w.beams.stiffness[0].k_axial;
+        let overlap = 0.02 * (0.5 * 1e-6 / k).sqrt();
+        assert!(
+            (w.elements.velocity[0].x + 0.01).abs() < 3e-5 && (w.elements.velocity[1].x - 0.01).abs() < 3e-5,
+            "{:?}",
+            w.elements.velocity
+        );
+        assert!((w.energies().balance() - e0).abs() < 6e-3 * e0);
+        assert!(
+            1e-3 - closest < 1.05 * overlap && 1e-3 - closest > 0.9 * overlap,
+            "{closest} {overlap}"
+        );
+        assert_eq!(w.energies().crack, 0.0);
+        // Without: nothing stops the two elements; they keep closing at 0.02 m/s.
+        let (w, _, closest) = approach(false);
+        assert!(1e-3 - closest > 100.0 * overlap, "{closest}");
+        assert_eq!(w.elements.velocity[1].x - w.elements.velocity[0].x, -0.02);
+    }
+
+    #[test]
+    fn releasing_a_pressed_beam_with_face_contact_keeps_its_axial_energy_by_hand() {
+        // Pressed by 1 µm and bent: releasing it in steps removes only the bending part, U_b −
+        // ½ k_a δ², into D, and the energy stored plus D stays U_b.
+        for face_contact in [true, false] {
+            let mut w = released_pair(face_contact);
+            w.set_crack_length(-1.0);
+            assert_eq!(w.beams.factor[0], 1.0);
+            w.elements.position[1] = DVec3::new(0.999e-3, 0.0, 0.0);
+            w.elements.orientation[1] = DQuat::from_rotation_z(1e-2);
+            w.compute_forces();
+            let load = w.beam_load(0);
+            let (u_b, axial) = (load.energy.total(), load.energy.axial);
+            assert!((axial - 0.5 * w.beams.stiffness[0].k_axial * 1e-12).abs() < 1e-9 * axial);
+            assert!(load.energy.bending > 0.1 * axial);
+            {
+                let c = w.crack.as_mut().unwrap();
+                c.release_length = 1e-3;
+            }
+            for a in [-0.25e-3, 0.0, 0.25e-3, 1.0] {
+                w.set_crack_length(a);
+            }
+            assert_eq!(w.beams.factor[0], 0.0);
+            let (d, stored) = (w.flows.crack, w.strain_energy().total());
+            let kept = if face_contact { axial } else { 0.0 };
+            assert!((d - (u_b - kept)).abs() < 1e-12 * u_b, "D {d} against {}", u_b - kept);
+            assert!((stored - kept).abs() < 1e-12 * u_b, "stored {stored}");
+            assert!((w.face_contact_energy() - kept).abs() < 1e-12 * u_b);
+            // The contact pushes the pair apart along the chord and turns nothing.
+            let f = w.elements.force[1];
+            assert!(
+                if face_contact { f.x > 0.0 } else { f.x == 0.0 } && w.elements.torque[1] == DVec3::ZERO,
+                "{f} {}",
+                w.elements.torque[1]
+            );
+        }
     }
 
     #[test]

@@ -218,6 +218,10 @@ pub struct Fracture {
     /// the share of the run's D that was the axial energy of path beams in compression: what
     /// a frictionless contact between the released faces would keep, to first order [-]
     pub axial_compressive_share: f64,
+    /// whether the released faces kept a frictionless contact (`crack.face_contact`)
+    pub face_contact: bool,
+    /// energy held by that contact at the end of the run [J]
+    pub face_contact_energy: f64,
     /// Freund's exact g(v) = A(v) k(v)² at this v/c_R and the lattice's ν (plane strain for a
     /// `3d` c_R, a plane-stress sheet otherwise): the reference of an unbounded body [-]
     pub reference_freund_g: Option<f64>,
@@ -409,6 +413,8 @@ pub fn combine(
         d_over_u0: d_run / u0,
         compressive_share,
         axial_compressive_share,
+        face_contact: crack.face_contact,
+        face_contact_energy: end.face_contact_energy(),
         reference_freund_g: v_over
             .zip(settings.freund_nu)
             .map(|(x, nu)| if x < 1.0 { reference::freund_g(x, nu) } else { 0.0 }),

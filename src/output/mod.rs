@@ -108,6 +108,8 @@ pub struct Summary {
     pub status: String,
     /// what went wrong, when it did
     pub message: Option<String>,
+    /// what the scene does that runs but may not mean what was meant, with the reason
+    pub warnings: Vec<String>,
     /// the calibrated material (beam E_μ [Pa], r_μ, the lattice's E [Pa] and ν, wave speeds
     /// [m/s]); null for scenes that give beam parameters directly
     pub material: Option<serde_json::Value>,
@@ -116,6 +118,18 @@ pub struct Summary {
     /// crack scenes: G_ID, G_I0 and their ratio over the window, c_R, the speed (see
     /// `fracture::Fracture`); null otherwise
     pub fracture: Option<serde_json::Value>,
+}
+
+/// CSV text of `header` and `rows` through the csv crate: a field is quoted where it needs to
+/// be (a comma, a quote, a line break), quotes doubled inside.
+pub fn csv_text<S: AsRef<str>>(header: &[S], rows: impl IntoIterator<Item = Vec<String>>) -> String {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    w.write_record(header.iter().map(|h| h.as_ref()))
+        .expect("writing to memory");
+    for r in rows {
+        w.write_record(&r).expect("writing to memory");
+    }
+    String::from_utf8(w.into_inner().expect("writing to memory")).expect("UTF-8 in, UTF-8 out")
 }
 
 /// Writes the summary as pretty JSON.

@@ -562,7 +562,11 @@ fn strip_plans(quick: bool) -> Vec<SeriesPlan<'static>> {
 /// the bottom one on the mean radius of the thicker shell (r_m = 14.26 mm).
 const SPHERE_EXTENSION: f64 = 0.4 * std::f64::consts::PI * 14.26e-3;
 
-/// The sphere series: Rt = 0.08 at 2 and 3 through, Rt = 0.043 at 2 and 3 through.
+/// The suffix of the sphere series whose released faces pass through each other.
+const WITHOUT_CONTACT: &str = "_without_contact";
+
+/// The sphere series: Rt = 0.08 at 2, 3 and 4 through, Rt = 0.043 at 2 and 3 through, with
+/// the face contact; both at 2 through without it.
 fn sphere_plans(quick: bool) -> Vec<SeriesPlan<'static>> {
     if quick {
         return Vec::new();
@@ -578,35 +582,39 @@ fn sphere_plans(quick: bool) -> Vec<SeriesPlan<'static>> {
         run: CrackRun::Extension(SPHERE_EXTENSION),
         reference: Reference::None,
     };
+    let without_contact = |mut p: SeriesPlan<'static>| {
+        p.key += WITHOUT_CONTACT;
+        p.label += ", without face contact";
+        p.overrides.push("crack.face_contact=false".into());
+        p
+    };
+    let rt080 = |through: u32| {
+        sphere(
+            &format!("sphere_rt080_{through}_through"),
+            &format!("sphere Rt = 0.08, {through} through"),
+            SPHERE_080,
+            "scenes/sphere_rt080_crack.ron",
+            through,
+        )
+    };
+    let rt043 = |through: u32| {
+        sphere(
+            &format!("sphere_rt043_{through}_through"),
+            &format!("sphere Rt = 0.043, {through} through"),
+            SPHERE_043,
+            "scenes/sphere_rt043_crack.ron",
+            through,
+        )
+    };
+    // Shortest first after the 2-through pair, which the report runs early.
     vec![
-        sphere(
-            "sphere_rt080_2_through",
-            "sphere Rt = 0.08, 2 through",
-            SPHERE_080,
-            "scenes/sphere_rt080_crack.ron",
-            2,
-        ),
-        sphere(
-            "sphere_rt043_2_through",
-            "sphere Rt = 0.043, 2 through",
-            SPHERE_043,
-            "scenes/sphere_rt043_crack.ron",
-            2,
-        ),
-        sphere(
-            "sphere_rt080_3_through",
-            "sphere Rt = 0.08, 3 through",
-            SPHERE_080,
-            "scenes/sphere_rt080_crack.ron",
-            3,
-        ),
-        sphere(
-            "sphere_rt043_3_through",
-            "sphere Rt = 0.043, 3 through",
-            SPHERE_043,
-            "scenes/sphere_rt043_crack.ron",
-            3,
-        ),
+        rt080(2),
+        rt043(2),
+        without_contact(rt080(2)),
+        rt080(3),
+        without_contact(rt043(2)),
+        rt080(4),
+        rt043(3),
     ]
 }
 
@@ -697,8 +705,9 @@ pub fn wave_rows(quick: bool, progress: &dyn Fn(&str)) -> Result<Vec<WaveRow>, S
 fn shell_wave_rows(widths: &[f64], progress: &dyn Fn(&str)) -> Result<Vec<WaveRow>, String> {
     let set: Vec<String> = vec![
         "platens=[]".into(),
-        // Never run: the built world is only the lattice, cut along the crack's plane below.
-        "stages=[Crack(Steps(1))]".into(),
+        // Never run: the built world is only the lattice, cut along the crack's plane below
+        // (a crack needs a stage that loads before it, here one that loads nothing).
+        "stages=[Stretch(axis: Z, strain: 0.0), Crack(Steps(1))]".into(),
         "crack.initial_length=0.0".into(),
     ];
     let file = "scenes/sphere_rt080_crack.ron";
@@ -1028,8 +1037,11 @@ fn plot(
 }
 
 /// The spheres' ratio against v/c_R: per thickness ratio, the finest resolution's curve and
-/// the band the resolutions span (its edges, lighter).
-fn plot_spheres(path: &Path, spheres: &[SpeedSeries]) -> Result<(), String> {
+/// the band the resolutions span (its edges, lighter), and the series without face contact
+/// as markers.
+fn plot_spheres(path: &Path, all: &[SpeedSeries]) -> Result<(), String> {
+    let (without, spheres): (Vec<SpeedSeries>, Vec<SpeedSeries>) =
+        all.iter().cloned().partition(|s| s.key.ends_with(WITHOUT_CONTACT));
     let mut lines = Vec::new();
     let mut names = Vec::new();
     let groups: Vec<(&str, &str, RGBColor, RGBColor)> = vec![
@@ -1084,6 +1096,19 @@ fn plot_spheres(path: &Path, spheres: &[SpeedSeries]) -> Result<(), String> {
                 colour: *light,
             });
         }
+    }
+    for s in &without {
+        let colour = if s.key.starts_with("sphere_rt080_") {
+            COLOURS[0]
+        } else {
+            COLOURS[1]
+        };
+        lines.push(Series {
+            name: &s.label,
+            points: s.points.iter().map(|p| (p.speed_over_c_r, p.ratio)).collect(),
+            style: Style::Markers,
+            colour,
+        });
     }
     plot_png(
         path,
@@ -1168,7 +1193,7 @@ fn speed_error(series: &[SpeedSeries]) -> Vec<ErrorCase> {
     for rt in ["rt080", "rt043"] {
         let mine: Vec<&SpeedSeries> = series
             .iter()
-            .filter(|s| s.key.starts_with(&format!("sphere_{rt}_")))
+            .filter(|s| s.key.starts_with(&format!("sphere_{rt}_")) && !s.key.ends_with(WITHOUT_CONTACT))
             .collect();
         let Some(finest) = mine.iter().max_by_key(|s| s.elements) else {
             continue;
@@ -1248,7 +1273,24 @@ pub struct FractureReport {
 /// `fracture_speed_error.png`, `waves.csv` and `curves_<series>.csv` into `dir`, rewritten
 /// after each series so that a long report shows what it has. `quick` runs the K-field plate
 /// at 2 through and two speeds, and the lattice's wave speeds at 2 through.
-pub fn report_fracture(dir: &Path, quick: bool, progress: &dyn Fn(&str)) -> Result<FractureReport, String> {
+pub fn report_fracture(
+    dir: &Path,
+    quick: bool,
+    only: &[String],
+    progress: &dyn Fn(&str),
+) -> Result<FractureReport, String> {
+    check_only(only)?;
+    let keys = series_keys();
+    let chosen = |key: &str| {
+        only.is_empty()
+            || only.iter().any(|o| {
+                if keys.contains(o) {
+                    key == o
+                } else {
+                    key.contains(o.as_str())
+                }
+            })
+    };
     std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
     let t = Instant::now();
     let mut done = FractureReport::default();
@@ -1272,10 +1314,12 @@ pub fn report_fracture(dir: &Path, quick: bool, progress: &dyn Fn(&str)) -> Resu
         .chain(coarse.into_iter().map(|p| (Part::Sphere, p)))
         .chain(release_plans(quick).into_iter().map(|p| (Part::Release, p)))
         .chain(fine.into_iter().map(|p| (Part::Sphere, p)))
+        .filter(|(_, p)| chosen(&p.key))
         .collect();
     let all = plans.len();
+    let waves = chosen(WAVES);
     for (n, (part, p)) in plans.into_iter().enumerate() {
-        if part != Part::KField && done.waves.is_empty() {
+        if waves && part != Part::KField && done.waves.is_empty() {
             done.waves = wave_rows(quick, progress)?;
             write_report(dir, quick, &done, t.elapsed().as_secs_f64(), true)?;
         }
@@ -1289,11 +1333,37 @@ pub fn report_fracture(dir: &Path, quick: bool, progress: &dyn Fn(&str)) -> Resu
         }
         write_report(dir, quick, &done, t.elapsed().as_secs_f64(), n + 1 < all)?;
     }
-    if done.waves.is_empty() {
+    if waves && done.waves.is_empty() {
         done.waves = wave_rows(quick, progress)?;
         write_report(dir, quick, &done, t.elapsed().as_secs_f64(), false)?;
     }
     Ok(done)
+}
+
+/// Refuses an `--only` text that is no series key and in none.
+pub fn check_only(only: &[String]) -> Result<(), String> {
+    let keys = series_keys();
+    match only.iter().find(|o| !keys.iter().any(|k| k.contains(o.as_str()))) {
+        Some(o) => Err(format!(
+            "--only {o}: no series key contains it (the keys: `report fracture --only list`)"
+        )),
+        None => Ok(()),
+    }
+}
+
+/// What `--only` calls the wave speeds.
+const WAVES: &str = "waves";
+
+/// Every series key of the full report, and `waves`.
+pub fn series_keys() -> Vec<String> {
+    kfield_plans(false)
+        .into_iter()
+        .chain(strip_plans(false))
+        .chain(sphere_plans(false))
+        .chain(release_plans(false))
+        .map(|p| p.key)
+        .chain([WAVES.to_string()])
+        .collect()
 }
 
 /// Writes the report's files for what `r` holds; `partial`: more is still to come.
@@ -1376,7 +1446,7 @@ fn write_report(dir: &Path, quick: bool, r: &FractureReport, total: f64, partial
         )?;
     }
     if !r.spheres.is_empty() {
-        md += "## Hollow spheres\n\nSqueezed quasi-statically between frictionless platens, then cracked along a meridian from the top pole both ways; every speed runs until each front has grown by the same length (40 % of the way to the bottom pole on the thicker shell's mean radius). Three definitions of the ratio: over the window (a_0 + 2Δ to the end), ΔD/(−ΔΠ) over the whole crack (what a test's G_I0 = ∫F dδ over the crack area matches), and D/U_0 (crack energy over the strain energy at the crack start).\n\n![G_ID/G_I0 against v/c_R, spheres](fracture_sphere.png)\n\n";
+        md += "## Hollow spheres\n\nSqueezed quasi-statically between frictionless platens, then cracked along a meridian from the top pole both ways; every speed runs until each front has grown by the same length (40 % of the way to the bottom pole on the thicker shell's mean radius). Three definitions of the ratio: over the window (a_0 + 2Δ to the end), ΔD/(−ΔΠ) over the whole crack (what a test's G_I0 = ∫F dδ over the crack area matches), and D/U_0 (crack energy over the strain energy at the crack start). The released faces keep a frictionless contact (a released path beam keeps its axial force while its elements are pressed closer than its rest length); the series marked *without face contact* let them pass through each other, as every sphere run did before the contact existed.\n\n![G_ID/G_I0 against v/c_R, spheres](fracture_sphere.png)\n\n";
         md += &shell_speed_md(&r.waves);
         for s in &r.spheres {
             md += &md_table(s);

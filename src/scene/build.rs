@@ -41,6 +41,8 @@ pub struct Built {
     pub calibration: Option<MaterialReport>,
     /// the loading programme
     pub program: Program,
+    /// what the scene does that runs but may not mean what was meant (see `load::warnings`)
+    pub warnings: Vec<String>,
     /// the crack's reference speeds and analysis settings
     pub fracture: Option<FractureSetup>,
 }
@@ -233,10 +235,27 @@ pub fn region_contains(r: &Region, x: DVec3) -> bool {
 
 /// Reads an element list: one `x y z radius` line each [m]; blank lines and `#` comments skipped.
 pub fn read_element_file(path: &std::path::Path) -> Result<Arrangement, SceneError> {
-    let text = std::fs::read_to_string(path).map_err(|source| SceneError::Io {
+    let io = |source| SceneError::Io {
         file: path.to_path_buf(),
         source,
-    })?;
+    };
+    let data = |message: String| SceneError::Data {
+        file: path.to_path_buf(),
+        line: None,
+        message,
+    };
+    // A device or a pipe (/dev/zero) would be read forever; a file's size bounds its elements.
+    let meta = std::fs::metadata(path).map_err(io)?;
+    if !meta.is_file() {
+        return Err(data("not a regular file: an element list is a text file".into()));
+    }
+    crate::memory::check(&format!("reading its {} bytes", meta.len()), meta.len() as f64).map_err(data)?;
+    let text = std::fs::read_to_string(path).map_err(io)?;
+    let lines = text
+        .lines()
+        .filter(|l| !l.split('#').next().unwrap_or("").trim().is_empty())
+        .count();
+    crate::memory::check_elements(lines as f64).map_err(|e| data(format!("its {e}")))?;
     let mut a = Arrangement::default();
     for (n, line) in text.lines().enumerate() {
         let data = line.split('#').next().unwrap_or("").trim();
@@ -487,14 +506,10 @@ pub fn build_scene_with(loaded: &LoadedScene, progress: &dyn Fn(f64)) -> Result<
         super::schema::Damping::Viscous { rate } => ViscousDamping { rate: *rate },
     });
     if !world.dt.is_finite() {
-        return Err(SceneError::Invalid {
-            file: loaded.file.clone(),
-            line: None,
-            field: "geometry".into(),
-            message:
-                "the lattice has no beams, so there is no time scale: bring elements closer or raise neighbour_gap"
-                    .into(),
-        });
+        return Err(loaded.invalid(
+            "geometry",
+            "the lattice has no beams, so there is no time scale: bring elements closer or raise neighbour_gap".into(),
+        ));
     }
     let mut fracture = match &s.crack {
         Some(c) => Some(install_crack(
@@ -514,12 +529,10 @@ pub fn build_scene_with(loaded: &LoadedScene, progress: &dyn Fn(f64)) -> Result<
             RunLength::Duration(t) => (t / dt).ceil().max(1.0),
         };
         if n > MAX_STEPS as f64 {
-            return Err(SceneError::Invalid {
-                file: loaded.file.clone(),
-                line: None,
-                field: field.into(),
-                message: format!("{n:.3e} steps of {dt:.3e} s: more than {MAX_STEPS:.0e}, which would run for years"),
-            });
+            return Err(loaded.invalid(
+                field,
+                format!("{n:.3e} steps of {dt:.3e} s: more than {MAX_STEPS:.0e}, which would run for years"),
+            ));
         }
         Ok(n as u64)
     };
@@ -589,15 +602,11 @@ pub fn build_scene_with(loaded: &LoadedScene, progress: &dyn Fn(f64)) -> Result<
             .sum();
         let end = (c.initial_length + f.speed * world.dt * crack_steps as f64).min(c.path_length());
         if w[0] >= end {
-            return Err(SceneError::Invalid {
-                file: loaded.file.clone(),
-                line: None,
-                field: "crack.window".into(),
-                message: format!(
+            return Err(loaded.invalid("crack.window", format!(
                     "it starts at {:.4e} m, but the fronts end at {end:.4e} m (a_0 + v t, or the path's end): lengthen the crack stage or move the window",
                     w[0]
                 ),
-            });
+            ));
         }
     }
     Ok(Built {
@@ -609,6 +618,7 @@ pub fn build_scene_with(loaded: &LoadedScene, progress: &dyn Fn(f64)) -> Result<
         calibration,
         program,
         fracture,
+        warnings: loaded.warnings.clone(),
     })
 }
 
@@ -622,12 +632,7 @@ fn k_field(
     material: Option<&MaterialReport>,
     k: f64,
 ) -> Result<(Action, crate::fracture::KFieldLoad), SceneError> {
-    let invalid = |message: &str| SceneError::Invalid {
-        file: loaded.file.clone(),
-        line: None,
-        field: "stages".into(),
-        message: format!("KField: {message}"),
-    };
+    let invalid = |message: &str| loaded.invalid("stages", format!("KField: {message}"));
     let crack = world.crack.as_ref().ok_or_else(|| invalid("needs a crack"))?;
     let CrackPath::Plane {
         start,
@@ -681,12 +686,7 @@ fn install_crack(
     mean_radius: f64,
     material: Option<&MaterialReport>,
 ) -> Result<FractureSetup, SceneError> {
-    let invalid = |field: &str, message: String| SceneError::Invalid {
-        file: loaded.file.clone(),
-        line: None,
-        field: field.into(),
-        message,
-    };
+    let invalid = |field: &str, message: String| loaded.invalid(field, message);
     let path = match &c.path {
         CrackPathSpec::Plane {
             start,
@@ -738,6 +738,16 @@ fn install_crack(
             "no beam crosses the crack path: check its start point and normal".into(),
         ));
     }
+    if c.initial_length >= crack.path_length() {
+        return Err(invalid(
+            "crack.initial_length",
+            format!(
+                "a_0 = {} m reaches the end of the crack path (its last path beam is released at {:.4e} m): nothing is left to crack",
+                c.initial_length,
+                crack.path_length()
+            ),
+        ));
+    }
     let variant = match c.rayleigh {
         RayleighVariant::PlaneStress => "plane_stress",
         RayleighVariant::ThreeD => "3d",
@@ -770,6 +780,7 @@ fn install_crack(
     }
     crack.speed = speed;
     crack.initial_length = c.initial_length;
+    crack.face_contact = c.face_contact;
     world.set_crack(crack);
     // Also at a_0 = 0: beams within Δ/2 of the start are partly released already.
     world.set_crack_length(c.initial_length);

@@ -77,9 +77,18 @@ pub struct LoadedScene {
     pub scene: Scene,
     /// the scene file (for error messages and relative paths)
     pub file: PathBuf,
+    /// what runs but may not mean what was meant, with the reason ([`warnings`])
+    pub warnings: Vec<String>,
+    /// the `--set` overrides applied, as given
+    pub overrides: Vec<String>,
 }
 
 impl LoadedScene {
+    /// The error for a bad value of `field`: the override's when one set it, else the file's.
+    pub fn invalid(&self, field: &str, message: String) -> SceneError {
+        field_error(&self.file, None, &self.overrides, field, message)
+    }
+
     /// Resolves a path written in the scene relative to the scene file's folder.
     pub fn resolve(&self, p: &str) -> PathBuf {
         let p = Path::new(p);
@@ -134,16 +143,43 @@ pub fn parse_scene(text: &str, file: &Path, overrides: &[String]) -> Result<Load
     if !overrides.is_empty() {
         scene = apply_overrides(scene, overrides)?;
     }
-    validate(&scene).map_err(|(field, message)| {
-        let line = find_line(text, &field);
-        SceneError::Invalid {
-            file: file.clone(),
-            line,
-            field,
-            message,
-        }
-    })?;
-    Ok(LoadedScene { scene, file })
+    validate(&scene).map_err(|(field, message)| field_error(&file, Some(text), overrides, &field, message))?;
+    let warnings = warnings(&scene);
+    Ok(LoadedScene {
+        scene,
+        file,
+        warnings,
+        overrides: overrides.to_vec(),
+    })
+}
+
+/// The error for a bad value of `field`: a value set on the command line is the override's
+/// fault, not the file's; else the file's, at the field's line when `text` shows it.
+fn field_error(file: &Path, text: Option<&str>, overrides: &[String], field: &str, message: String) -> SceneError {
+    if let Some(spec) = overrides.iter().find(|o| {
+        let path = o.split('=').next().unwrap_or("").trim();
+        within(field, path) || within(path, field)
+    }) {
+        return SceneError::Override {
+            spec: spec.clone(),
+            message: format!("{field}: {message}"),
+        };
+    }
+    SceneError::Invalid {
+        file: file.to_path_buf(),
+        line: text.and_then(|t| find_line(t, field)),
+        field: field.into(),
+        message,
+    }
+}
+
+/// Whether field path `inner` is `outer` or lies inside it (`crack.speed` in `crack`,
+/// `size[0]` in `size`).
+fn within(inner: &str, outer: &str) -> bool {
+    !outer.is_empty()
+        && inner
+            .strip_prefix(outer)
+            .is_some_and(|rest| rest.is_empty() || rest.starts_with('.') || rest.starts_with('['))
 }
 
 /// The line of the last segment of `field` in the source, when it occurs once.
@@ -304,7 +340,45 @@ fn check_region(field: &str, r: &Region) -> Check {
 }
 
 /// Checks every value against its physical range; returns the first problem as (field, message).
+/// One validator per section of the scene, in the order the file reads.
 pub fn validate(s: &Scene) -> Check {
+    validate_material(s)?;
+    validate_geometry(s)?;
+    validate_time_step(s)?;
+    validate_initial(s)?;
+    validate_supports(s)?;
+    let crack_stages = validate_loading(s)?;
+    if let Some(c) = &s.crack {
+        validate_crack(s, c)?;
+        if crack_stages == 0 {
+            return Err((
+                "crack".into(),
+                "no stage runs the crack: add a Crack(Duration(seconds)) stage".into(),
+            ));
+        }
+        validate_crack_after_loading(s)?;
+    }
+    validate_record(s)
+}
+
+/// Above this time-step safety factor the balance error is no longer small (below).
+const SAFETY_WARNING: f64 = 0.5;
+
+/// What a valid scene does that runs but may not mean what was meant, each with its reason.
+pub fn warnings(s: &Scene) -> Vec<String> {
+    let mut out = Vec::new();
+    let safety = s.time_step.safety;
+    if safety > SAFETY_WARNING {
+        out.push(format!(
+            "time_step.safety = {safety}: stable, but the energy balance error grows as the safety squared (on random_box, every mode excited: 0.8 % at 0.3, 2.2 % at 0.5, 9 % at 0.999); the default is 0.3"
+        ));
+    }
+    out
+}
+
+/// The material: its moduli, Poisson ratios and density, and that a calibrated one has a
+/// packing to calibrate.
+fn validate_material(s: &Scene) -> Check {
     match &s.material {
         Material::Beam {
             young,
@@ -335,6 +409,12 @@ pub fn validate(s: &Scene) -> Check {
             }
         }
     }
+    Ok(())
+}
+
+/// The geometry: sizes, the packing's element against its domain, and the scene's size
+/// against the memory it may use.
+fn validate_geometry(s: &Scene) -> Check {
     match &s.geometry {
         Geometry::Lattice {
             size, spacing, origin, ..
@@ -444,6 +524,11 @@ pub fn validate(s: &Scene) -> Check {
             }
         }
     }
+    super::size::check_size(s)
+}
+
+/// The time step's safety factor.
+fn validate_time_step(s: &Scene) -> Check {
     let safety = s.time_step.safety;
     if !(safety > 0.0 && safety < 1.0) {
         return Err((
@@ -451,6 +536,11 @@ pub fn validate(s: &Scene) -> Check {
             format!("must lie in (0, 1) (dt = safety · Δt_c; 1 or more is unstable), got {safety}"),
         ));
     }
+    Ok(())
+}
+
+/// The initial velocity fields.
+fn validate_initial(s: &Scene) -> Check {
     for (n, f) in s.initial.iter().enumerate() {
         let field = format!("initial[{n}]");
         match f {
@@ -489,6 +579,11 @@ pub fn validate(s: &Scene) -> Check {
             }
         }
     }
+    Ok(())
+}
+
+/// Groups, platens and damping.
+fn validate_supports(s: &Scene) -> Check {
     for (n, g) in s.groups.iter().enumerate() {
         check_region(&format!("groups[{n}].region"), &g.region)?;
         if let super::schema::GroupMotion::Velocity(v) = &g.motion {
@@ -509,6 +604,11 @@ pub fn validate(s: &Scene) -> Check {
     {
         return Err(("damping.rate".into(), format!("must be ≥ 0, got {rate}")));
     }
+    Ok(())
+}
+
+/// The loading programme (`run` or `stages`); returns how many Crack stages it has.
+fn validate_loading(s: &Scene) -> Result<usize, (String, String)> {
     let check_length = |field: &str, r: &RunLength| -> Check {
         match *r {
             RunLength::Steps(0) => Err((field.into(), "Steps must be at least 1".into())),
@@ -612,15 +712,35 @@ pub fn validate(s: &Scene) -> Check {
     if crack_stages > 1 {
         return Err(("stages".into(), "at most one Crack stage".into()));
     }
-    if let Some(c) = &s.crack {
-        validate_crack(s, c)?;
-        if crack_stages == 0 {
+    Ok(crack_stages)
+}
+
+/// A Crack stage needs something before it that strains the body.
+fn validate_crack_after_loading(s: &Scene) -> Check {
+    if let Some(n) = s.stages.iter().position(|st| matches!(st, Stage::Crack(_))) {
+        let loaded_before = s.stages[..n].iter().any(|st| {
+            matches!(
+                st,
+                Stage::Stretch { .. } | Stage::Squeeze { .. } | Stage::StaticSqueeze { .. } | Stage::KField { .. }
+            )
+        });
+        let driven = s
+            .groups
+            .iter()
+            .any(|g| matches!(g.motion, super::schema::GroupMotion::Velocity(_)))
+            || s.platens.iter().any(|p| p.velocity.iter().any(|v| *v != 0.0));
+        if !loaded_before && !driven && s.initial.is_empty() {
             return Err((
-                "crack".into(),
-                "no stage runs the crack: add a Crack(Duration(seconds)) stage".into(),
+                format!("stages[{n}]"),
+                "the Crack stage comes before any loading: nothing strains the body (no Stretch, Squeeze, StaticSqueeze or KField stage before it, no initial velocities, no driven group or moving platen), so the crack would release nothing (G_ID = G_I0 = 0)".into(),
             ));
         }
     }
+    Ok(())
+}
+
+/// What is recorded.
+fn validate_record(s: &Scene) -> Check {
     if s.record.every == 0 {
         return Err(("record.every".into(), "must be at least 1".into()));
     }

@@ -3,6 +3,7 @@
 pub mod build;
 pub mod load;
 pub mod schema;
+pub mod size;
 pub mod value;
 
 pub use build::{Built, GeometryBuilt, LatticeReport, build_geometry, build_scene, build_scene_with, lattice_report};

@@ -580,6 +580,11 @@ pub struct CrackSpec {
     /// forces‖ [-]
     #[serde(default = "default_static_tolerance")]
     pub static_tolerance: f64,
+    /// released faces pressed together keep a frictionless contact (the path beam's axial
+    /// force while its elements are closer than its rest length); false lets them pass
+    /// through each other
+    #[serde(default = "default_true")]
+    pub face_contact: bool,
 }
 
 fn default_fronts() -> FrontsSpec {

@@ -157,6 +157,12 @@ impl Numeric {
         let sym = SymbolicSparseColMatRef::new_checked(n, n, &symbolic.col_ptr, None, &symbolic.row_idx);
         let val: Vec<Fp> = val.iter().map(|&x| x as Fp).collect();
         let a = SparseColMatRef::new(sym, &val);
+        // Under overcommit a reservation succeeds and the process is killed later: compare
+        // with the memory limit first.
+        crate::memory::check(
+            &format!("the stiffness matrix's factor ({} entries)", symbolic.factor_entries),
+            symbolic.factor_bytes() as f64,
+        )?;
         let mut values = Vec::new();
         values.try_reserve_exact(symbolic.factor_entries).map_err(|_| {
             format!(

@@ -106,6 +106,13 @@ pub struct StaticSolve {
 /// falls back on the matrix-free one.
 const DIRECT_FALLBACK_NOTE: &str = "direct solver unavailable, used Newton-CG";
 
+/// Says once per process why the direct solver is not used (every later solve would say it
+/// again).
+fn fallback_warning(why: &str) {
+    static ONCE: std::sync::Once = std::sync::Once::new();
+    ONCE.call_once(|| eprintln!("warning: {DIRECT_FALLBACK_NOTE}: {why} (said once)"));
+}
+
 /// A factorisation's multiply-adds run about this many times faster than those of the
 /// triangular solves of a GMRES iteration (dense kernels against memory-bound sweeps;
 /// measured on the crack spheres, 2-core machine). A factorisation of an earlier
@@ -628,7 +635,7 @@ impl World {
         if self.statics.solver == StaticSolver::Direct && res > tol * scale {
             match self.direct_state(free_bits(&mask), &rigid) {
                 Ok(s) => direct = Some(s),
-                Err(e) => eprintln!("warning: {DIRECT_FALLBACK_NOTE}: {e}"),
+                Err(e) => fallback_warning(&e),
             }
         }
         // Levenberg–Marquardt shift μ: 0 is Newton; raised when a step fails to descend (a
@@ -643,6 +650,12 @@ impl World {
             let d = match direct.as_mut() {
                 Some(st) => match self.direct_direction(st, &r, goal, mu, &mut factorisations) {
                     Ok(d) => d,
+                    Err(e) if e.contains("memory") => {
+                        // The factor does not fit: the matrix-free solver needs no factor.
+                        fallback_warning(&e);
+                        direct = None;
+                        continue;
+                    }
                     Err(e) if mu < 1e6 => {
                         if debug {
                             eprintln!("static: factorisation failed at mu {mu:.0e}: {e}");

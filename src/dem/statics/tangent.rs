@@ -4,7 +4,8 @@
 //!
 //! Per beam, the 12×12 consistent tangent of the co-rotational law at the current
 //! configuration comes from the law itself run on dual numbers (`dem::real`), so it is exact
-//! to rounding, times the beam's release factor; per element in contact with a platen, the
+//! to rounding, times the beam's release factor, plus `1 − λ` of its face contact's tangent
+//! where it keeps one (`dem::face_contact`); per element in contact with a platen, the
 //! penalty spring `k n nᵀ` on its translation. Held components are left out.
 //!
 //! Storage is by 6×6 element blocks: a block column per element holding the blocks of its
@@ -15,6 +16,7 @@
 //! symmetric part, and the Newton iteration corrects with the true residual.
 
 use crate::dem::beam_law::{BeamStiffness, beam_law};
+use crate::dem::face_contact::face_contact_tangent;
 use crate::dem::real::{Dual, Q, V3};
 use crate::dem::world::World;
 use glam::{DQuat, DVec3};
@@ -168,24 +170,41 @@ impl Tangent {
         let (e, b) = (&w.elements, &w.beams);
         let mut lower = vec![[[0.0; 6]; 6]; p.rows.len()];
         let mut upper = lower.clone();
-        let active: Vec<usize> = (0..b.len()).filter(|&k| b.factor[k] != 0.0).collect();
+        let active: Vec<usize> = (0..b.len()).filter(|&k| b.factor[k] != 0.0 || b.contact[k]).collect();
         for batch in active.chunks(BATCH) {
             let tangents: Vec<[[f64; 12]; 12]> = batch
                 .par_iter()
                 .with_min_len(256)
                 .map(|&k| {
                     let (i, j) = (b.i[k] as usize, b.j[k] as usize);
-                    let kb = beam_tangent(
-                        e.position[i],
-                        e.position[j],
-                        e.orientation[i],
-                        e.orientation[j],
-                        b.rest_i[k],
-                        b.rest_j[k],
-                        &b.stiffness[k],
-                    );
                     let f = b.factor[k];
-                    if f == 1.0 { kb } else { kb.map(|r| r.map(|x| x * f)) }
+                    let mut kb = if f == 0.0 {
+                        [[0.0; 12]; 12]
+                    } else {
+                        let kb = beam_tangent(
+                            e.position[i],
+                            e.position[j],
+                            e.orientation[i],
+                            e.orientation[j],
+                            b.rest_i[k],
+                            b.rest_j[k],
+                            &b.stiffness[k],
+                        );
+                        if f == 1.0 { kb } else { kb.map(|r| r.map(|x| x * f)) }
+                    };
+                    if b.contact[k] && f != 1.0 {
+                        let kc = (1.0 - f) * face_contact_tangent(e.position[i], e.position[j], &b.stiffness[k]);
+                        for r in 0..3 {
+                            for c in 0..3 {
+                                let v = kc.col(c)[r];
+                                kb[r][c] += v;
+                                kb[6 + r][6 + c] += v;
+                                kb[r][6 + c] -= v;
+                                kb[6 + r][c] -= v;
+                            }
+                        }
+                    }
+                    kb
                 })
                 .collect();
             for (&k, kb) in batch.iter().zip(&tangents) {
