@@ -199,10 +199,51 @@ enum ReportKind {
     Elastic,
 }
 
-/// Exit codes: 1 other failure, 2 bad input, 3 the simulation blew up.
-fn fail(code: u8, msg: impl std::fmt::Display) -> ExitCode {
-    eprintln!("error: {msg}");
-    ExitCode::from(code)
+/// Why a command failed; its exit code is decided here and nowhere else.
+#[derive(Debug)]
+enum Failure {
+    /// bad input: a scene, an override, an option, an input file (exit 2)
+    Input(String),
+    /// an I/O or output-folder problem, or another failure (exit 1)
+    Other(String),
+    /// the simulation blew up, or a stage could not be carried out (exit 3)
+    Run(String),
+}
+
+impl Failure {
+    fn code(&self) -> u8 {
+        match self {
+            Failure::Other(_) => 1,
+            Failure::Input(_) => 2,
+            Failure::Run(_) => 3,
+        }
+    }
+
+    fn message(&self) -> &str {
+        match self {
+            Failure::Input(m) | Failure::Other(m) | Failure::Run(m) => m,
+        }
+    }
+}
+
+/// `.input()?` and `.other()?`: an error of the library, classified.
+trait Classify<T> {
+    fn input(self) -> Result<T, Failure>;
+    fn other(self) -> Result<T, Failure>;
+}
+
+impl<T, E: std::fmt::Display> Classify<T> for Result<T, E> {
+    fn input(self) -> Result<T, Failure> {
+        self.map_err(|e| Failure::Input(e.to_string()))
+    }
+    fn other(self) -> Result<T, Failure> {
+        self.map_err(|e| Failure::Other(e.to_string()))
+    }
+}
+
+/// Bad input, as a `Result`.
+fn bad<T>(msg: impl std::fmt::Display) -> Result<T, Failure> {
+    Err(Failure::Input(msg.to_string()))
 }
 
 /// Prints a scene's warnings.
@@ -219,9 +260,19 @@ fn max_threads() -> usize {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    match dispatch(cli) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(f) => {
+            eprintln!("error: {}", f.message());
+            ExitCode::from(f.code())
+        }
+    }
+}
+
+fn dispatch(cli: Cli) -> Result<(), Failure> {
     if let Some(gib) = cli.memory_limit {
         if !(gib > 0.0 && gib.is_finite()) {
-            return fail(2, format!("--memory-limit {gib}: must be a positive number of GiB"));
+            return bad(format!("--memory-limit {gib}: must be a positive number of GiB"));
         }
         shellcrack::memory::set_limit(gib * 1073741824.0);
     }
@@ -233,259 +284,23 @@ fn main() -> ExitCode {
         steps_per_frame: None,
         look: Look::default(),
     }) {
-        Command::Run {
-            io:
-                SceneIo {
-                    scene,
-                    out,
-                    force,
-                    set,
-                    quiet,
-                },
-            threads,
-        } => {
-            if let Some(t) = threads
-                && (t == 0 || t > max_threads())
-            {
-                return fail(
-                    2,
-                    format!(
-                        "--threads {t}: must lie in 1..={} (four per core of this machine)",
-                        max_threads()
-                    ),
-                );
-            }
-            if let Some(t) = threads
-                && let Err(e) = rayon::ThreadPoolBuilder::new().num_threads(t).build_global()
-            {
-                return fail(1, format!("cannot start {t} threads: {e}"));
-            }
-            let loaded = match load_scene(&scene, &set) {
-                Ok(l) => l,
-                Err(e) => return fail(2, e),
-            };
-            warn(&loaded);
-            let loaded_warnings = loaded.warnings.len();
-            let built = match build_scene(&loaded) {
-                Ok(b) => b,
-                Err(e) => return fail(2, e),
-            };
-            if let Err(e) = prepare_output_dir(&out, force) {
-                return fail(1, e);
-            }
-            let progress = !quiet && std::io::stderr().is_terminal();
-            let outcome = run_headless(
-                built,
-                &HeadlessOptions {
-                    progress,
-                    vtk_dir: Some(out.clone()),
-                    ..Default::default()
-                },
-            );
-            if let Err(e) = outcome.write(&out) {
-                return fail(1, format!("cannot write results to {}: {e}", out.display()));
-            }
-            let s = &outcome.summary;
-            for w in s.warnings.iter().skip(loaded_warnings) {
-                eprintln!("warning: {w}");
-            }
-            if let Some(msg) = &s.message {
-                return fail(
-                    3,
-                    format!("{msg}\n(results up to that state written to {})", out.display()),
-                );
-            }
-            println!(
-                "{}: {} elements, {} beams, dt = {:.3e} s, {} steps in {:.2} s ({:.3e} beam-steps/s), energy balance error {:.2e}; results in {}",
-                scene.display(),
-                s.elements,
-                s.beams,
-                s.dt,
-                s.steps,
-                s.wall_time_s,
-                s.beam_steps_per_s,
-                s.energy_balance_error,
-                out.display()
-            );
-            ExitCode::SUCCESS
-        }
-        Command::Build {
-            io:
-                SceneIo {
-                    scene,
-                    out,
-                    force,
-                    set,
-                    quiet,
-                },
-        } => {
-            let loaded = match load_scene(&scene, &set) {
-                Ok(l) => l,
-                Err(e) => return fail(2, e),
-            };
-            warn(&loaded);
-            if let Err(e) = prepare_output_dir(&out, force) {
-                return fail(1, e);
-            }
-            let bar = if !quiet && std::io::stderr().is_terminal() {
-                indicatif::ProgressBar::new(100)
-            } else {
-                indicatif::ProgressBar::hidden()
-            };
-            bar.set_message("packing");
-            let report = match shellcrack::scene::lattice_report(&loaded, &|f| bar.set_position((f * 100.0) as u64)) {
-                Ok(r) => r,
-                Err(e) => return fail(2, e),
-            };
-            bar.finish_and_clear();
-            let written = std::fs::write(
-                out.join("lattice.json"),
-                serde_json::to_string_pretty(&report.json).expect("serialises") + "\n",
-            )
-            .and_then(|_| {
-                shellcrack::output::vtk::write_lattice_vtu(
-                    &out.join("lattice.vtu"),
-                    &report.geometry.arrangement.centres,
-                    &report.geometry.arrangement.radii,
-                    &report.geometry.pairs,
-                )
-            });
-            if let Err(e) = written {
-                return fail(1, format!("cannot write to {}: {e}", out.display()));
-            }
-            println!("{}", report.text);
-            ExitCode::SUCCESS
-        }
+        Command::Run { io, threads } => run(io, threads),
+        Command::Build { io } => build(io),
         Command::Calibrate { scene, set, out } => calibrate(scene, set, out),
         Command::Report {
-            which: ReportKind::Fracture,
-            only,
-            ..
-        } if only.iter().any(|k| k == "list") => {
-            for key in shellcrack::report::fracture::series_keys() {
-                println!("{key}");
-            }
-            ExitCode::SUCCESS
-        }
-        Command::Report {
-            which: ReportKind::Fracture,
-            only,
-            ..
-        } if let Err(e) = shellcrack::report::fracture::check_only(&only) => fail(2, e),
-        Command::Report {
-            which: ReportKind::Fracture,
+            which,
             out,
             quick,
             only,
-        } => match shellcrack::report::report_fracture(&out, quick, &only, &|line| eprintln!("{line}")) {
-            Ok(_) => {
-                println!("fracture report in {}", out.join("fracture.md").display());
-                ExitCode::SUCCESS
-            }
-            Err(e) => fail(1, e),
-        },
-        Command::Report {
-            which: ReportKind::Elastic,
-            only,
-            ..
-        } if !only.is_empty() => fail(
-            2,
-            "--only selects series of `report fracture`; `report elastic` runs whole",
-        ),
-        Command::Report {
-            which: ReportKind::Elastic,
-            out,
-            quick,
-            ..
-        } => match shellcrack::report::elastic::report_elastic(&out, quick, &|line| eprintln!("{line}")) {
-            Ok((_, failed)) => {
-                if !failed.is_empty() {
-                    eprintln!(
-                        "warning: {} run(s) did not finish; the report lists them and why",
-                        failed.len()
-                    );
-                }
-                println!("elastic report in {}", out.join("elastic.md").display());
-                ExitCode::SUCCESS
-            }
-            Err(e) => fail(1, e),
-        },
+        } => report(which, out, quick, only),
         Command::Correct {
             tests,
             curves,
             out,
             force,
-        } => {
-            if let Some(p) = &out
-                && p.exists()
-                && !force
-            {
-                return fail(1, format!("{} exists; pass --force to overwrite it", p.display()));
-            }
-            let mut points = Vec::new();
-            for dir in &curves {
-                match shellcrack::correct::read_curves(dir) {
-                    Ok(p) => points.extend(p),
-                    Err(e) => return fail(2, e),
-                }
-            }
-            let rows = match shellcrack::correct::correct(&tests, &points) {
-                Ok(r) => r,
-                Err(e) => return fail(2, e),
-            };
-            let csv = shellcrack::correct::to_csv(&rows);
-            print!("{csv}");
-            if let Some(p) = out
-                && let Err(e) = std::fs::write(&p, &csv)
-            {
-                return fail(1, format!("cannot write {}: {e}", p.display()));
-            }
-            ExitCode::SUCCESS
-        }
-        Command::Sweep { sweep, out } => {
-            let spec = match shellcrack::sweep::read_sweep(&sweep) {
-                Ok(s) => s,
-                Err(e) => return fail(2, e),
-            };
-            if let Err(e) = shellcrack::sweep::validate_cases(&spec, &sweep) {
-                return fail(2, e);
-            }
-            let t = std::time::Instant::now();
-            match shellcrack::sweep::run_sweep(&spec, &sweep, &out, &|line| eprintln!("{line}")) {
-                Ok((run, skipped)) => {
-                    println!(
-                        "{}: {run} cases run, {skipped} already done, in {:.1} s; table in {}",
-                        sweep.display(),
-                        t.elapsed().as_secs_f64(),
-                        out.join("sweep.csv").display()
-                    );
-                    ExitCode::SUCCESS
-                }
-                Err(e) => fail(1, e),
-            }
-        }
-        Command::Check { scene, set } => {
-            let loaded = match load_scene(&scene, &set) {
-                Ok(l) => l,
-                Err(e) => return fail(2, e),
-            };
-            warn(&loaded);
-            match build_scene(&loaded) {
-                Ok(b) => {
-                    println!(
-                        "{}: valid; {} elements, {} beams, dt = {:.3e} s (critical {:.3e} s), {} steps",
-                        scene.display(),
-                        b.world.elements.len(),
-                        b.world.beams.len(),
-                        b.world.dt,
-                        b.world.dt_critical,
-                        b.steps
-                    );
-                    ExitCode::SUCCESS
-                }
-                Err(e) => fail(2, e),
-            }
-        }
+        } => correct(tests, curves, out, force),
+        Command::Sweep { sweep, out } => run_sweep(sweep, out),
+        Command::Check { scene, set } => check(scene, set),
         Command::Bench {
             json,
             statics: true,
@@ -494,63 +309,10 @@ fn main() -> ExitCode {
             solver,
             growth,
             ..
-        } => {
-            if !(growth > 0.0 && growth.is_finite()) {
-                return fail(2, "--growth must be a positive length in metres");
-            }
-            let scenes: Vec<PathBuf> = if scene.is_empty() {
-                shellcrack::bench_static::DEFAULT_SCENES
-                    .iter()
-                    .map(PathBuf::from)
-                    .collect()
-            } else {
-                scene
-            };
-            let solvers: Vec<shellcrack::dem::StaticSolver> = if solver.is_empty() {
-                vec![
-                    shellcrack::dem::StaticSolver::Direct,
-                    shellcrack::dem::StaticSolver::NewtonCg,
-                ]
-            } else {
-                solver
-                    .iter()
-                    .map(|s| match s {
-                        SolverArg::Direct => shellcrack::dem::StaticSolver::Direct,
-                        SolverArg::NewtonCg => shellcrack::dem::StaticSolver::NewtonCg,
-                    })
-                    .collect()
-            };
-            let mut rows = Vec::new();
-            for file in &scenes {
-                match shellcrack::bench_static::bench_scene(file, &set, &solvers, growth, &|line| eprintln!("{line}")) {
-                    Ok(r) => rows.extend(r),
-                    Err(e) => return fail(2, e),
-                }
-            }
-            if json {
-                println!("{}", serde_json::to_string_pretty(&rows).expect("serialises"));
-            } else {
-                print!("{}", shellcrack::bench_static::format_static(&rows));
-            }
-            ExitCode::SUCCESS
-        }
+        } => bench_static(json, scene, set, solver, growth),
         Command::Bench {
             elements, steps, json, ..
-        } => {
-            if elements == 0 || steps == 0 {
-                return fail(2, "--elements and --steps must be at least 1");
-            }
-            if let Err(e) = shellcrack::memory::check_elements(elements as f64) {
-                return fail(2, format!("--elements {elements}: {e}"));
-            }
-            let results = shellcrack::bench::run_bench(elements, steps);
-            if json {
-                println!("{}", serde_json::to_string_pretty(&results).expect("serialises"));
-            } else {
-                print!("{}", shellcrack::bench::format_bench(&results));
-            }
-            ExitCode::SUCCESS
-        }
+        } => bench(elements, steps, json),
         Command::View {
             scene,
             set,
@@ -562,13 +324,253 @@ fn main() -> ExitCode {
     }
 }
 
-fn calibrate(scene: PathBuf, set: Vec<String>, out: Option<PathBuf>) -> ExitCode {
+fn run(io: SceneIo, threads: Option<usize>) -> Result<(), Failure> {
+    let SceneIo {
+        scene,
+        out,
+        force,
+        set,
+        quiet,
+    } = io;
+    if let Some(t) = threads {
+        if t == 0 || t > max_threads() {
+            return bad(format!(
+                "--threads {t}: must lie in 1..={} (four per core of this machine)",
+                max_threads()
+            ));
+        }
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(t)
+            .build_global()
+            .map_err(|e| Failure::Other(format!("cannot start {t} threads: {e}")))?;
+    }
+    let loaded = load_scene(&scene, &set).input()?;
+    warn(&loaded);
+    let loaded_warnings = loaded.warnings.len();
+    let built = build_scene(&loaded).input()?;
+    prepare_output_dir(&out, force).other()?;
+    let progress = !quiet && std::io::stderr().is_terminal();
+    let outcome = run_headless(
+        built,
+        &HeadlessOptions {
+            progress,
+            vtk_dir: Some(out.clone()),
+            ..Default::default()
+        },
+    );
+    outcome
+        .write(&out)
+        .map_err(|e| Failure::Other(format!("cannot write results to {}: {e}", out.display())))?;
+    let s = &outcome.summary;
+    for w in s.warnings.iter().skip(loaded_warnings) {
+        eprintln!("warning: {w}");
+    }
+    if let Some(msg) = &s.message {
+        return Err(Failure::Run(format!(
+            "{msg}\n(results up to that state written to {})",
+            out.display()
+        )));
+    }
+    println!(
+        "{}: {} elements, {} beams, dt = {:.3e} s, {} steps in {:.2} s ({:.3e} beam-steps/s), energy balance error {:.2e}; results in {}",
+        scene.display(),
+        s.elements,
+        s.beams,
+        s.dt,
+        s.steps,
+        s.wall_time_s,
+        s.beam_steps_per_s,
+        s.energy_balance_error,
+        out.display()
+    );
+    Ok(())
+}
+
+fn build(io: SceneIo) -> Result<(), Failure> {
+    let SceneIo {
+        scene,
+        out,
+        force,
+        set,
+        quiet,
+    } = io;
+    let loaded = load_scene(&scene, &set).input()?;
+    warn(&loaded);
+    prepare_output_dir(&out, force).other()?;
+    let bar = if !quiet && std::io::stderr().is_terminal() {
+        indicatif::ProgressBar::new(100)
+    } else {
+        indicatif::ProgressBar::hidden()
+    };
+    bar.set_message("packing");
+    let report = shellcrack::scene::lattice_report(&loaded, &|f| bar.set_position((f * 100.0) as u64)).input()?;
+    bar.finish_and_clear();
+    std::fs::write(
+        out.join("lattice.json"),
+        serde_json::to_string_pretty(&report.json).expect("serialises") + "\n",
+    )
+    .and_then(|_| {
+        shellcrack::output::vtk::write_lattice_vtu(
+            &out.join("lattice.vtu"),
+            &report.geometry.arrangement.centres,
+            &report.geometry.arrangement.radii,
+            &report.geometry.pairs,
+        )
+    })
+    .map_err(|e| Failure::Other(format!("cannot write to {}: {e}", out.display())))?;
+    println!("{}", report.text);
+    Ok(())
+}
+
+fn report(which: ReportKind, out: PathBuf, quick: bool, only: Vec<String>) -> Result<(), Failure> {
+    match which {
+        ReportKind::Fracture => {
+            if only.iter().any(|k| k == "list") {
+                for key in shellcrack::report::fracture::series_keys() {
+                    println!("{key}");
+                }
+                return Ok(());
+            }
+            shellcrack::report::fracture::check_only(&only).input()?;
+            shellcrack::report::report_fracture(&out, quick, &only, &|line| eprintln!("{line}")).other()?;
+            println!("fracture report in {}", out.join("fracture.md").display());
+        }
+        ReportKind::Elastic => {
+            if !only.is_empty() {
+                return bad("--only selects series of `report fracture`; `report elastic` runs whole");
+            }
+            let (_, failed) =
+                shellcrack::report::elastic::report_elastic(&out, quick, &|line| eprintln!("{line}")).other()?;
+            if !failed.is_empty() {
+                eprintln!(
+                    "warning: {} run(s) did not finish; the report lists them and why",
+                    failed.len()
+                );
+            }
+            println!("elastic report in {}", out.join("elastic.md").display());
+        }
+    }
+    Ok(())
+}
+
+fn correct(tests: PathBuf, curves: Vec<PathBuf>, out: Option<PathBuf>, force: bool) -> Result<(), Failure> {
+    if let Some(p) = &out
+        && p.exists()
+        && !force
+    {
+        return Err(Failure::Other(format!(
+            "{} exists; pass --force to overwrite it",
+            p.display()
+        )));
+    }
+    let mut points = Vec::new();
+    for dir in &curves {
+        points.extend(shellcrack::correct::read_curves(dir).input()?);
+    }
+    let rows = shellcrack::correct::correct(&tests, &points).input()?;
+    let csv = shellcrack::correct::to_csv(&rows);
+    print!("{csv}");
+    if let Some(p) = out {
+        std::fs::write(&p, &csv).map_err(|e| Failure::Other(format!("cannot write {}: {e}", p.display())))?;
+    }
+    Ok(())
+}
+
+fn run_sweep(sweep: PathBuf, out: PathBuf) -> Result<(), Failure> {
+    let spec = shellcrack::sweep::read_sweep(&sweep).input()?;
+    shellcrack::sweep::validate_cases(&spec, &sweep).input()?;
+    let t = std::time::Instant::now();
+    let (run, skipped) = shellcrack::sweep::run_sweep(&spec, &sweep, &out, &|line| eprintln!("{line}")).other()?;
+    println!(
+        "{}: {run} cases run, {skipped} already done, in {:.1} s; table in {}",
+        sweep.display(),
+        t.elapsed().as_secs_f64(),
+        out.join("sweep.csv").display()
+    );
+    Ok(())
+}
+
+fn check(scene: PathBuf, set: Vec<String>) -> Result<(), Failure> {
+    let loaded = load_scene(&scene, &set).input()?;
+    warn(&loaded);
+    let b = build_scene(&loaded).input()?;
+    println!(
+        "{}: valid; {} elements, {} beams, dt = {:.3e} s (critical {:.3e} s), {} steps",
+        scene.display(),
+        b.world.elements.len(),
+        b.world.beams.len(),
+        b.world.dt,
+        b.world.dt_critical,
+        b.steps
+    );
+    Ok(())
+}
+
+fn bench_static(
+    json: bool,
+    scene: Vec<PathBuf>,
+    set: Vec<String>,
+    solver: Vec<SolverArg>,
+    growth: f64,
+) -> Result<(), Failure> {
+    if !(growth > 0.0 && growth.is_finite()) {
+        return bad("--growth must be a positive length in metres");
+    }
+    let scenes: Vec<PathBuf> = if scene.is_empty() {
+        shellcrack::bench_static::DEFAULT_SCENES
+            .iter()
+            .map(PathBuf::from)
+            .collect()
+    } else {
+        scene
+    };
+    let solvers: Vec<shellcrack::dem::StaticSolver> = if solver.is_empty() {
+        vec![
+            shellcrack::dem::StaticSolver::Direct,
+            shellcrack::dem::StaticSolver::NewtonCg,
+        ]
+    } else {
+        solver
+            .iter()
+            .map(|s| match s {
+                SolverArg::Direct => shellcrack::dem::StaticSolver::Direct,
+                SolverArg::NewtonCg => shellcrack::dem::StaticSolver::NewtonCg,
+            })
+            .collect()
+    };
+    let mut rows = Vec::new();
+    for file in &scenes {
+        rows.extend(
+            shellcrack::bench_static::bench_scene(file, &set, &solvers, growth, &|line| eprintln!("{line}")).input()?,
+        );
+    }
+    if json {
+        println!("{}", serde_json::to_string_pretty(&rows).expect("serialises"));
+    } else {
+        print!("{}", shellcrack::bench_static::format_static(&rows));
+    }
+    Ok(())
+}
+
+fn bench(elements: usize, steps: u64, json: bool) -> Result<(), Failure> {
+    if elements == 0 || steps == 0 {
+        return bad("--elements and --steps must be at least 1");
+    }
+    shellcrack::memory::check_elements(elements as f64)
+        .map_err(|e| Failure::Input(format!("--elements {elements}: {e}")))?;
+    let results = shellcrack::bench::run_bench(elements, steps);
+    if json {
+        println!("{}", serde_json::to_string_pretty(&results).expect("serialises"));
+    } else {
+        print!("{}", shellcrack::bench::format_bench(&results));
+    }
+    Ok(())
+}
+
+fn calibrate(scene: PathBuf, set: Vec<String>, out: Option<PathBuf>) -> Result<(), Failure> {
     use shellcrack::material::calibration::{cache_dir, cached_table, invert};
     use shellcrack::scene::schema::Material;
-    let loaded = match load_scene(&scene, &set) {
-        Ok(l) => l,
-        Err(e) => return fail(2, e),
-    };
+    let loaded = load_scene(&scene, &set).input()?;
     warn(&loaded);
     let s = &loaded.scene;
     let (young, poisson, density, beam_poisson) = match &s.material {
@@ -581,26 +583,21 @@ fn calibrate(scene: PathBuf, set: Vec<String>, out: Option<PathBuf>) -> ExitCode
         Material::Beam { poisson, density, .. } => (4.5e9, 0.35, *density, *poisson),
     };
     let Some(recipe) = shellcrack::scene::build::packing_recipe(s, beam_poisson) else {
-        return fail(
-            2,
-            format!(
-                "{}: geometry: calibration needs a Packing geometry (it calibrates a packing recipe)",
-                scene.display()
-            ),
-        );
+        return bad(format!(
+            "{}: geometry: calibration needs a Packing geometry (it calibrates a packing recipe)",
+            scene.display()
+        ));
     };
     let bar = if std::io::stderr().is_terminal() {
         indicatif::ProgressBar::new(0)
     } else {
         indicatif::ProgressBar::hidden()
     };
-    let (table, cached) = match cached_table(&recipe, &|done, all| {
+    let (table, cached) = cached_table(&recipe, &|done, all| {
         bar.set_length(all as u64);
         bar.set_position(done as u64);
-    }) {
-        Ok(t) => t,
-        Err(e) => return fail(1, format!("calibration cache {}: {e}", cache_dir().display())),
-    };
+    })
+    .map_err(|e| Failure::Other(format!("calibration cache {}: {e}", cache_dir().display())))?;
     bar.finish_and_clear();
     println!(
         "recipe {} ({}; {} seeds per row, cube of {} mean diameters)",
@@ -638,16 +635,16 @@ fn calibrate(scene: PathBuf, set: Vec<String>, out: Option<PathBuf>) -> ExitCode
     );
     if let Some(dir) = out {
         let json = serde_json::json!({ "table": table, "calibrated": c, "wave_speeds": w });
-        if let Err(e) = std::fs::create_dir_all(&dir).and_then(|_| {
-            std::fs::write(
-                dir.join("calibration.json"),
-                serde_json::to_string_pretty(&json).expect("serialises"),
-            )
-        }) {
-            return fail(1, format!("cannot write {}: {e}", dir.display()));
-        }
+        std::fs::create_dir_all(&dir)
+            .and_then(|_| {
+                std::fs::write(
+                    dir.join("calibration.json"),
+                    serde_json::to_string_pretty(&json).expect("serialises"),
+                )
+            })
+            .map_err(|e| Failure::Other(format!("cannot write {}: {e}", dir.display())))?;
     }
-    ExitCode::SUCCESS
+    Ok(())
 }
 
 #[cfg(feature = "gui")]
@@ -658,21 +655,21 @@ fn view(
     frames: u32,
     steps_per_frame: Option<u64>,
     look: Look,
-) -> ExitCode {
-    let options = match shellcrack::app::view::view_options(&look.colour, look.clip.as_deref(), look.beams) {
-        Ok(o) => o,
-        Err(e) => return fail(2, e),
-    };
-    match shellcrack::app::view::run_viewer(scene, set, screenshot, frames, steps_per_frame, options) {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(e) => fail(2, e),
-    }
+) -> Result<(), Failure> {
+    let options = shellcrack::app::view::view_options(&look.colour, look.clip.as_deref(), look.beams).input()?;
+    shellcrack::app::view::run_viewer(scene, set, screenshot, frames, steps_per_frame, options).input()
 }
 
 #[cfg(not(feature = "gui"))]
-fn view(_: Option<PathBuf>, _: Vec<String>, _: Option<PathBuf>, _: u32, _: Option<u64>, _: Look) -> ExitCode {
-    fail(
-        2,
+fn view(
+    _: Option<PathBuf>,
+    _: Vec<String>,
+    _: Option<PathBuf>,
+    _: u32,
+    _: Option<u64>,
+    _: Look,
+) -> Result<(), Failure> {
+    bad(
         "this build has no visualiser (built without the `gui` feature); run scenes headless with `shellcrack run <scene.ron> --out <dir>`",
     )
 }
