@@ -208,6 +208,8 @@ enum Failure {
     Other(String),
     /// the simulation blew up, or a stage could not be carried out (exit 3)
     Run(String),
+    /// stopped by SIGINT or SIGTERM, its results up to then written (exit 130)
+    Interrupted(String),
 }
 
 impl Failure {
@@ -216,12 +218,13 @@ impl Failure {
             Failure::Other(_) => 1,
             Failure::Input(_) => 2,
             Failure::Run(_) => 3,
+            Failure::Interrupted(_) => 130,
         }
     }
 
     fn message(&self) -> &str {
         match self {
-            Failure::Input(m) | Failure::Other(m) | Failure::Run(m) => m,
+            Failure::Input(m) | Failure::Other(m) | Failure::Run(m) | Failure::Interrupted(m) => m,
         }
     }
 }
@@ -349,21 +352,43 @@ fn run(io: SceneIo, threads: Option<usize>) -> Result<(), Failure> {
     let loaded_warnings = loaded.warnings.len();
     let built = build_scene(&loaded).input()?;
     prepare_output_dir(&out, force).other()?;
+    // What made this folder, before anything runs: the resolved scene beside the results.
+    let provenance = shellcrack::output::Provenance::now(&scene);
+    let resolved = ron::ser::to_string_pretty(&loaded.scene, ron::ser::PrettyConfig::default())
+        .map_err(|e| Failure::Other(format!("cannot write the resolved scene: {e}")))?;
+    shellcrack::output::write_atomic(&out.join("scene.ron"), &(resolved + "\n"))
+        .map_err(|e| Failure::Other(format!("cannot write to {}: {e}", out.display())))?;
+    // Ctrl-C or SIGTERM: the run stops at the end of its tick and writes what it has; a second
+    // one exits at once.
+    let _ = ctrlc::set_handler(|| {
+        if shellcrack::app::headless::interrupt() {
+            std::process::exit(130);
+        }
+    });
     let progress = !quiet && std::io::stderr().is_terminal();
-    let outcome = run_headless(
+    let mut outcome = run_headless(
         built,
         &HeadlessOptions {
             progress,
             vtk_dir: Some(out.clone()),
+            stream_dir: Some(out.clone()),
             ..Default::default()
         },
     );
+    outcome.summary.provenance = Some(provenance);
     outcome
         .write(&out)
         .map_err(|e| Failure::Other(format!("cannot write results to {}: {e}", out.display())))?;
     let s = &outcome.summary;
     for w in s.warnings.iter().skip(loaded_warnings) {
         eprintln!("warning: {w}");
+    }
+    if s.status == "interrupted" {
+        return Err(Failure::Interrupted(format!(
+            "{}\n(results up to that state written to {})",
+            s.message.as_deref().unwrap_or("interrupted"),
+            out.display()
+        )));
     }
     if let Some(msg) = &s.message {
         return Err(Failure::Run(format!(
@@ -480,13 +505,22 @@ fn run_sweep(sweep: PathBuf, out: PathBuf) -> Result<(), Failure> {
     let spec = shellcrack::sweep::read_sweep(&sweep).input()?;
     shellcrack::sweep::validate_cases(&spec, &sweep).input()?;
     let t = std::time::Instant::now();
-    let (run, skipped) = shellcrack::sweep::run_sweep(&spec, &sweep, &out, &|line| eprintln!("{line}")).other()?;
+    let r = shellcrack::sweep::run_sweep(&spec, &sweep, &out, &|line| eprintln!("{line}")).other()?;
     println!(
-        "{}: {run} cases run, {skipped} already done, in {:.1} s; table in {}",
+        "{}: {} cases run, {} already done, in {:.1} s; table in {}",
         sweep.display(),
+        r.run,
+        r.skipped,
         t.elapsed().as_secs_f64(),
         out.join("sweep.csv").display()
     );
+    if !r.failed.is_empty() {
+        return Err(Failure::Run(format!(
+            "{} case(s) did not complete: {} (sweep.csv lists them; their folders hold what they wrote)",
+            r.failed.len(),
+            r.failed.join(", ")
+        )));
+    }
     Ok(())
 }
 

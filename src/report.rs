@@ -18,6 +18,8 @@ pub enum Style {
     Line,
     /// a line through markers
     LineMarkers,
+    /// open (unfilled) markers only
+    OpenMarkers,
 }
 
 /// One series of a plot.
@@ -83,14 +85,20 @@ pub fn plot_png(path: &Path, frame: &Frame, series: &[Series]) -> Result<(), Str
         .map_err(|e| err(&e))?;
     for s in series {
         let c = s.colour;
-        if s.style != Style::Markers {
+        let markers_only = matches!(s.style, Style::Markers | Style::OpenMarkers);
+        let marker = if s.style == Style::OpenMarkers {
+            c.stroke_width(2)
+        } else {
+            c.filled()
+        };
+        if !markers_only {
             chart
                 .draw_series(LineSeries::new(s.points.iter().copied(), c.stroke_width(3)))
                 .map_err(|e| err(&e))?;
         }
         if s.style != Style::Line {
             chart
-                .draw_series(s.points.iter().map(|&p| Circle::new(p, 6, c.filled())))
+                .draw_series(s.points.iter().map(|&p| Circle::new(p, 6, marker)))
                 .map_err(|e| err(&e))?;
         }
         // The legend entry (none for an empty name): an empty series that carries the label;
@@ -99,11 +107,7 @@ pub fn plot_png(path: &Path, frame: &Frame, series: &[Series]) -> Result<(), Str
         if s.name.is_empty() {
             continue;
         }
-        let line = if s.style == Style::Markers {
-            c.mix(0.0)
-        } else {
-            c.mix(1.0)
-        };
+        let line = if markers_only { c.mix(0.0) } else { c.mix(1.0) };
         let size = if s.style == Style::Line { 0 } else { 6 };
         chart
             .draw_series(std::iter::empty::<Circle<(f64, f64), i32>>())
@@ -112,7 +116,7 @@ pub fn plot_png(path: &Path, frame: &Frame, series: &[Series]) -> Result<(), Str
             .legend(move |(a, b)| {
                 EmptyElement::at((a, b))
                     + PathElement::new(vec![(0, 0), (20, 0)], line.stroke_width(3))
-                    + Circle::new((10, 0), size, c.filled())
+                    + Circle::new((10, 0), size, marker)
             });
     }
     chart

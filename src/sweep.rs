@@ -91,10 +91,27 @@ pub fn validate_cases(spec: &SweepSpec, sweep_file: &Path) -> Result<(), String>
     Ok(())
 }
 
-/// A completed case's summary, if there is one.
+/// A case's summary, if it has one.
+fn summary_of(dir: &Path) -> Option<serde_json::Value> {
+    serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).ok()?).ok()
+}
+
+/// A case that ran to its end, completed or blown up (a deterministic run would blow up
+/// again): its summary. An interrupted case, or one without a summary, runs again.
 fn finished(dir: &Path) -> Option<serde_json::Value> {
-    let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).ok()?).ok()?;
-    (v["status"] == "completed").then_some(v)
+    summary_of(dir).filter(|v| v["status"] != "interrupted")
+}
+
+/// How a sweep went: cases run now, cases already done, and the cases that did not complete
+/// (name and status), now or before.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SweepRun {
+    /// cases run now
+    pub run: usize,
+    /// cases found done
+    pub skipped: usize,
+    /// `case-NNN (status)` of every case whose summary does not say completed
+    pub failed: Vec<String>,
 }
 
 /// Runs every case not yet finished (in parallel), then writes `<out>/sweep.csv`. Returns the
@@ -104,7 +121,7 @@ pub fn run_sweep(
     sweep_file: &Path,
     out: &Path,
     progress: &(dyn Fn(String) + Sync),
-) -> Result<(usize, usize), String> {
+) -> Result<SweepRun, String> {
     let scene = scene_of(spec, sweep_file);
     let all = cases(spec);
     validate_cases(spec, sweep_file)?;
@@ -171,7 +188,20 @@ pub fn run_sweep(
         return Err(errors.join("\n"));
     }
     progress(format!("{} cases: {} run now, {skipped} already done", n, todo.len()));
-    Ok((todo.len(), skipped))
+    let failed = all
+        .iter()
+        .filter_map(|c| {
+            let status = summary_of(&out.join(&c.name)).map_or("not run".to_string(), |v| {
+                v["status"].as_str().unwrap_or("unknown").to_string()
+            });
+            (status != "completed").then(|| format!("{} ({status})", c.name))
+        })
+        .collect();
+    Ok(SweepRun {
+        run: todo.len(),
+        skipped,
+        failed,
+    })
 }
 
 /// Writes `sweep.csv`: one row per case with its parameters and the summary's main figures.
@@ -186,7 +216,7 @@ fn write_table(spec: &SweepSpec, all: &[Case], out: &Path) -> Result<(), String>
             .map(String::from),
     );
     let rows = all.iter().map(|c| {
-        let s = finished(&out.join(&c.name)).unwrap_or(serde_json::Value::Null);
+        let s = summary_of(&out.join(&c.name)).unwrap_or(serde_json::Value::Null);
         let num = |v: &serde_json::Value| v.as_f64().map_or(String::new(), |x| format!("{x:.6e}"));
         let mut row = vec![c.name.clone()];
         row.extend(c.values.iter().cloned());

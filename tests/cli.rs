@@ -304,6 +304,36 @@ fn sweep_runs_the_grid_once_and_resumes() {
         text(&o)
     );
     assert!(!dir.join("bad").exists(), "nothing run for a refused sweep");
+    // A case that blows up: listed as such, the sweep exits 3, and a resume does not rerun it.
+    std::fs::write(
+        dir.join("blowup.ron"),
+        format!(
+            r#"(scene: "{}", fixed: ["run=Steps(50)"], parameters: [("initial", ["[]", "[Uniform(region: Sphere(center: (10e-3, 1e-3, 1e-3), radius: 0.8e-3), velocity: (0.0, 0.0, 5000.0))]"])])"#,
+            scene("pulled_bar.ron").display()
+        ),
+    )
+    .unwrap();
+    let blowup = || {
+        bin()
+            .arg("sweep")
+            .arg(dir.join("blowup.ron"))
+            .arg("--out")
+            .arg(dir.join("blowup"))
+            .output()
+            .unwrap()
+    };
+    let o = blowup();
+    assert_eq!(o.status.code(), Some(3), "{}", text(&o));
+    assert!(
+        text(&o).contains("1 case(s) did not complete: case-001 (blown_up)"),
+        "{}",
+        text(&o)
+    );
+    let csv = std::fs::read_to_string(dir.join("blowup").join("sweep.csv")).unwrap();
+    assert!(csv.lines().nth(2).unwrap().contains(",blown_up,"), "{csv}");
+    let o = blowup();
+    assert_eq!(o.status.code(), Some(3), "{}", text(&o));
+    assert!(text(&o).contains("0 cases run, 2 already done"), "{}", text(&o));
 }
 
 #[test]
@@ -497,6 +527,90 @@ fn careless_input_is_refused_or_warned_with_the_reason() {
             .unwrap()
             .starts_with("time_step.safety = 0.999"),
         "{summary}"
+    );
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+#[test]
+fn an_interrupted_run_keeps_what_it_recorded_and_says_so() {
+    let out = tmp("interrupt");
+    let child = bin()
+        .arg("run")
+        .arg(scene("random_box.ron"))
+        .arg("--out")
+        .arg(&out)
+        .args(["--set", "run=Steps(100000000)", "--set", "record.every=20"])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    // The rows are on disk while it runs.
+    let rows = || {
+        std::fs::read_to_string(out.join("energies.csv"))
+            .map(|t| t.lines().count())
+            .unwrap_or(0)
+    };
+    let start = std::time::Instant::now();
+    while rows() < 5 {
+        assert!(start.elapsed().as_secs() < 60, "no rows streamed");
+        std::thread::sleep(std::time::Duration::from_millis(50));
+    }
+    let kill = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(kill.success());
+    let o = child.wait_with_output().unwrap();
+    assert_eq!(o.status.code(), Some(130), "{}", text(&o));
+    assert!(text(&o).contains("interrupted at step"), "{}", text(&o));
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["status"], "interrupted");
+    let steps = summary["steps"].as_u64().unwrap();
+    assert!(steps > 0 && steps < 100_000_000);
+    // The rows up to the last recorded step, no more.
+    let csv = std::fs::read_to_string(out.join("energies.csv")).unwrap();
+    let last: u64 = csv.lines().last().unwrap().split(',').next().unwrap().parse().unwrap();
+    assert!(
+        last <= steps && steps - last < 20,
+        "last row {last}, stopped at {steps}"
+    );
+    assert_eq!(summary["provenance"]["command_line"][1], "run");
+    assert!(out.join("scene.ron").exists());
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+#[test]
+fn force_removes_the_old_results_and_only_those() {
+    let out = tmp("force");
+    std::fs::create_dir_all(out.join("states")).unwrap();
+    for (f, text) in [
+        ("notes.txt", "mine"),
+        ("fracture.csv", "stale"),
+        ("states/state_00000100.vtu", "stale"),
+        ("states/mine.vtu", "mine"),
+    ] {
+        std::fs::write(out.join(f), text).unwrap();
+    }
+    let o = bin()
+        .arg("run")
+        .arg(scene("pulled_bar.ron"))
+        .arg("--out")
+        .arg(&out)
+        .args(["--force", "--set", "run=Steps(100)"])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", text(&o));
+    assert!(!out.join("fracture.csv").exists(), "a stale crack result survived");
+    assert!(!out.join("states/state_00000100.vtu").exists());
+    assert_eq!(std::fs::read_to_string(out.join("notes.txt")).unwrap(), "mine");
+    assert_eq!(std::fs::read_to_string(out.join("states/mine.vtu")).unwrap(), "mine");
+    // The resolved scene beside the results loads and gives the same run.
+    let again = bin().arg("check").arg(out.join("scene.ron")).output().unwrap();
+    assert!(
+        text(&again).contains("valid; 80 elements, 156 beams") && text(&again).contains("100 steps"),
+        "{}",
+        text(&again)
     );
     let _ = std::fs::remove_dir_all(&out);
 }

@@ -9,6 +9,7 @@ use crate::scene::Built;
 use bevy::prelude::*;
 use bevy::time::TimeUpdateStrategy;
 use std::path::Path;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 /// How to run.
 #[derive(Clone, Debug, Default)]
@@ -20,6 +21,17 @@ pub struct HeadlessOptions {
     /// leave out the quasi-static growth that gives G_I0 (the fracture result then has G_ID
     /// only), for runs whose G_I0 is computed once for several (`fracture::analyse_shared`)
     pub skip_quasi_static: bool,
+    /// write `energies.csv` (and `platens.csv`) here as the rows are recorded
+    pub stream_dir: Option<std::path::PathBuf>,
+}
+
+/// Set by [`interrupt`]: runs stop at the end of their current tick.
+static INTERRUPTED: AtomicBool = AtomicBool::new(false);
+
+/// Asks every headless run of this process to stop at the end of its current tick (a
+/// signal handler calls it); returns whether it had been asked already.
+pub fn interrupt() -> bool {
+    INTERRUPTED.swap(true, Ordering::SeqCst)
 }
 
 /// What a headless run produced.
@@ -84,11 +96,31 @@ pub fn run_headless(built: Built, opts: &HeadlessOptions) -> RunOutcome {
         )
         .expect("valid template"),
     );
+    let mut stream = None;
+    let mut stream_error = None;
+    if let Some(dir) = &opts.stream_dir {
+        let platens = app.world().resource::<Simulation>().world.platens.len();
+        match crate::output::RowStream::create(dir, platens) {
+            Ok(s) => stream = Some(s),
+            Err(e) => stream_error = Some(e.to_string()),
+        }
+    }
+    let mut interrupted = false;
     loop {
         app.update();
         let sim = app.world().resource::<Simulation>();
         bar.set_position(sim.world.step);
+        if let Some(s) = &mut stream
+            && let Err(e) = s.append(&sim.rows)
+        {
+            stream_error = Some(e.to_string());
+            stream = None;
+        }
         if sim.finished() {
+            break;
+        }
+        if INTERRUPTED.load(Ordering::SeqCst) {
+            interrupted = true;
             break;
         }
     }
@@ -98,7 +130,19 @@ pub fn run_headless(built: Built, opts: &HeadlessOptions) -> RunOutcome {
         .remove_resource::<Simulation>()
         .expect("simulation resource");
     let mut summary = summarise(&built.name, &sim);
+    if interrupted {
+        summary.status = "interrupted".into();
+        summary.message = Some(format!(
+            "interrupted at step {} (t = {:.4e} s) of {total}; the results are those up to it",
+            sim.world.step, sim.world.time
+        ));
+    }
     summary.warnings = built.warnings.clone();
+    if let Some(e) = stream_error {
+        summary.warnings.push(format!(
+            "energies.csv could not be written as the run went ({e}); it is written at the end"
+        ));
+    }
     summary
         .warnings
         .extend(summary.stages.iter().filter(|l| l.contains("NOT converged")).map(|l| {
@@ -109,7 +153,7 @@ pub fn run_headless(built: Built, opts: &HeadlessOptions) -> RunOutcome {
         .as_ref()
         .map(|c| serde_json::to_value(c).expect("serialises"));
     let fracture = match (&built.fracture, &sim.program.crack_start) {
-        (Some(f), Some(start)) if sim.world.status() == &Status::Running => {
+        (Some(f), Some(start)) if sim.world.status() == &Status::Running && !interrupted => {
             let settings = f.analysis_settings(if opts.skip_quasi_static { 0 } else { f.static_increments });
             let bar = if opts.progress {
                 indicatif::ProgressBar::new(0)
@@ -170,5 +214,6 @@ pub fn summarise(name: &str, sim: &Simulation) -> Summary {
         material: None,
         stages: sim.program.log.clone(),
         fracture: None,
+        provenance: None,
     }
 }

@@ -26,29 +26,51 @@ pub struct EnergyRow {
 /// Header of `energies.csv`; each column's unit follows its last underscore.
 pub const ENERGY_HEADER: &str = "step,time_s,kinetic_translational_J,kinetic_rotational_J,strain_axial_J,strain_bending_J,strain_torsion_J,contact_J,external_work_J,damping_J,crack_J,balance_J,balance_error_rel";
 
+/// One line of `energies.csv` (no line end).
+fn energy_line(r: &EnergyRow) -> String {
+    let e = &r.energies;
+    format!(
+        "{},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.3e}",
+        r.step,
+        r.time,
+        e.kinetic_translational,
+        e.kinetic_rotational,
+        e.strain_axial,
+        e.strain_bending,
+        e.strain_torsion,
+        e.contact,
+        e.external_work,
+        e.damping,
+        e.crack,
+        e.balance(),
+        r.balance_error
+    )
+}
+
+/// Header of `platens.csv` for `n` platens.
+fn platen_header(n: usize) -> String {
+    let mut header = String::from("step,time_s");
+    for k in 0..n {
+        header += &format!(",platen{k}_advance_m,platen{k}_force_N");
+    }
+    header
+}
+
+/// One line of `platens.csv` (no line end).
+fn platen_line(r: &EnergyRow) -> String {
+    let mut line = format!("{},{:.9e}", r.step, r.time);
+    for (d, force) in &r.platens {
+        line += &format!(",{d:.9e},{force:.9e}");
+    }
+    line
+}
+
 /// Writes the energy time series.
 pub fn write_energies(path: &Path, rows: &[EnergyRow]) -> std::io::Result<()> {
     let mut f = std::io::BufWriter::new(std::fs::File::create(path)?);
     writeln!(f, "{ENERGY_HEADER}")?;
     for r in rows {
-        let e = &r.energies;
-        writeln!(
-            f,
-            "{},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.3e}",
-            r.step,
-            r.time,
-            e.kinetic_translational,
-            e.kinetic_rotational,
-            e.strain_axial,
-            e.strain_bending,
-            e.strain_torsion,
-            e.contact,
-            e.external_work,
-            e.damping,
-            e.crack,
-            e.balance(),
-            r.balance_error
-        )?;
+        writeln!(f, "{}", energy_line(r))?;
     }
     f.flush()
 }
@@ -57,20 +79,55 @@ pub fn write_energies(path: &Path, rows: &[EnergyRow]) -> std::io::Result<()> {
 /// and the normal force it exerts on the specimen [N] (compression positive).
 pub fn write_platens(path: &Path, rows: &[EnergyRow]) -> std::io::Result<()> {
     let mut f = std::io::BufWriter::new(std::fs::File::create(path)?);
-    let n = rows.first().map_or(0, |r| r.platens.len());
-    let mut header = String::from("step,time_s");
-    for k in 0..n {
-        header += &format!(",platen{k}_advance_m,platen{k}_force_N");
-    }
-    writeln!(f, "{header}")?;
+    writeln!(f, "{}", platen_header(rows.first().map_or(0, |r| r.platens.len())))?;
     for r in rows {
-        write!(f, "{},{:.9e}", r.step, r.time)?;
-        for (d, force) in &r.platens {
-            write!(f, ",{d:.9e},{force:.9e}")?;
-        }
-        writeln!(f)?;
+        writeln!(f, "{}", platen_line(r))?;
     }
     f.flush()
+}
+
+/// `energies.csv` (and `platens.csv` with platens) written as the rows are recorded, each
+/// batch flushed: a run stopped or killed keeps what it recorded.
+pub struct RowStream {
+    energies: std::fs::File,
+    platens: Option<std::fs::File>,
+    written: usize,
+}
+
+impl RowStream {
+    /// Creates the files in `dir` with their headers, for `platens` platens.
+    pub fn create(dir: &Path, platens: usize) -> std::io::Result<Self> {
+        let mut energies = std::fs::File::create(dir.join("energies.csv"))?;
+        writeln!(energies, "{ENERGY_HEADER}")?;
+        let platens = if platens > 0 {
+            let mut f = std::fs::File::create(dir.join("platens.csv"))?;
+            writeln!(f, "{}", platen_header(platens))?;
+            Some(f)
+        } else {
+            None
+        };
+        Ok(Self {
+            energies,
+            platens,
+            written: 0,
+        })
+    }
+
+    /// Appends the rows not written yet (`rows` only grows) and flushes them.
+    pub fn append(&mut self, rows: &[EnergyRow]) -> std::io::Result<()> {
+        if rows.len() <= self.written {
+            return Ok(());
+        }
+        let new = &rows[self.written..];
+        let text: String = new.iter().map(|r| energy_line(r) + "\n").collect();
+        self.energies.write_all(text.as_bytes())?;
+        if let Some(f) = &mut self.platens {
+            let text: String = new.iter().map(|r| platen_line(r) + "\n").collect();
+            f.write_all(text.as_bytes())?;
+        }
+        self.written = rows.len();
+        Ok(())
+    }
 }
 
 /// The run summary written to `summary.json`.
@@ -118,6 +175,95 @@ pub struct Summary {
     /// crack scenes: G_ID, G_I0 and their ratio over the window, c_R, the speed (see
     /// `fracture::Fracture`); null otherwise
     pub fracture: Option<serde_json::Value>,
+    /// how the run was made (set by the command line's `run`; null for library runs)
+    pub provenance: Option<Provenance>,
+}
+
+/// How an output folder was made.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Provenance {
+    /// the command line, one argument per entry
+    pub command_line: Vec<String>,
+    /// the scene file as given
+    pub scene_file: String,
+    /// the scene with every override applied, as written to `scene.ron` beside the summary
+    pub resolved_scene: String,
+    /// the program's version
+    pub version: String,
+    /// the git commit it was built from (`-dirty`: with uncommitted changes)
+    pub git_commit: String,
+    /// solver threads
+    pub threads: usize,
+    /// when the run started, UTC, RFC 3339
+    pub started: String,
+    /// the machine's name
+    pub host: String,
+}
+
+impl Provenance {
+    /// The provenance of a run of `scene_file` started now by this process's command line.
+    pub fn now(scene_file: &Path) -> Self {
+        Self {
+            command_line: std::env::args().collect(),
+            scene_file: scene_file.display().to_string(),
+            resolved_scene: "scene.ron".into(),
+            version: env!("CARGO_PKG_VERSION").into(),
+            git_commit: env!("SHELLCRACK_GIT_COMMIT").into(),
+            threads: rayon::current_num_threads(),
+            started: humantime::format_rfc3339_seconds(std::time::SystemTime::now()).to_string(),
+            host: std::fs::read_to_string("/etc/hostname")
+                .map(|h| h.trim().to_string())
+                .unwrap_or_default(),
+        }
+    }
+}
+
+/// The files a run or a build writes into its output folder, besides `states/state_*.vtu`:
+/// what `--force` removes, and nothing else.
+pub const OWN_FILES: &[&str] = &[
+    "energies.csv",
+    "platens.csv",
+    "fracture.csv",
+    "summary.json",
+    "summary.json.tmp",
+    "scene.ron",
+    "states.pvd",
+    "lattice.json",
+    "lattice.vtu",
+];
+
+/// Removes this program's own files from `dir` (see [`OWN_FILES`]), and `states/` once it
+/// holds nothing else; a user's other files stay.
+pub fn remove_own_files(dir: &Path) -> std::io::Result<()> {
+    for f in OWN_FILES {
+        let p = dir.join(f);
+        if p.is_file() {
+            std::fs::remove_file(p)?;
+        }
+    }
+    let states = dir.join("states");
+    if states.is_dir() {
+        for e in std::fs::read_dir(&states)? {
+            let p = e?.path();
+            let name = p.file_name().and_then(|n| n.to_str()).unwrap_or("");
+            if p.is_file() && name.starts_with("state_") && name.ends_with(".vtu") {
+                std::fs::remove_file(p)?;
+            }
+        }
+        let _ = std::fs::remove_dir(&states); // only if empty
+    }
+    Ok(())
+}
+
+/// Writes `text` to `path` atomically: a temporary file beside it, then a rename, so that a
+/// reader (or an interruption) never sees half a file.
+pub fn write_atomic(path: &Path, text: &str) -> std::io::Result<()> {
+    let tmp = path.with_extension(match path.extension() {
+        Some(e) => format!("{}.tmp", e.to_string_lossy()),
+        None => "tmp".into(),
+    });
+    std::fs::write(&tmp, text)?;
+    std::fs::rename(&tmp, path)
 }
 
 /// CSV text of `header` and `rows` through the csv crate: a field is quoted where it needs to
@@ -132,13 +278,14 @@ pub fn csv_text<S: AsRef<str>>(header: &[S], rows: impl IntoIterator<Item = Vec<
     String::from_utf8(w.into_inner().expect("writing to memory")).expect("UTF-8 in, UTF-8 out")
 }
 
-/// Writes the summary as pretty JSON.
+/// Writes the summary as pretty JSON, atomically.
 pub fn write_summary(path: &Path, s: &Summary) -> std::io::Result<()> {
     let text = serde_json::to_string_pretty(s).expect("summary serialises");
-    std::fs::write(path, text + "\n")
+    write_atomic(path, &(text + "\n"))
 }
 
-/// Prepares an output folder: refuses a non-empty existing one unless `force`.
+/// Prepares an output folder: refuses a non-empty existing one unless `force`, which removes
+/// this program's own files from it (a user's other files stay).
 pub fn prepare_output_dir(dir: &Path, force: bool) -> Result<(), String> {
     if dir.exists() {
         if !dir.is_dir() {
@@ -153,6 +300,9 @@ pub fn prepare_output_dir(dir: &Path, force: bool) -> Result<(), String> {
                 "output directory {} already exists and is not empty; pass --force to overwrite it",
                 dir.display()
             ));
+        }
+        if force {
+            remove_own_files(dir).map_err(|e| format!("{}: cannot remove the old results: {e}", dir.display()))?;
         }
     }
     std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))

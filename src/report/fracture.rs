@@ -1106,7 +1106,7 @@ fn plot_spheres(path: &Path, all: &[SpeedSeries]) -> Result<(), String> {
         lines.push(Series {
             name: &s.label,
             points: s.points.iter().map(|p| (p.speed_over_c_r, p.ratio)).collect(),
-            style: Style::Markers,
+            style: Style::OpenMarkers,
             colour,
         });
     }
