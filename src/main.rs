@@ -528,6 +528,9 @@ fn check(scene: PathBuf, set: Vec<String>) -> Result<(), Failure> {
     let loaded = load_scene(&scene, &set).input()?;
     warn(&loaded);
     let b = build_scene(&loaded).input()?;
+    for w in b.warnings.iter().skip(loaded.warnings.len()) {
+        eprintln!("warning: {w}");
+    }
     println!(
         "{}: valid; {} elements, {} beams, dt = {:.3e} s (critical {:.3e} s), {} steps",
         scene.display(),

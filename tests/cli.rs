@@ -493,6 +493,24 @@ fn careless_input_is_refused_or_warned_with_the_reason() {
         "{}",
         text(&o)
     );
+    // A packing denser than it can relax to stops at its bound, and says so.
+    let o = bin()
+        .arg("check")
+        .arg(scene("packed_box.ron"))
+        .args([
+            "--set",
+            "geometry.solid_fraction=0.7",
+            "--set",
+            "geometry.element=MeanRadius(0.5e-3)",
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+    assert!(
+        text(&o).contains("warning: the packing stopped at its bound of 3000 iterations with overlaps up to"),
+        "{}",
+        text(&o)
+    );
     // More threads than are worth having.
     let o = bin()
         .arg("run")

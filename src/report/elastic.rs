@@ -675,32 +675,30 @@ pub fn report_elastic(
 }
 
 fn write_csv(path: &Path, rows: &[CaseResult]) -> Result<(), String> {
-    let mut csv = String::from(
-        "case,quantity,through_1,method,safety_1,elements,beams,dt_s,steps,wall_time_s,young_Pa,poisson_1,analytic,dem,error_1,specimen_young_Pa,specimen_error_1\n",
-    );
+    let header = "case,quantity,through_1,method,safety_1,elements,beams,dt_s,steps,wall_time_s,young_Pa,poisson_1,analytic,dem,error_1,specimen_young_Pa,specimen_error_1";
     let opt = |v: Option<f64>| v.map_or(String::new(), |x| format!("{x:.6e}"));
-    for r in rows {
-        csv += &format!(
-            "{},{},{},{},{},{},{},{},{},{:.3},{:.6e},{:.6},{:.6e},{:.6e},{:.6},{},{}\n",
-            r.case,
-            r.quantity,
-            r.through,
-            r.method,
+    let lines = rows.iter().map(|r| {
+        vec![
+            r.case.to_string(),
+            r.quantity.to_string(),
+            r.through.to_string(),
+            r.method.to_string(),
             opt(r.safety),
-            r.elements,
-            r.beams,
+            r.elements.to_string(),
+            r.beams.to_string(),
             opt(r.dt),
-            r.steps,
-            r.wall_time_s,
-            r.young,
-            r.poisson,
-            r.analytic,
-            r.dem,
-            r.error,
+            r.steps.to_string(),
+            format!("{:.3}", r.wall_time_s),
+            format!("{:.6e}", r.young),
+            format!("{:.6}", r.poisson),
+            format!("{:.6e}", r.analytic),
+            format!("{:.6e}", r.dem),
+            format!("{:.6}", r.error),
             opt(r.specimen_young),
-            opt(r.specimen_error)
-        );
-    }
+            opt(r.specimen_error),
+        ]
+    });
+    let csv = crate::output::csv_text(&header.split(',').collect::<Vec<_>>(), lines);
     std::fs::write(path, csv).map_err(|e| format!("{}: {e}", path.display()))
 }
 

@@ -785,65 +785,61 @@ const COLOURS: [RGBColor; 10] = [
 pub const CSV_HEADER: &str = "series,elements,beams,release_length_m,release_exponent_1,c_R_m_s,thickness_ratio_1,speed_over_c_R_1,ratio_1,reference_1,difference_1,one_minus_v_over_c_R_1,ratio_whole_crack_1,D_over_U0_1,compressive_share_1,axial_compressive_share_1,G_ID_J_m2,G_I0_J_m2,window_start_m,window_end_m,crack_steps,crack_wall_time_s,energy_balance_error_1,series_wall_time_s";
 
 fn csv_rows(series: &[SpeedSeries]) -> String {
-    let mut csv = format!("{CSV_HEADER}\n");
     let opt = |x: Option<f64>| x.map_or(String::new(), |x| format!("{x:.6}"));
-    for s in series {
-        for p in &s.points {
-            csv += &format!(
-                "{},{},{},{:.6e},{},{:.3},{},{},{:.6},{},{},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6e},{:.6e},{:.6e},{:.6e},{},{:.3},{:.3e},{:.1}\n",
-                s.key,
-                s.elements,
-                s.beams,
-                s.release_length,
-                s.release_exponent,
-                s.c_r,
+    let rows = series.iter().flat_map(|s| {
+        s.points.iter().map(move |p| {
+            vec![
+                s.key.clone(),
+                s.elements.to_string(),
+                s.beams.to_string(),
+                format!("{:.6e}", s.release_length),
+                s.release_exponent.to_string(),
+                format!("{:.3}", s.c_r),
                 opt(s.thickness_ratio),
-                p.speed_over_c_r,
-                p.ratio,
+                p.speed_over_c_r.to_string(),
+                format!("{:.6}", p.ratio),
                 opt(p.reference),
                 opt(p.reference.map(|r| p.ratio - r)),
-                p.one_minus,
-                p.ratio_whole_crack,
-                p.d_over_u0,
-                p.compressive_share,
-                p.axial_compressive_share,
-                p.g_id,
-                p.g_i0,
-                p.window[0],
-                p.window[1],
-                p.crack_steps,
-                p.wall_time_s,
-                p.energy_balance_error,
-                s.wall_time_s()
-            );
-        }
-    }
-    csv
+                format!("{:.6}", p.one_minus),
+                format!("{:.6}", p.ratio_whole_crack),
+                format!("{:.6}", p.d_over_u0),
+                format!("{:.6}", p.compressive_share),
+                format!("{:.6}", p.axial_compressive_share),
+                format!("{:.6e}", p.g_id),
+                format!("{:.6e}", p.g_i0),
+                format!("{:.6e}", p.window[0]),
+                format!("{:.6e}", p.window[1]),
+                p.crack_steps.to_string(),
+                format!("{:.3}", p.wall_time_s),
+                format!("{:.3e}", p.energy_balance_error),
+                format!("{:.1}", s.wall_time_s()),
+            ]
+        })
+    });
+    crate::output::csv_text(&CSV_HEADER.split(',').collect::<Vec<_>>(), rows)
 }
 
 /// Header of `waves.csv`.
 pub const WAVES_HEADER: &str = "body,through,held_to_plane,wave,pulse_width_m,speed_m_s,calibrated_m_s,speed_over_calibrated_1,arrival_1_s,arrival_2_s,arrival_3_s";
 
 fn waves_csv(rows: &[WaveRow]) -> String {
-    let mut csv = format!("{WAVES_HEADER}\n");
-    for r in rows {
+    let lines = rows.iter().map(|r| {
         let a = &r.wave.arrivals;
-        csv += &format!(
-            "{},{},{},{:?},{:.3e},{:.1},{:.1},{:.4},{:.6e},{:.6e},{:.6e}\n",
-            if r.shell { "shell_rt080" } else { "plate" },
-            r.through,
-            r.held,
-            r.wave.kind,
-            r.wave.width,
-            r.wave.speed,
-            r.calibrated,
-            r.wave.speed / r.calibrated,
-            a[0],
-            a[1],
-            a[2]
-        );
-    }
-    csv
+        vec![
+            if r.shell { "shell_rt080" } else { "plate" }.to_string(),
+            r.through.to_string(),
+            r.held.to_string(),
+            format!("{:?}", r.wave.kind),
+            format!("{:.3e}", r.wave.width),
+            format!("{:.1}", r.wave.speed),
+            format!("{:.1}", r.calibrated),
+            format!("{:.4}", r.wave.speed / r.calibrated),
+            format!("{:.6e}", a[0]),
+            format!("{:.6e}", a[1]),
+            format!("{:.6e}", a[2]),
+        ]
+    });
+    crate::output::csv_text(&WAVES_HEADER.split(',').collect::<Vec<_>>(), lines)
 }
 
 /// The curves over crack length of every speed of the series: the speed, then the columns of

@@ -450,6 +450,16 @@ pub fn build_scene(loaded: &LoadedScene) -> Result<Built, SceneError> {
 pub fn build_scene_with(loaded: &LoadedScene, progress: &dyn Fn(f64)) -> Result<Built, SceneError> {
     let s: &Scene = &loaded.scene;
     let g = build_geometry(loaded, progress)?;
+    let mut warnings = loaded.warnings.clone();
+    let tolerance = PackingParams::new(1.0).tolerance;
+    if g.domain.is_some() && g.max_overlap > tolerance {
+        warnings.push(format!(
+            "the packing stopped at its bound of {} iterations with overlaps up to {:.1} % of the mean radius (it aims at {:.0} %): the lattice is built on it as it is",
+            PackingParams::new(1.0).max_iterations,
+            100.0 * g.max_overlap,
+            100.0 * tolerance
+        ));
+    }
     let density_volume = g.scale_mass.then_some(g.arrangement.domain_volume);
     let (arr, pairs) = (&g.arrangement, &g.pairs);
     let mean_radius = arr.radii.iter().sum::<f64>() / arr.radii.len().max(1) as f64;
@@ -618,7 +628,7 @@ pub fn build_scene_with(loaded: &LoadedScene, progress: &dyn Fn(f64)) -> Result<
         calibration,
         program,
         fracture,
-        warnings: loaded.warnings.clone(),
+        warnings,
     })
 }
 
@@ -915,6 +925,16 @@ pub struct LatticeReport {
 pub fn lattice_report(loaded: &LoadedScene, progress: &dyn Fn(f64)) -> Result<LatticeReport, SceneError> {
     let t = std::time::Instant::now();
     let g = build_geometry(loaded, progress)?;
+    let mut warnings = loaded.warnings.clone();
+    let tolerance = PackingParams::new(1.0).tolerance;
+    if g.domain.is_some() && g.max_overlap > tolerance {
+        warnings.push(format!(
+            "the packing stopped at its bound of {} iterations with overlaps up to {:.1} % of the mean radius (it aims at {:.0} %): the lattice is built on it as it is",
+            PackingParams::new(1.0).max_iterations,
+            100.0 * g.max_overlap,
+            100.0 * tolerance
+        ));
+    }
     let build_time_s = t.elapsed().as_secs_f64();
     let a = &g.arrangement;
     let volume = if a.domain_volume > 0.0 {
