@@ -127,6 +127,10 @@ enum Command {
         /// sphere_rt080` (the keys: `--only list`)
         #[arg(long, value_name = "KEY")]
         only: Vec<String>,
+        /// `report fracture` only: take each series finished earlier in --out with the same
+        /// plan from its `series/<key>.ron` instead of running it again
+        #[arg(long)]
+        resume: bool,
     },
     /// Validate a scene and print what it builds, without running it.
     Check {
@@ -295,7 +299,8 @@ fn dispatch(cli: Cli) -> Result<(), Failure> {
             out,
             quick,
             only,
-        } => report(which, out, quick, only),
+            resume,
+        } => report(which, out, quick, only, resume),
         Command::Correct {
             tests,
             curves,
@@ -447,7 +452,7 @@ fn build(io: SceneIo) -> Result<(), Failure> {
     Ok(())
 }
 
-fn report(which: ReportKind, out: PathBuf, quick: bool, only: Vec<String>) -> Result<(), Failure> {
+fn report(which: ReportKind, out: PathBuf, quick: bool, only: Vec<String>, resume: bool) -> Result<(), Failure> {
     match which {
         ReportKind::Fracture => {
             if only.iter().any(|k| k == "list") {
@@ -457,12 +462,12 @@ fn report(which: ReportKind, out: PathBuf, quick: bool, only: Vec<String>) -> Re
                 return Ok(());
             }
             shellcrack::report::fracture::check_only(&only).input()?;
-            shellcrack::report::report_fracture(&out, quick, &only, &|line| eprintln!("{line}")).other()?;
+            shellcrack::report::report_fracture(&out, quick, &only, resume, &|line| eprintln!("{line}")).other()?;
             println!("fracture report in {}", out.join("fracture.md").display());
         }
         ReportKind::Elastic => {
-            if !only.is_empty() {
-                return bad("--only selects series of `report fracture`; `report elastic` runs whole");
+            if !only.is_empty() || resume {
+                return bad("--only and --resume are for `report fracture`; `report elastic` runs whole");
             }
             let (_, failed) =
                 shellcrack::report::elastic::report_elastic(&out, quick, &|line| eprintln!("{line}")).other()?;

@@ -5,7 +5,8 @@
 //! numbers as CSV and a PNG plot; and c_R along the cut wall of the Rt = 0.08 sphere. At 2 through the ratio lies below Freund's exact g(v) (a
 //! lattice deficit that falls with the resolution: `report fracture` without `--quick`), by
 //! less than 0.2 (measured −0.07 and −0.15); it falls with the speed. The measured wave speeds
-//! lie between 0.6 and 1.05 of the calibrated ones (measured 0.75–0.91).
+//! lie between 0.6 and 1.05 of the calibrated ones (measured 0.75–0.91). `--resume` takes a
+//! finished series back from its `series/<key>.json`, and gives the same table.
 
 use std::process::Command;
 
@@ -84,6 +85,28 @@ fn quick_fracture_report_writes_its_outputs_within_the_bound() {
     // Not blank: the axes, the reference lines and the markers are drawn.
     let dark = png.pixels().filter(|p| p.0.iter().all(|&c| c < 120)).count();
     assert!(dark > 2000, "plot looks empty: {dark} dark pixels");
+    // --resume takes the finished series from series/<key>.json and writes the same table;
+    // --only waves skips the series.
+    let o = Command::new(env!("CARGO_BIN_EXE_shellcrack"))
+        .args([
+            "report",
+            "fracture",
+            "--quick",
+            "--resume",
+            "--only",
+            "kfield_2_through",
+            "--out",
+        ])
+        .arg(&out)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{err}");
+    assert!(
+        err.contains("series 1/1: K-field, 2 through: taken from") && !err.contains("waves:"),
+        "{err}"
+    );
+    assert_eq!(std::fs::read_to_string(out.join("fracture_plate.csv")).unwrap(), csv);
 }
 
 /// A speed series (one pre-load, the crack stage from it at each speed, one quasi-static

@@ -159,7 +159,7 @@ pub fn history_at(history: &[(f64, f64, f64)], a: f64) -> Option<(f64, f64)> {
 }
 
 /// One row of `fracture.csv`: a crack length of the quasi-static growth.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, serde::Deserialize)]
 pub struct FractureRow {
     /// crack length per front [m]
     pub length: f64,

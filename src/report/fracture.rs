@@ -91,7 +91,7 @@ pub struct SeriesPlan<'a> {
 }
 
 /// One speed of a series.
-#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct SpeedPoint {
     /// v/c_R [-]
     pub speed_over_c_r: f64,
@@ -124,7 +124,7 @@ pub struct SpeedPoint {
 }
 
 /// A speed series of one scene.
-#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct SpeedSeries {
     /// short name, the first column of the CSV files
     pub key: String,
@@ -163,6 +163,55 @@ pub struct SpeedSeries {
     /// each speed's curve over the crack length (the rows of `fracture.csv`)
     #[serde(skip)]
     pub curves: Vec<Vec<FractureRow>>,
+    /// the git commit of the program that ran the series (`SHELLCRACK_GIT_COMMIT`)
+    #[serde(default)]
+    pub git_commit: String,
+}
+
+/// A finished series as `report fracture` keeps it, in `DIR/series/<key>.ron` (RON, which
+/// keeps NaN and every digit of an f64), for `--resume`: the plan it ran (as text), the
+/// series, and its curves.
+#[derive(serde::Serialize, serde::Deserialize)]
+struct SavedSeries {
+    plan: String,
+    series: SpeedSeries,
+    curves: Vec<Vec<FractureRow>>,
+}
+
+/// What identifies a plan's results: everything it runs (the scene text, overrides, speeds,
+/// run length and reference), not the program's version.
+fn plan_text(p: &SeriesPlan) -> String {
+    format!("{p:?}")
+}
+
+/// Where a finished series is kept.
+fn saved_path(dir: &Path, key: &str) -> std::path::PathBuf {
+    dir.join("series").join(format!("{key}.ron"))
+}
+
+/// Keeps a finished series for `--resume`.
+fn save_series(dir: &Path, p: &SeriesPlan, s: &SpeedSeries) -> Result<(), String> {
+    let path = saved_path(dir, &s.key);
+    let saved = SavedSeries {
+        plan: plan_text(p),
+        series: s.clone(),
+        curves: s.curves.clone(),
+    };
+    std::fs::create_dir_all(dir.join("series"))
+        .map_err(|e| e.to_string())
+        .and_then(|_| ron::to_string(&saved).map_err(|e| e.to_string()))
+        .and_then(|text| crate::output::write_atomic(&path, &text).map_err(|e| e.to_string()))
+        .map_err(|e| format!("{}: {e}", path.display()))
+}
+
+/// The series `p` finished earlier in `dir`, if its plan is the same.
+fn load_series(dir: &Path, p: &SeriesPlan) -> Option<SpeedSeries> {
+    let text = std::fs::read_to_string(saved_path(dir, &p.key)).ok()?;
+    let saved: SavedSeries = ron::from_str(&text).ok()?;
+    (saved.plan == plan_text(p)).then_some(SpeedSeries {
+        curves: saved.curves,
+        ..saved.series
+    })
 }
 
 impl SpeedSeries {
@@ -347,6 +396,7 @@ pub fn speed_series(plan: &SeriesPlan, progress: &dyn Fn(&str)) -> Result<SpeedS
         peak_memory_bytes: crate::bench_static::peak_memory(),
         peak_memory_own,
         curves,
+        git_commit: env!("SHELLCRACK_GIT_COMMIT").into(),
     })
 }
 
@@ -856,7 +906,7 @@ fn curve_rows(s: &SpeedSeries) -> String {
 
 fn md_table(s: &SpeedSeries) -> String {
     let mut md = format!(
-        "### {}\n\n{} elements, {} beams, Δ = {:.2} mm, p = {}, c_R = {:.0} m/s. Wall time {:.0} s: building and the stages before the crack {:.0} s, the one quasi-static growth (G_I0, {} equilibria, largest residual {:.1e}) {:.0} s, the crack runs the rest.{}\n\n",
+        "### {}\n\n{} elements, {} beams, Δ = {:.2} mm, p = {}, c_R = {:.0} m/s. Wall time {:.0} s: building and the stages before the crack {:.0} s, the one quasi-static growth (G_I0, {} equilibria, largest residual {:.1e}) {:.0} s, the crack runs the rest.{} Run by commit {}.\n\n",
         s.label,
         s.elements,
         s.beams,
@@ -880,6 +930,11 @@ fn md_table(s: &SpeedSeries) -> String {
                 m as f64 / 1073741824.0
             ),
             _ => String::new(),
+        },
+        if s.git_commit.is_empty() {
+            "unknown"
+        } else {
+            &s.git_commit
         }
     );
     let sphere = s.thickness_ratio.is_some();
@@ -1273,6 +1328,7 @@ pub fn report_fracture(
     dir: &Path,
     quick: bool,
     only: &[String],
+    resume: bool,
     progress: &dyn Fn(&str),
 ) -> Result<FractureReport, String> {
     check_only(only)?;
@@ -1319,8 +1375,24 @@ pub fn report_fracture(
             done.waves = wave_rows(quick, progress)?;
             write_report(dir, quick, &done, t.elapsed().as_secs_f64(), true)?;
         }
-        progress(&format!("series {}/{all}: {}", n + 1, p.label));
-        let s = speed_series(&p, progress)?;
+        let s = match load_series(dir, &p).filter(|_| resume) {
+            Some(s) => {
+                progress(&format!(
+                    "series {}/{all}: {}: taken from {} (run by commit {})",
+                    n + 1,
+                    p.label,
+                    saved_path(dir, &p.key).display(),
+                    s.git_commit
+                ));
+                s
+            }
+            None => {
+                progress(&format!("series {}/{all}: {}", n + 1, p.label));
+                let s = speed_series(&p, progress)?;
+                save_series(dir, &p, &s)?;
+                s
+            }
+        };
         match part {
             Part::KField => done.kfield.push(s),
             Part::Release => done.release.push(s),
