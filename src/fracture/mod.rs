@@ -13,7 +13,6 @@ use crate::dem::{Crack, Motion, World};
 use crate::output::EnergyRow;
 use glam::DVec3;
 use serde::Serialize;
-use std::io::Write;
 use std::path::Path;
 
 /// Williams' mode-I field around the tip of a plane crack, as a boundary-layer test imposes it.
@@ -475,32 +474,32 @@ pub fn analyse_shared(
 pub const FRACTURE_HEADER: &str = "a_m,t_s,D_J,A_m2,G_ID_J_m2,G_I0_J_m2,ratio_1,kinetic_J,elastic_J,static_potential_J";
 
 impl FractureRow {
-    /// The row as a line of `fracture.csv` (no newline).
-    pub fn csv(&self) -> String {
-        format!(
-            "{:.9e},{:.9e},{:.9e},{:.9e},{:.6e},{:.6e},{:.6e},{:.9e},{:.9e},{:.9e}",
-            self.length,
-            self.time,
-            self.crack_energy,
-            self.area,
-            self.g_id,
-            self.g_i0,
-            self.ratio,
-            self.kinetic,
-            self.elastic,
-            self.static_potential
-        )
+    /// The row's cells in the order of `fracture.csv`.
+    pub fn fields(&self) -> Vec<String> {
+        let e9 = |x: f64| format!("{x:.9e}");
+        let e6 = |x: f64| format!("{x:.6e}");
+        vec![
+            e9(self.length),
+            e9(self.time),
+            e9(self.crack_energy),
+            e9(self.area),
+            e6(self.g_id),
+            e6(self.g_i0),
+            e6(self.ratio),
+            e9(self.kinetic),
+            e9(self.elastic),
+            e9(self.static_potential),
+        ]
     }
 }
 
 /// Writes the fracture curve.
 pub fn write_fracture(path: &Path, f: &Fracture) -> std::io::Result<()> {
-    let mut out = std::io::BufWriter::new(std::fs::File::create(path)?);
-    writeln!(out, "{FRACTURE_HEADER}")?;
-    for r in &f.rows {
-        writeln!(out, "{}", r.csv())?;
-    }
-    out.flush()
+    let header: Vec<&str> = FRACTURE_HEADER.split(',').collect();
+    std::fs::write(
+        path,
+        crate::output::csv_text(&header, f.rows.iter().map(FractureRow::fields)),
+    )
 }
 
 #[cfg(test)]

@@ -5,7 +5,6 @@ pub mod vtk;
 
 use crate::dem::Energies;
 use serde::Serialize;
-use std::io::Write;
 use std::path::Path;
 
 /// One recorded row of the energy time series.
@@ -26,82 +25,78 @@ pub struct EnergyRow {
 /// Header of `energies.csv`; each column's unit follows its last underscore.
 pub const ENERGY_HEADER: &str = "step,time_s,kinetic_translational_J,kinetic_rotational_J,strain_axial_J,strain_bending_J,strain_torsion_J,contact_J,external_work_J,damping_J,crack_J,balance_J,balance_error_rel";
 
-/// One line of `energies.csv` (no line end).
-fn energy_line(r: &EnergyRow) -> String {
+/// The cells of one row of `energies.csv`.
+fn energy_fields(r: &EnergyRow) -> Vec<String> {
     let e = &r.energies;
-    format!(
-        "{},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.3e}",
-        r.step,
-        r.time,
-        e.kinetic_translational,
-        e.kinetic_rotational,
-        e.strain_axial,
-        e.strain_bending,
-        e.strain_torsion,
-        e.contact,
-        e.external_work,
-        e.damping,
-        e.crack,
-        e.balance(),
-        r.balance_error
-    )
+    let e9 = |x: f64| format!("{x:.9e}");
+    vec![
+        r.step.to_string(),
+        e9(r.time),
+        e9(e.kinetic_translational),
+        e9(e.kinetic_rotational),
+        e9(e.strain_axial),
+        e9(e.strain_bending),
+        e9(e.strain_torsion),
+        e9(e.contact),
+        e9(e.external_work),
+        e9(e.damping),
+        e9(e.crack),
+        e9(e.balance()),
+        format!("{:.3e}", r.balance_error),
+    ]
 }
 
 /// Header of `platens.csv` for `n` platens.
-fn platen_header(n: usize) -> String {
-    let mut header = String::from("step,time_s");
+fn platen_header(n: usize) -> Vec<String> {
+    let mut header = vec!["step".to_string(), "time_s".to_string()];
     for k in 0..n {
-        header += &format!(",platen{k}_advance_m,platen{k}_force_N");
+        header.push(format!("platen{k}_advance_m"));
+        header.push(format!("platen{k}_force_N"));
     }
     header
 }
 
-/// One line of `platens.csv` (no line end).
-fn platen_line(r: &EnergyRow) -> String {
-    let mut line = format!("{},{:.9e}", r.step, r.time);
+/// The cells of one row of `platens.csv`.
+fn platen_fields(r: &EnergyRow) -> Vec<String> {
+    let mut f = vec![r.step.to_string(), format!("{:.9e}", r.time)];
     for (d, force) in &r.platens {
-        line += &format!(",{d:.9e},{force:.9e}");
+        f.push(format!("{d:.9e}"));
+        f.push(format!("{force:.9e}"));
     }
-    line
+    f
 }
 
 /// Writes the energy time series.
 pub fn write_energies(path: &Path, rows: &[EnergyRow]) -> std::io::Result<()> {
-    let mut f = std::io::BufWriter::new(std::fs::File::create(path)?);
-    writeln!(f, "{ENERGY_HEADER}")?;
-    for r in rows {
-        writeln!(f, "{}", energy_line(r))?;
-    }
-    f.flush()
+    let header: Vec<&str> = ENERGY_HEADER.split(',').collect();
+    std::fs::write(path, csv_text(&header, rows.iter().map(energy_fields)))
 }
 
 /// Writes the platen force–displacement series: per platen its advance along its normal [m]
 /// and the normal force it exerts on the specimen [N] (compression positive).
 pub fn write_platens(path: &Path, rows: &[EnergyRow]) -> std::io::Result<()> {
-    let mut f = std::io::BufWriter::new(std::fs::File::create(path)?);
-    writeln!(f, "{}", platen_header(rows.first().map_or(0, |r| r.platens.len())))?;
-    for r in rows {
-        writeln!(f, "{}", platen_line(r))?;
-    }
-    f.flush()
+    let header = platen_header(rows.first().map_or(0, |r| r.platens.len()));
+    std::fs::write(path, csv_text(&header, rows.iter().map(platen_fields)))
 }
 
 /// `energies.csv` (and `platens.csv` with platens) written as the rows are recorded, each
-/// batch flushed: a run stopped or killed keeps what it recorded.
+/// batch flushed to the file: a run stopped or killed keeps what it recorded.
 pub struct RowStream {
-    energies: std::fs::File,
-    platens: Option<std::fs::File>,
+    energies: csv::Writer<std::fs::File>,
+    platens: Option<csv::Writer<std::fs::File>>,
     written: usize,
 }
 
 impl RowStream {
     /// Creates the files in `dir` with their headers, for `platens` platens.
     pub fn create(dir: &Path, platens: usize) -> std::io::Result<Self> {
-        let mut energies = std::fs::File::create(dir.join("energies.csv"))?;
-        writeln!(energies, "{ENERGY_HEADER}")?;
+        let mut energies = csv::Writer::from_path(dir.join("energies.csv"))?;
+        energies.write_record(ENERGY_HEADER.split(','))?;
+        energies.flush()?;
         let platens = if platens > 0 {
-            let mut f = std::fs::File::create(dir.join("platens.csv"))?;
-            writeln!(f, "{}", platen_header(platens))?;
+            let mut f = csv::Writer::from_path(dir.join("platens.csv"))?;
+            f.write_record(platen_header(platens))?;
+            f.flush()?;
             Some(f)
         } else {
             None
@@ -119,11 +114,15 @@ impl RowStream {
             return Ok(());
         }
         let new = &rows[self.written..];
-        let text: String = new.iter().map(|r| energy_line(r) + "\n").collect();
-        self.energies.write_all(text.as_bytes())?;
+        for r in new {
+            self.energies.write_record(energy_fields(r))?;
+        }
+        self.energies.flush()?;
         if let Some(f) = &mut self.platens {
-            let text: String = new.iter().map(|r| platen_line(r) + "\n").collect();
-            f.write_all(text.as_bytes())?;
+            for r in new {
+                f.write_record(platen_fields(r))?;
+            }
+            f.flush()?;
         }
         self.written = rows.len();
         Ok(())

@@ -895,13 +895,17 @@ fn waves_csv(rows: &[WaveRow]) -> String {
 /// The curves over crack length of every speed of the series: the speed, then the columns of
 /// `fracture.csv`.
 fn curve_rows(s: &SpeedSeries) -> String {
-    let mut csv = format!("speed_over_c_R_1,{FRACTURE_HEADER}\n");
-    for (p, rows) in s.points.iter().zip(&s.curves) {
-        for r in rows {
-            csv += &format!("{},{}\n", p.speed_over_c_r, r.csv());
-        }
-    }
-    csv
+    let header: Vec<String> = std::iter::once("speed_over_c_R_1".to_string())
+        .chain(FRACTURE_HEADER.split(',').map(String::from))
+        .collect();
+    let rows = s.points.iter().zip(&s.curves).flat_map(|(p, rows)| {
+        rows.iter().map(move |r| {
+            let mut f = vec![p.speed_over_c_r.to_string()];
+            f.extend(r.fields());
+            f
+        })
+    });
+    crate::output::csv_text(&header, rows)
 }
 
 fn md_table(s: &SpeedSeries) -> String {
