@@ -93,6 +93,18 @@ enum Command {
         /// output directory (cases already finished there are not rerun)
         #[arg(long)]
         out: PathBuf,
+        /// run case N alone (a task of a job array; `--combine` writes sweep.csv afterwards)
+        #[arg(long, value_name = "N")]
+        case: Option<usize>,
+        /// print the cases (index, folder, overrides) and exit
+        #[arg(long)]
+        list: bool,
+        /// write DIR/sweep.slurm, a Slurm job-array script with one task per case, and exit
+        #[arg(long)]
+        slurm: bool,
+        /// write DIR/sweep.csv from the case folders in DIR (after the tasks have run)
+        #[arg(long)]
+        combine: bool,
     },
     /// Correct fracture tests for crack speed: G_Idc = G_I0 × G_ID/G_I0(v), the ratio
     /// interpolated on the simulated curve of each test's thickness ratio, with uncertainties.
@@ -307,7 +319,14 @@ fn dispatch(cli: Cli) -> Result<(), Failure> {
             out,
             force,
         } => correct(tests, curves, out, force),
-        Command::Sweep { sweep, out } => run_sweep(sweep, out),
+        Command::Sweep {
+            sweep,
+            out,
+            case,
+            list,
+            slurm,
+            combine,
+        } => run_sweep(sweep, out, case, list, slurm, combine),
         Command::Check { scene, set } => check(scene, set),
         Command::Bench {
             json,
@@ -506,27 +525,78 @@ fn correct(tests: PathBuf, curves: Vec<PathBuf>, out: Option<PathBuf>, force: bo
     Ok(())
 }
 
-fn run_sweep(sweep: PathBuf, out: PathBuf) -> Result<(), Failure> {
+fn run_sweep(
+    sweep: PathBuf,
+    out: PathBuf,
+    case: Option<usize>,
+    list: bool,
+    slurm: bool,
+    combine: bool,
+) -> Result<(), Failure> {
     let spec = shellcrack::sweep::read_sweep(&sweep).input()?;
+    let n = shellcrack::sweep::cases(&spec).len();
+    if [case.is_some(), list, slurm, combine].iter().filter(|&&b| b).count() > 1 {
+        return bad("--case, --list, --slurm and --combine go one at a time");
+    }
+    if list {
+        print!("{}", shellcrack::sweep::list(&spec));
+        return Ok(());
+    }
+    let did_not_complete = |failed: Vec<String>| {
+        if failed.is_empty() {
+            Ok(())
+        } else {
+            Err(Failure::Run(format!(
+                "{} case(s) did not complete: {} (sweep.csv lists them; their folders hold what they wrote)",
+                failed.len(),
+                failed.join(", ")
+            )))
+        }
+    };
+    if combine {
+        let failed = shellcrack::sweep::combine(&spec, &out).other()?;
+        println!(
+            "{}: {n} cases gathered in {}",
+            sweep.display(),
+            out.join("sweep.csv").display()
+        );
+        return did_not_complete(failed);
+    }
     shellcrack::sweep::validate_cases(&spec, &sweep).input()?;
+    if slurm {
+        std::fs::create_dir_all(&out).other()?;
+        let path = out.join("sweep.slurm");
+        std::fs::write(&path, shellcrack::sweep::slurm_script(&spec, &sweep, &out)).other()?;
+        println!(
+            "{}: {n} tasks; submit with `sbatch {}`",
+            sweep.display(),
+            path.display()
+        );
+        return Ok(());
+    }
+    if let Some(c) = case
+        && c >= n
+    {
+        return bad(format!(
+            "--case {c}: the sweep has cases 0 to {} (`--list` prints them)",
+            n - 1
+        ));
+    }
     let t = std::time::Instant::now();
-    let r = shellcrack::sweep::run_sweep(&spec, &sweep, &out, &|line| eprintln!("{line}")).other()?;
+    let r = shellcrack::sweep::run_sweep(&spec, &sweep, &out, case, &|line| eprintln!("{line}")).other()?;
     println!(
-        "{}: {} cases run, {} already done, in {:.1} s; table in {}",
+        "{}: {} cases run, {} already done, in {:.1} s; {}",
         sweep.display(),
         r.run,
         r.skipped,
         t.elapsed().as_secs_f64(),
-        out.join("sweep.csv").display()
+        if case.is_some() {
+            "`--combine` gathers sweep.csv once every case has run".to_string()
+        } else {
+            format!("table in {}", out.join("sweep.csv").display())
+        }
     );
-    if !r.failed.is_empty() {
-        return Err(Failure::Run(format!(
-            "{} case(s) did not complete: {} (sweep.csv lists them; their folders hold what they wrote)",
-            r.failed.len(),
-            r.failed.join(", ")
-        )));
-    }
-    Ok(())
+    did_not_complete(r.failed)
 }
 
 fn check(scene: PathBuf, set: Vec<String>) -> Result<(), Failure> {

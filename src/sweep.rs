@@ -116,14 +116,27 @@ pub struct SweepRun {
 
 /// Runs every case not yet finished (in parallel), then writes `<out>/sweep.csv`. Returns the
 /// number of cases run now and skipped. `progress` gets one line per case.
+///
+/// With `only = Some(n)` it runs case `n` alone (for one task of a job array) and leaves
+/// `sweep.csv` to [`combine`], since other tasks may be writing beside it.
 pub fn run_sweep(
     spec: &SweepSpec,
     sweep_file: &Path,
     out: &Path,
+    only: Option<usize>,
     progress: &(dyn Fn(String) + Sync),
 ) -> Result<SweepRun, String> {
     let scene = scene_of(spec, sweep_file);
-    let all = cases(spec);
+    let mut all = cases(spec);
+    if let Some(n) = only {
+        if n >= all.len() {
+            return Err(format!(
+                "--case {n}: the sweep has cases 0 to {} (`--list` prints them)",
+                all.len() - 1
+            ));
+        }
+        all = vec![all.swap_remove(n)];
+    }
     validate_cases(spec, sweep_file)?;
     std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
     let todo: Vec<&Case> = all.iter().filter(|c| finished(&out.join(&c.name)).is_none()).collect();
@@ -183,25 +196,78 @@ pub fn run_sweep(
     });
     let mut errors = errors.into_inner().expect("not poisoned");
     errors.sort();
-    write_table(spec, &all, out)?;
+    if only.is_none() {
+        write_table(spec, &all, out)?;
+    }
     if !errors.is_empty() {
         return Err(errors.join("\n"));
     }
     progress(format!("{} cases: {} run now, {skipped} already done", n, todo.len()));
-    let failed = all
-        .iter()
+    Ok(SweepRun {
+        run: todo.len(),
+        skipped,
+        failed: not_completed(&all, out),
+    })
+}
+
+/// `case-NNN (status)` of each case of `all` whose summary in `out` does not say completed.
+fn not_completed(all: &[Case], out: &Path) -> Vec<String> {
+    all.iter()
         .filter_map(|c| {
             let status = summary_of(&out.join(&c.name)).map_or("not run".to_string(), |v| {
                 v["status"].as_str().unwrap_or("unknown").to_string()
             });
             (status != "completed").then(|| format!("{} ({status})", c.name))
         })
-        .collect();
-    Ok(SweepRun {
-        run: todo.len(),
-        skipped,
-        failed,
-    })
+        .collect()
+}
+
+/// Writes `out/sweep.csv` from the case folders there (after the tasks of a job array);
+/// returns the cases that did not complete.
+pub fn combine(spec: &SweepSpec, out: &Path) -> Result<Vec<String>, String> {
+    let all = cases(spec);
+    write_table(spec, &all, out)?;
+    Ok(not_completed(&all, out))
+}
+
+/// The cases, one line each: index, folder and overrides.
+pub fn list(spec: &SweepSpec) -> String {
+    cases(spec)
+        .iter()
+        .enumerate()
+        .map(|(n, c)| format!("{n} {} {}\n", c.name, c.overrides.join(" ")))
+        .collect()
+}
+
+/// A Slurm job-array script that runs each case as one task, with the task's CPUs as its
+/// threads, then (`sbatch --dependency=afterany:<job>` on the same script with `combine`)
+/// gathers the table.
+pub fn slurm_script(spec: &SweepSpec, sweep_file: &Path, out: &Path) -> String {
+    let n = cases(spec).len();
+    let exe = std::env::current_exe()
+        .map(|p| p.display().to_string())
+        .unwrap_or_else(|_| "shellcrack".into());
+    let abs = |p: &Path| {
+        std::path::absolute(p)
+            .unwrap_or_else(|_| p.to_path_buf())
+            .display()
+            .to_string()
+    };
+    let (sweep, out) = (abs(sweep_file), abs(out));
+    format!(
+        "#!/bin/bash
+# {n} cases of {sweep}, one per task of a job array.
+# Submit:  sbatch {out}/sweep.slurm
+# Then:    {exe} sweep {sweep} --out {out} --combine   (writes sweep.csv)
+#SBATCH --job-name=shellcrack-sweep
+#SBATCH --array=0-{last}
+#SBATCH --cpus-per-task=2
+#SBATCH --output={out}/slurm-%A_%a.out
+export RAYON_NUM_THREADS=${{SLURM_CPUS_PER_TASK:-1}}
+exec {exe} sweep {sweep} --out {out} --case ${{SLURM_ARRAY_TASK_ID}}
+",
+        last = n - 1
+    )
 }
 
 /// Writes `sweep.csv`: one row per case with its parameters and the summary's main figures.

@@ -284,6 +284,60 @@ fn sweep_runs_the_grid_once_and_resumes() {
         .output()
         .unwrap();
     assert!(text(&o).contains("0 cases run, 2 already done"), "{}", text(&o));
+    // Beyond one machine: list the cases, run one alone, gather the table, write a job array.
+    let sweep = |args: &[&str], out: &std::path::Path| {
+        bin()
+            .arg("sweep")
+            .arg(dir.join("sweep.ron"))
+            .arg("--out")
+            .arg(out)
+            .args(args)
+            .output()
+            .unwrap()
+    };
+    let o = sweep(&["--list"], &out);
+    assert!(o.status.success());
+    assert_eq!(
+        String::from_utf8_lossy(&o.stdout),
+        "0 case-000 crack.speed=Fraction(0.2)\n1 case-001 crack.speed=Fraction(0.4)\n"
+    );
+    let apart = dir.join("apart");
+    let o = sweep(&["--case", "1"], &apart);
+    assert!(o.status.success(), "{}", text(&o));
+    assert!(!apart.join("case-000").exists() && !apart.join("sweep.csv").exists());
+    let summary = |d: &std::path::Path| -> serde_json::Value {
+        serde_json::from_str(&std::fs::read_to_string(d.join("case-001").join("summary.json")).unwrap()).unwrap()
+    };
+    let (alone, whole) = (summary(&apart), summary(&out));
+    assert_eq!(
+        alone["energies"], whole["energies"],
+        "the same case alone and in the sweep"
+    );
+    assert_eq!(alone["fracture"]["ratio"], whole["fracture"]["ratio"]);
+    let o = sweep(&["--combine"], &apart);
+    assert_eq!(o.status.code(), Some(3), "case 0 has not run: {}", text(&o));
+    assert!(text(&o).contains("case-000 (not run)"), "{}", text(&o));
+    let table = std::fs::read_to_string(apart.join("sweep.csv")).unwrap();
+    assert!(
+        table.lines().nth(1).unwrap().contains(",not run,") && table.lines().nth(2).unwrap().contains(",completed,"),
+        "{table}"
+    );
+    let o = sweep(&["--case", "2"], &apart);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        text(&o).contains("--case 2: the sweep has cases 0 to 1"),
+        "{}",
+        text(&o)
+    );
+    let o = sweep(&["--slurm"], &apart);
+    assert!(o.status.success(), "{}", text(&o));
+    let script = std::fs::read_to_string(apart.join("sweep.slurm")).unwrap();
+    assert!(
+        script.contains("#SBATCH --array=0-1")
+            && script.contains("RAYON_NUM_THREADS=${SLURM_CPUS_PER_TASK:-1}")
+            && script.contains("--case ${SLURM_ARRAY_TASK_ID}"),
+        "{script}"
+    );
     // A bad value in a case is bad input: exit 2, naming the case and the override.
     std::fs::write(
         dir.join("bad.ron"),
