@@ -288,7 +288,77 @@ fn main() -> ExitCode {
     }
 }
 
+/// What stderr shows without `RUST_LOG`: warnings, and progress worth waiting for.
+const STDERR_LOG: &str = "warn,shellcrack::progress=info";
+
+/// The run's log file once its folder is ready; what is logged before (building the scene)
+/// waits in `pending` (at most [`PENDING_LOG`] bytes).
+struct RunLog {
+    file: Option<std::fs::File>,
+    pending: Vec<u8>,
+}
+
+static RUN_LOG: std::sync::Mutex<RunLog> = std::sync::Mutex::new(RunLog {
+    file: None,
+    pending: Vec::new(),
+});
+
+/// What the run log keeps before its file exists [bytes].
+const PENDING_LOG: usize = 1 << 20;
+
+/// The writer of the log file layer: the run's log file, or the pending buffer.
+struct RunLogWriter;
+
+impl std::io::Write for RunLogWriter {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        let mut guard = RUN_LOG.lock().unwrap_or_else(|e| e.into_inner());
+        let log = &mut *guard;
+        match &mut log.file {
+            Some(f) => f.write_all(buf)?,
+            None if log.pending.len() + buf.len() <= PENDING_LOG => log.pending.extend_from_slice(buf),
+            None => {}
+        }
+        Ok(buf.len())
+    }
+    fn flush(&mut self) -> std::io::Result<()> {
+        Ok(())
+    }
+}
+
+/// Opens the run's log file at `path` and writes what was logged before into it.
+fn open_run_log(path: &std::path::Path) -> Result<(), Failure> {
+    use std::io::Write;
+    let mut f =
+        std::fs::File::create(path).map_err(|e| Failure::Other(format!("cannot write {}: {e}", path.display())))?;
+    let mut log = RUN_LOG.lock().unwrap_or_else(|e| e.into_inner());
+    f.write_all(&std::mem::take(&mut log.pending))
+        .map_err(|e| Failure::Other(format!("cannot write {}: {e}", path.display())))?;
+    log.file = Some(f);
+    Ok(())
+}
+
+/// Starts the logs: stderr filtered by `RUST_LOG` (default [`STDERR_LOG`]), and the run log
+/// at `info` (or `RUST_LOG`): the stages, warnings and static-solver notes, written to a
+/// run's `run.log` once [`open_run_log`] names it. Once per process; not for the viewer,
+/// which has bevy's.
+fn init_logs() {
+    use tracing_subscriber::{EnvFilter, Layer, fmt, prelude::*};
+    let filter = |default: &str| EnvFilter::try_from_default_env().unwrap_or_else(|_| EnvFilter::new(default));
+    let stderr = fmt::layer()
+        .with_writer(std::io::stderr)
+        .without_time()
+        .with_filter(filter(STDERR_LOG));
+    let file = fmt::layer()
+        .with_writer(|| RunLogWriter)
+        .with_ansi(false)
+        .with_filter(filter("info"));
+    let _ = tracing_subscriber::registry().with(stderr).with(file).try_init();
+}
+
 fn dispatch(cli: Cli) -> Result<(), Failure> {
+    if !matches!(cli.command, Some(Command::View { .. }) | None) {
+        init_logs();
+    }
     if let Some(gib) = cli.memory_limit {
         if !(gib > 0.0 && gib.is_finite()) {
             return bad(format!("--memory-limit {gib}: must be a positive number of GiB"));
@@ -376,6 +446,10 @@ fn run(io: SceneIo, threads: Option<usize>) -> Result<(), Failure> {
     let loaded_warnings = loaded.warnings.len();
     let built = build_scene(&loaded).input()?;
     prepare_output_dir(&out, force).other()?;
+    open_run_log(&out.join("run.log"))?;
+    for w in &loaded.warnings {
+        tracing::info!("warning: {w}");
+    }
     // What made this folder, before anything runs: the resolved scene beside the results.
     let provenance = shellcrack::output::Provenance::now(&scene);
     let resolved = ron::ser::to_string_pretty(&loaded.scene, ron::ser::PrettyConfig::default())
@@ -420,7 +494,7 @@ fn run(io: SceneIo, threads: Option<usize>) -> Result<(), Failure> {
             out.display()
         )));
     }
-    println!(
+    let done = format!(
         "{}: {} elements, {} beams, dt = {:.3e} s, {} steps in {:.2} s ({:.3e} beam-steps/s), energy balance error {:.2e}; results in {}",
         scene.display(),
         s.elements,
@@ -432,6 +506,8 @@ fn run(io: SceneIo, threads: Option<usize>) -> Result<(), Failure> {
         s.energy_balance_error,
         out.display()
     );
+    tracing::info!("{done}");
+    println!("{done}");
     Ok(())
 }
 

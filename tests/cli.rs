@@ -677,6 +677,12 @@ fn force_removes_the_old_results_and_only_those() {
     assert!(!out.join("states/state_00000100.vtu").exists());
     assert_eq!(std::fs::read_to_string(out.join("notes.txt")).unwrap(), "mine");
     assert_eq!(std::fs::read_to_string(out.join("states/mine.vtu")).unwrap(), "mine");
+    // The run's log: its stages and its end.
+    let log = std::fs::read_to_string(out.join("run.log")).unwrap();
+    assert!(
+        log.contains("INFO shellcrack::stage: run: 100 steps") && log.contains("results in"),
+        "{log}"
+    );
     // The resolved scene beside the results loads and gives the same run.
     let again = bin().arg("check").arg(out.join("scene.ron")).output().unwrap();
     assert!(

@@ -113,6 +113,13 @@ pub struct Program {
 }
 
 impl Program {
+    /// Records what a stage did: in the programme's log (summary.json's `stages`) and the
+    /// run's log at `info`.
+    fn note(&mut self, line: String) {
+        tracing::info!(target: "shellcrack::stage", "{line}");
+        self.log.push(line);
+    }
+
     /// A programme of `actions` with the scene's `damping` for its dynamic stages.
     pub fn new(actions: Vec<Action>, damping: Option<ViscousDamping>) -> Self {
         Self {
@@ -182,7 +189,7 @@ impl Program {
                     }
                     w.compute_forces();
                     w.flows.external_work += w.elastic_energy() - before;
-                    self.log.push(format!("stretch: strain {strain:e} along axis {axis}"));
+                    self.note(format!("stretch: strain {strain:e} along axis {axis}"));
                     self.current += 1;
                 }
                 Action::Displace { label, by } => {
@@ -192,7 +199,7 @@ impl Program {
                     }
                     w.compute_forces();
                     w.flows.external_work += w.elastic_energy() - before;
-                    self.log.push(format!("displace: {label}"));
+                    self.note(format!("displace: {label}"));
                     self.current += 1;
                 }
                 Action::Equilibrium { tolerance } => {
@@ -284,11 +291,11 @@ impl Program {
         t: std::time::Instant,
     ) -> bool {
         if let Some(why) = &s.refused {
-            self.log.push(format!("{what} {why}"));
+            self.note(format!("{what} {why}"));
             w.fail(why.clone());
             return false;
         }
-        self.log.push(format!(
+        self.note(format!(
             "{what} {} in {} force evaluations ({} Newton steps, {} factorisations, {:?}), residual {:.2e}, {:.2} s, released {:.3e} J {booked}",
             if s.converged { "converged" } else { "NOT converged" },
             s.evaluations,
@@ -311,16 +318,16 @@ impl Program {
                     p.origin = p.point(t);
                     p.velocity = DVec3::ZERO;
                 }
-                self.log.push(format!(
+                self.note(format!(
                     "squeeze: platens advanced {:.4e} m each at {speed} m/s in {steps} steps",
                     *speed * *steps as f64 * w.dt
                 ));
             }
-            Action::Run { steps } => self.log.push(format!("run: {steps} steps")),
+            Action::Run { steps } => self.note(format!("run: {steps} steps")),
             Action::Crack { steps } => {
                 if let Some(c) = w.crack.as_mut() {
                     c.running = false;
-                    self.log.push(format!(
+                    self.note(format!(
                         "crack: {steps} steps, the front from {:.4e} m to {:.4e} m",
                         c.history.first().map_or(0.0, |h| h.1),
                         c.length

@@ -226,6 +226,7 @@ pub const OWN_FILES: &[&str] = &[
     "summary.json",
     "summary.json.tmp",
     "scene.ron",
+    "run.log",
     "states.pvd",
     "lattice.json",
     "lattice.vtu",

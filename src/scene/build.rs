@@ -153,7 +153,8 @@ pub fn beam_material(loaded: &LoadedScene) -> Result<(BeamMaterial, Option<Mater
             let recipe = packing_recipe(s, *beam_poisson).expect("validated: Calibrated needs a Packing");
             let (table, _) = cached_table(&recipe, &|done, all| {
                 if done == 1 {
-                    eprintln!(
+                    tracing::info!(
+                        target: "shellcrack::progress",
                         "calibrating the packing recipe {} ({all} tension tests; cached in {})",
                         recipe.key(),
                         cache_dir().display()

@@ -82,8 +82,8 @@ impl Symbolic {
             factorize_symbolic_cholesky(sym, Side::Lower, SymmetricOrdering::Custom(perm), Default::default())
                 .map_err(|e| format!("symbolic factorisation of the stiffness matrix: {e:?}"))?;
         let factor_entries = cholesky.len_val();
-        if std::env::var_os("SHELLCRACK_DEBUG_STATIC").is_some() {
-            eprintln!(
+        if tracing::enabled!(tracing::Level::DEBUG) {
+            tracing::debug!(
                 "static: analysis: {n} dofs, factor {factor_entries} entries, {:.2} s",
                 start.elapsed().as_secs_f64()
             );
@@ -211,8 +211,8 @@ impl Numeric {
             border: None,
         };
         f.prepare_border();
-        if std::env::var_os("SHELLCRACK_DEBUG_STATIC").is_some() {
-            eprintln!(
+        if tracing::enabled!(tracing::Level::DEBUG) {
+            tracing::debug!(
                 "static: factorised {} dofs in {:.3} s",
                 n,
                 clock.elapsed().as_secs_f64()

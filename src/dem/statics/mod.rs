@@ -19,9 +19,9 @@
 //! `free_rigid_modes`) are projected out. A body nothing holds (no held element, no platen
 //! contact), or a piece of one, is refused with a message: its equilibrium is not defined.
 //!
-//! With the environment variable `SHELLCRACK_DEBUG_STATIC` set, every solve prints its start,
-//! each Newton step's residual and, where free modes are left out, the net force and moment
-//! that leaves unbalanced, to stderr.
+//! At the `debug` log level (`RUST_LOG=shellcrack::dem::statics=debug`) every solve logs its
+//! start, each Newton step's residual and, where free modes are left out, the net force and
+//! moment that leaves unbalanced.
 
 pub mod direct;
 pub mod krylov;
@@ -110,7 +110,7 @@ const DIRECT_FALLBACK_NOTE: &str = "direct solver unavailable, used Newton-CG";
 /// again).
 fn fallback_warning(why: &str) {
     static ONCE: std::sync::Once = std::sync::Once::new();
-    ONCE.call_once(|| eprintln!("warning: {DIRECT_FALLBACK_NOTE}: {why} (said once)"));
+    ONCE.call_once(|| tracing::warn!("{DIRECT_FALLBACK_NOTE}: {why} (said once)"));
 }
 
 /// A factorisation's multiply-adds run about this many times faster than those of the
@@ -289,7 +289,7 @@ impl World {
     /// flattened contacts travel round it, and only the lattice's randomness resists):
     /// leaving it out amounts to a constraint moment against rolling, as friction at the
     /// platens would give (on the squeezed Rt = 0.08 sphere 6.4e-3 N·m against a platen force
-    /// of 28 N; `SHELLCRACK_DEBUG_STATIC` prints it). The others are exactly free: no load
+    /// of 28 N; logged at `debug`). The others are exactly free: no load
     /// drives them, and a solver that did not leave them out would let rounding move them.
     /// Inert elements (see [`World::inert`]) take no part in the modes.
     fn free_rigid_modes(&self, mask: &Dofs, inert: &[bool]) -> Vec<Dofs> {
@@ -504,7 +504,7 @@ impl World {
         mu: f64,
         factorisations: &mut usize,
     ) -> Result<Dofs, String> {
-        let debug = std::env::var_os("SHELLCRACK_DEBUG_STATIC").is_some();
+        let debug = tracing::enabled!(tracing::Level::DEBUG);
         let clock = std::time::Instant::now();
         let t = Tangent::assemble(self, &st.symbolic.pattern);
         if st.stale
@@ -538,7 +538,7 @@ impl World {
             };
         }
         if debug {
-            eprintln!(
+            tracing::debug!(
                 "static: GMRES {} iterations, residual {:.3e} (goal {goal:.3e}), {:.3} s",
                 g.iterations,
                 g.residual,
@@ -583,7 +583,7 @@ impl World {
     /// so the ledger stays balanced (a static solve is the limit of heavy damping). A body
     /// nothing holds is refused (`refused` says why; nothing changes).
     pub fn solve_static(&mut self, tol: f64, max_evaluations: usize) -> StaticSolve {
-        let debug = std::env::var_os("SHELLCRACK_DEBUG_STATIC").is_some();
+        let debug = tracing::enabled!(tracing::Level::DEBUG);
         let mut mask = self.dof_masks();
         if let Some(why) = self.unsupported(&mask) {
             return StaticSolve {
@@ -623,7 +623,7 @@ impl World {
         let mut scale = self.force_scale();
         let mut res = dot(&r, &r).sqrt();
         if debug {
-            eprintln!(
+            tracing::debug!(
                 "static: start at step {} crack {:?}: residual {res:.3e} of {scale:.3e}, U {:.4e}, {:?}",
                 self.step,
                 self.crack.as_ref().map(|c| c.length),
@@ -658,7 +658,7 @@ impl World {
                     }
                     Err(e) if mu < 1e6 => {
                         if debug {
-                            eprintln!("static: factorisation failed at mu {mu:.0e}: {e}");
+                            tracing::debug!("static: factorisation failed at mu {mu:.0e}: {e}");
                         }
                         mu = (10.0 * mu).max(1e-2);
                         st.stale = true;
@@ -687,7 +687,7 @@ impl World {
                 let ku = (0..n)
                     .max_by(|&a, &b| d[a][0].length().total_cmp(&d[b][0].length()))
                     .unwrap_or(0);
-                eprintln!(
+                tracing::debug!(
                     "static: direction: largest translation {du:.3e} m (element {ku} at {:?}), rotation {dr:.3e} rad; step {step:.3e}",
                     self.elements.position[ku]
                 );
@@ -736,9 +736,10 @@ impl World {
             mu = if mu > 1e-3 { 0.1 * mu } else { 0.0 };
             scale = self.force_scale();
             if debug {
-                eprintln!(
+                tracing::debug!(
                     "static: Newton step {newton_steps} (mu {mu:.0e}): residual {:.3e} -> {:.3e} of {scale:.3e}, {evaluations} evaluations, {factorisations} factorisations",
-                    res, new_res
+                    res,
+                    new_res
                 );
             }
             res = new_res;
@@ -755,7 +756,7 @@ impl World {
             let m: DVec3 = (0..n)
                 .map(|k| (e.position[k] - c).cross(e.force[k]) + e.torque[k])
                 .sum();
-            eprintln!(
+            tracing::debug!(
                 "static: net unbalanced force ({:.2e}, {:.2e}, {:.2e}) N and moment ({:.2e}, {:.2e}, {:.2e}) N·m held by leaving out {} free modes; residual {res:.3e} of {scale:.3e}",
                 f.x,
                 f.y,
