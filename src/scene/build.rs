@@ -452,15 +452,7 @@ pub fn build_scene_with(loaded: &LoadedScene, progress: &dyn Fn(f64)) -> Result<
     let s: &Scene = &loaded.scene;
     let g = build_geometry(loaded, progress)?;
     let mut warnings = loaded.warnings.clone();
-    let tolerance = PackingParams::new(1.0).tolerance;
-    if g.domain.is_some() && g.max_overlap > tolerance {
-        warnings.push(format!(
-            "the packing stopped at its bound of {} iterations with overlaps up to {:.1} % of the mean radius (it aims at {:.0} %): the lattice is built on it as it is",
-            PackingParams::new(1.0).max_iterations,
-            100.0 * g.max_overlap,
-            100.0 * tolerance
-        ));
-    }
+    warnings.extend(packing_warning(&g));
     let density_volume = g.scale_mass.then_some(g.arrangement.domain_volume);
     let (arr, pairs) = (&g.arrangement, &g.pairs);
     let mean_radius = arr.radii.iter().sum::<f64>() / arr.radii.len().max(1) as f64;
@@ -926,16 +918,6 @@ pub struct LatticeReport {
 pub fn lattice_report(loaded: &LoadedScene, progress: &dyn Fn(f64)) -> Result<LatticeReport, SceneError> {
     let t = std::time::Instant::now();
     let g = build_geometry(loaded, progress)?;
-    let mut warnings = loaded.warnings.clone();
-    let tolerance = PackingParams::new(1.0).tolerance;
-    if g.domain.is_some() && g.max_overlap > tolerance {
-        warnings.push(format!(
-            "the packing stopped at its bound of {} iterations with overlaps up to {:.1} % of the mean radius (it aims at {:.0} %): the lattice is built on it as it is",
-            PackingParams::new(1.0).max_iterations,
-            100.0 * g.max_overlap,
-            100.0 * tolerance
-        ));
-    }
     let build_time_s = t.elapsed().as_secs_f64();
     let a = &g.arrangement;
     let volume = if a.domain_volume > 0.0 {
@@ -973,9 +955,26 @@ pub fn lattice_report(loaded: &LoadedScene, progress: &dyn Fn(f64)) -> Result<La
         g.packing_s,
         g.lattice_s
     );
+    let text = match packing_warning(&g) {
+        Some(w) => format!("{text}\nwarning: {w}"),
+        None => text,
+    };
     Ok(LatticeReport {
         geometry: g,
         json,
         text,
+    })
+}
+
+/// The warning of a packing that stopped at its iteration bound above its overlap tolerance.
+fn packing_warning(g: &GeometryBuilt) -> Option<String> {
+    let p = PackingParams::new(1.0);
+    (g.domain.is_some() && g.max_overlap > p.tolerance).then(|| {
+        format!(
+            "the packing stopped at its bound of {} iterations with overlaps up to {:.1} % of the mean radius (it aims at {:.0} %): the lattice is built on it as it is",
+            p.max_iterations,
+            100.0 * g.max_overlap,
+            100.0 * p.tolerance
+        )
     })
 }
