@@ -638,8 +638,8 @@ fn run_sweep(
         );
         return did_not_complete(failed);
     }
-    shellcrack::sweep::validate_cases(&spec, &sweep).input()?;
     if slurm {
+        shellcrack::sweep::validate_cases(&spec, &sweep).input()?;
         std::fs::create_dir_all(&out).other()?;
         let path = out.join("sweep.slurm");
         std::fs::write(&path, shellcrack::sweep::slurm_script(&spec, &sweep, &out)).other()?;
@@ -650,16 +650,13 @@ fn run_sweep(
         );
         return Ok(());
     }
-    if let Some(c) = case
-        && c >= n
-    {
-        return bad(format!(
-            "--case {c}: the sweep has cases 0 to {} (`--list` prints them)",
-            n - 1
-        ));
-    }
     let t = std::time::Instant::now();
-    let r = shellcrack::sweep::run_sweep(&spec, &sweep, &out, case, &|line| eprintln!("{line}")).other()?;
+    use shellcrack::sweep::SweepError;
+    let r =
+        shellcrack::sweep::run_sweep(&spec, &sweep, &out, case, &|line| eprintln!("{line}")).map_err(|e| match e {
+            SweepError::Input(m) => Failure::Input(m),
+            SweepError::Other(m) => Failure::Other(m),
+        })?;
     println!(
         "{}: {} cases run, {} already done, in {:.1} s; {}",
         sweep.display(),

@@ -117,6 +117,24 @@ pub struct SweepRun {
 /// Runs every case not yet finished (in parallel), then writes `<out>/sweep.csv`. Returns the
 /// number of cases run now and skipped. `progress` gets one line per case.
 ///
+/// Why a sweep could not run: bad input (a case out of range, a case's scene refused) before
+/// anything ran, or a failure while running or writing.
+#[derive(Clone, Debug, PartialEq)]
+pub enum SweepError {
+    /// bad input: nothing was run
+    Input(String),
+    /// a case could not be built or written, or the table could not be written
+    Other(String),
+}
+
+impl std::fmt::Display for SweepError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            SweepError::Input(m) | SweepError::Other(m) => f.write_str(m),
+        }
+    }
+}
+
 /// With `only = Some(n)` it runs case `n` alone (for one task of a job array) and leaves
 /// `sweep.csv` to [`combine`], since other tasks may be writing beside it.
 pub fn run_sweep(
@@ -125,20 +143,20 @@ pub fn run_sweep(
     out: &Path,
     only: Option<usize>,
     progress: &(dyn Fn(String) + Sync),
-) -> Result<SweepRun, String> {
+) -> Result<SweepRun, SweepError> {
     let scene = scene_of(spec, sweep_file);
     let mut all = cases(spec);
     if let Some(n) = only {
         if n >= all.len() {
-            return Err(format!(
+            return Err(SweepError::Input(format!(
                 "--case {n}: the sweep has cases 0 to {} (`--list` prints them)",
                 all.len() - 1
-            ));
+            )));
         }
         all = vec![all.swap_remove(n)];
     }
-    validate_cases(spec, sweep_file)?;
-    std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
+    validate_cases(spec, sweep_file).map_err(SweepError::Input)?;
+    std::fs::create_dir_all(out).map_err(|e| SweepError::Other(format!("{}: {e}", out.display())))?;
     let todo: Vec<&Case> = all.iter().filter(|c| finished(&out.join(&c.name)).is_none()).collect();
     let skipped = all.len() - todo.len();
     let n = all.len();
@@ -197,10 +215,10 @@ pub fn run_sweep(
     let mut errors = errors.into_inner().expect("not poisoned");
     errors.sort();
     if only.is_none() {
-        write_table(spec, &all, out)?;
+        write_table(spec, &all, out).map_err(SweepError::Other)?;
     }
     if !errors.is_empty() {
-        return Err(errors.join("\n"));
+        return Err(SweepError::Other(errors.join("\n")));
     }
     progress(format!("{} cases: {} run now, {skipped} already done", n, todo.len()));
     Ok(SweepRun {
