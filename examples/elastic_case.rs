@@ -19,7 +19,9 @@ fn main() {
         "bar" => bar_case(n, safety.unwrap_or(0.3), 1),
         "sphere" => sphere_case(n, method, 1),
         "platens" => sphere_platens_case(n, method, 1),
-        other => Err(format!("unknown case {other}: clamped, simple, bar, sphere or platens")),
+        other => Err(shellcrack::Error::Input(format!(
+            "unknown case {other}: clamped, simple, bar, sphere or platens"
+        ))),
     };
     match r {
         Ok(r) => println!("{r:#?}"),

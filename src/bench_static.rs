@@ -10,6 +10,7 @@
 use crate::app::{HeadlessOptions, run_headless};
 use crate::dem::statics::DirectStats;
 use crate::dem::{Action, Program, StaticSolver, Status, World};
+use crate::error::{Error, Result};
 use crate::scene::{build_scene, load_scene};
 use serde::Serialize;
 use std::path::Path;
@@ -92,7 +93,7 @@ fn timing(w: &mut World) -> SolveTiming {
 
 /// Raises the load of the stages before the crack by a tenth: the platens advance by a tenth
 /// of their advance so far, or the last stretch by a tenth of its strain.
-fn load_step(w: &mut World, actions: &[Action]) -> Result<(), String> {
+fn load_step(w: &mut World, actions: &[Action]) -> Result<()> {
     if !w.platens.is_empty() {
         let t = w.time;
         for p in w.platens.iter_mut() {
@@ -107,7 +108,9 @@ fn load_step(w: &mut World, actions: &[Action]) -> Result<(), String> {
             x[*axis] += 0.1 * strain * (x[*axis] - about);
         }
     } else {
-        return Err("neither platens nor a Stretch stage: no load to raise".into());
+        return Err(Error::Input(
+            "neither platens nor a Stretch stage: no load to raise".into(),
+        ));
     }
     w.compute_forces();
     Ok(())
@@ -121,14 +124,13 @@ pub fn bench_scene(
     solvers: &[StaticSolver],
     growth: f64,
     progress: &dyn Fn(&str),
-) -> Result<Vec<StaticBenchRow>, String> {
+) -> Result<Vec<StaticBenchRow>> {
     let t = Instant::now();
-    let loaded = load_scene(file, set).map_err(|e| e.to_string())?;
-    let built = build_scene(&loaded).map_err(|e| e.to_string())?;
+    let built = build_scene(&load_scene(file, set)?)?;
     let k = built
         .program
         .crack_stage()
-        .ok_or_else(|| format!("{}: not a crack scene (no Crack stage)", file.display()))?;
+        .ok_or_else(|| Error::Input(format!("{}: not a crack scene (no Crack stage)", file.display())))?;
     let actions = built.program.actions[..k].to_vec();
     let mut pre = built.clone();
     pre.program = Program::new(actions.clone(), built.program.damping);
@@ -141,11 +143,11 @@ pub fn bench_scene(
         },
     );
     if run.sim.world.status() != &Status::Running {
-        return Err(format!(
+        return Err(Error::Run(format!(
             "{}: the stages before the crack stopped: {:?}",
             file.display(),
             run.sim.world.status()
-        ));
+        )));
     }
     let preload_s = t.elapsed().as_secs_f64();
     let start = run.sim.world;
@@ -162,7 +164,7 @@ pub fn bench_scene(
         // ordering, and time nothing for Newton-CG.
         w.static_symbolic = None;
         w.static_numeric = None;
-        load_step(&mut w, &actions)?;
+        load_step(&mut w, &actions).map_err(|e| e.context(file.display()))?;
         let equilibrium = timing(&mut w);
         progress(&format!(
             "  {solver:?}: load step in {:.2} s ({} evaluations, {} factorisations)",
@@ -172,7 +174,10 @@ pub fn bench_scene(
         g.statics.solver = solver;
         g.static_symbolic = w.static_symbolic.clone();
         g.static_numeric = None;
-        let crack = g.crack.as_ref().ok_or("no crack")?;
+        let crack = g
+            .crack
+            .as_ref()
+            .ok_or_else(|| Error::Other(format!("{}: the crack stage set no crack", file.display())))?;
         let (a0, area0) = (crack.length, crack.area(crack.length));
         let before = g.elastic_energy() - g.flows.external_work;
         g.set_crack_length(a0 + growth);

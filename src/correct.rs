@@ -8,6 +8,7 @@
 //! relative to the tests file, of displacement [m] and force [N] columns) with
 //! `crack_area_m2` and `crack_area_sd_m2` [m²], from which `G_I0 = ∫F dδ / area`.
 
+use crate::error::{Error, Result};
 use std::collections::HashMap;
 use std::path::Path;
 
@@ -28,19 +29,20 @@ pub struct CurvePoint {
 /// ratio the series with the most elements, series without face contact left out) or of a sweep
 /// folder (every `case-*/summary.json` whose fracture has a finite ratio and a thickness
 /// ratio).
-pub fn read_curves(dir: &Path) -> Result<Vec<CurvePoint>, String> {
+pub fn read_curves(dir: &Path) -> Result<Vec<CurvePoint>> {
     let report = dir.join("fracture_sphere.csv");
     if report.is_file() {
         return read_report_curves(&report);
     }
     let mut out = Vec::new();
-    let entries = std::fs::read_dir(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    let entries = std::fs::read_dir(dir).map_err(Error::read(dir))?;
     for e in entries.flatten() {
         let p = e.path().join("summary.json");
         let Ok(text) = std::fs::read_to_string(&p) else {
             continue;
         };
-        let v: serde_json::Value = serde_json::from_str(&text).map_err(|e| format!("{}: {e}", p.display()))?;
+        let v: serde_json::Value =
+            serde_json::from_str(&text).map_err(|e| Error::Input(format!("{}: {e}", p.display())))?;
         let f = &v["fracture"];
         let (Some(rt), Some(s), Some(cr), Some(r)) = (
             f["thickness_ratio"].as_f64(),
@@ -60,24 +62,24 @@ pub fn read_curves(dir: &Path) -> Result<Vec<CurvePoint>, String> {
         }
     }
     if out.is_empty() {
-        return Err(format!(
+        return Err(Error::Input(format!(
             "{}: no completed crack runs with a ratio and a thickness ratio (case-*/summary.json from `shellcrack sweep` on a sphere crack scene)",
             dir.display()
-        ));
+        )));
     }
     Ok(out)
 }
 
 /// The rows of a `report fracture` sphere CSV with a thickness ratio and a finite ratio.
-fn read_report_curves(path: &Path) -> Result<Vec<CurvePoint>, String> {
-    let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+fn read_report_curves(path: &Path) -> Result<Vec<CurvePoint>> {
+    let text = std::fs::read_to_string(path).map_err(Error::read(path))?;
     let mut lines = text.lines();
     let header: Vec<&str> = lines.next().unwrap_or_default().split(',').collect();
     let column = |name: &str| {
         header
             .iter()
             .position(|h| *h == name)
-            .ok_or_else(|| format!("{}: no column {name}", path.display()))
+            .ok_or_else(|| Error::Input(format!("{}: no column {name}", path.display())))
     };
     let (rt, s, cr, r) = (
         column("thickness_ratio_1")?,
@@ -90,13 +92,13 @@ fn read_report_curves(path: &Path) -> Result<Vec<CurvePoint>, String> {
     let mut rows: Vec<(String, f64, CurvePoint)> = Vec::new();
     for (n, line) in lines.enumerate() {
         let cells: Vec<&str> = line.split(',').collect();
-        let num = |k: usize| -> Result<Option<f64>, String> {
+        let num = |k: usize| -> Result<Option<f64>> {
             match cells.get(k).map(|c| c.trim()) {
                 None | Some("") => Ok(None),
                 Some(c) => c
                     .parse()
                     .map(Some)
-                    .map_err(|_| format!("{}:{}: not a number: {c}", path.display(), n + 2)),
+                    .map_err(|_| Error::Input(format!("{}:{}: not a number: {c}", path.display(), n + 2))),
             }
         };
         let name = series.and_then(|k| cells.get(k)).map_or("", |c| c.trim()).to_string();
@@ -131,17 +133,17 @@ fn read_report_curves(path: &Path) -> Result<Vec<CurvePoint>, String> {
         .map(|r| r.2)
         .collect();
     if out.is_empty() {
-        return Err(format!(
+        return Err(Error::Input(format!(
             "{}: no rows with a thickness ratio and a ratio",
             path.display()
-        ));
+        )));
     }
     Ok(out)
 }
 
 /// The points of the curve of thickness ratio `rt` (within 0.5 %), by speed; an error names
 /// the simulated thickness ratios when there is no such curve (two speeds or more).
-fn curve_of(curves: &[CurvePoint], rt: f64) -> Result<Vec<CurvePoint>, String> {
+fn curve_of(curves: &[CurvePoint], rt: f64) -> Result<Vec<CurvePoint>> {
     let mut pts: Vec<CurvePoint> = curves
         .iter()
         .filter(|p| (p.thickness_ratio - rt).abs() <= 5e-3 * rt)
@@ -152,30 +154,30 @@ fn curve_of(curves: &[CurvePoint], rt: f64) -> Result<Vec<CurvePoint>, String> {
         v.sort_by(f64::total_cmp);
         v.dedup_by(|a, b| (*a - *b).abs() <= 5e-3 * *b);
         let known: Vec<String> = v.iter().map(|x| format!("{x:.4}")).collect();
-        return Err(format!(
+        return Err(Error::Input(format!(
             "no simulated curve (two speeds or more) for thickness ratio {rt}; the curves have {}",
             known.join(", ")
-        ));
+        )));
     }
     pts.sort_by(|a, b| a.speed_over_c_r.total_cmp(&b.speed_over_c_r));
     Ok(pts)
 }
 
 /// The mean c_R [m/s] of the curve of thickness ratio `rt`.
-pub fn curve_c_r(curves: &[CurvePoint], rt: f64) -> Result<f64, String> {
+pub fn curve_c_r(curves: &[CurvePoint], rt: f64) -> Result<f64> {
     let pts = curve_of(curves, rt)?;
     Ok(pts.iter().map(|p| p.c_r).sum::<f64>() / pts.len() as f64)
 }
 
 /// The ratio and its slope d(ratio)/d(v/c_R) at `s` on the curve of thickness ratio `rt`.
 /// Errors for an unknown thickness ratio or a speed outside the simulated range.
-pub fn interpolate(curves: &[CurvePoint], rt: f64, s: f64) -> Result<(f64, f64), String> {
+pub fn interpolate(curves: &[CurvePoint], rt: f64, s: f64) -> Result<(f64, f64)> {
     let pts = curve_of(curves, rt)?;
     let (lo, hi) = (pts[0].speed_over_c_r, pts[pts.len() - 1].speed_over_c_r);
     if !(lo..=hi).contains(&s) {
-        return Err(format!(
+        return Err(Error::Input(format!(
             "speed v/c_R = {s:.4} lies outside the simulated range [{lo:.4}, {hi:.4}] for thickness ratio {rt}: refusing to extrapolate"
-        ));
+        )));
     }
     let k = pts.partition_point(|p| p.speed_over_c_r < s).clamp(1, pts.len() - 1);
     let (a, b) = (pts[k - 1], pts[k]);
@@ -185,8 +187,8 @@ pub fn interpolate(curves: &[CurvePoint], rt: f64, s: f64) -> Result<(f64, f64),
 
 /// `∫F dδ` by the trapezoid rule over a force–displacement file (two numeric columns,
 /// displacement [m] then force [N]; a header line and `#` comments are skipped) [J].
-pub fn work_from_file(path: &Path) -> Result<f64, String> {
-    let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+pub fn work_from_file(path: &Path) -> Result<f64> {
+    let text = std::fs::read_to_string(path).map_err(Error::read(path))?;
     let mut pts: Vec<(f64, f64)> = Vec::new();
     for (n, line) in text.lines().enumerate() {
         let data = line.split('#').next().unwrap_or("").trim();
@@ -202,16 +204,16 @@ pub fn work_from_file(path: &Path) -> Result<f64, String> {
             Ok(v) if v.len() >= 2 => pts.push((v[0], v[1])),
             _ if n == 0 => {} // header
             _ => {
-                return Err(format!(
+                return Err(Error::Input(format!(
                     "{}:{}: expected displacement [m] and force [N]",
                     path.display(),
                     n + 1
-                ));
+                )));
             }
         }
     }
     if pts.len() < 2 {
-        return Err(format!("{}: fewer than two points", path.display()));
+        return Err(Error::Input(format!("{}: fewer than two points", path.display())));
     }
     Ok(pts
         .windows(2)
@@ -237,8 +239,8 @@ pub struct Corrected {
 }
 
 /// Corrects every test of `tests` (the tests CSV file) with `curves`.
-pub fn correct(tests: &Path, curves: &[CurvePoint]) -> Result<Vec<Corrected>, String> {
-    let bytes = std::fs::read(tests).map_err(|e| format!("{}: {e}", tests.display()))?;
+pub fn correct(tests: &Path, curves: &[CurvePoint]) -> Result<Vec<Corrected>> {
+    let bytes = std::fs::read(tests).map_err(Error::read(tests))?;
     let mut reader = csv::ReaderBuilder::new()
         .comment(Some(b'#'))
         .trim(csv::Trim::All)
@@ -250,26 +252,27 @@ pub fn correct(tests: &Path, curves: &[CurvePoint]) -> Result<Vec<Corrected>, St
         .map(String::from)
         .collect();
     if cols.iter().all(|c| c.is_empty()) {
-        return Err(format!("{}: empty", tests.display()));
+        return Err(Error::Input(format!("{}: empty", tests.display())));
     }
     if cols.len() == 1 && cols[0].contains(';') {
-        return Err(format!(
+        return Err(Error::Input(format!(
             "{}: the cells are separated by ';', as a spreadsheet with decimal commas writes them: save it with ',' between cells and '.' in numbers",
             tests.display()
-        ));
+        )));
     }
     let mut out = Vec::new();
     for record in reader.records() {
         let record = record.map_err(|e| csv_error(tests, &e))?;
         let line = record.position().map_or(0, |p| p.line());
-        let at = |m: String| format!("{}:{line}: {m}", tests.display());
+        let at = |m: String| Error::Input(format!("{}:{line}: {m}", tests.display()));
+        let within = |e: Error| e.context(format!("{}:{line}", tests.display()));
         let row: HashMap<&str, &str> = cols
             .iter()
             .map(String::as_str)
             .zip(record.iter())
             .filter(|(_, v)| !v.is_empty())
             .collect();
-        let num = |k: &str| -> Result<Option<f64>, String> {
+        let num = |k: &str| -> Result<Option<f64>> {
             row.get(k)
                 .map(|v| {
                     v.parse::<f64>().map_err(|_| {
@@ -283,7 +286,7 @@ pub fn correct(tests: &Path, curves: &[CurvePoint]) -> Result<Vec<Corrected>, St
                 .transpose()
         };
         // Uncertainties are standard deviations: never negative.
-        let sd = |k: &str| -> Result<f64, String> {
+        let sd = |k: &str| -> Result<f64> {
             match num(k)? {
                 Some(v) if v < 0.0 => Err(at(format!("{k} is a standard deviation, so not negative: got {v}"))),
                 v => Ok(v.unwrap_or(0.0)),
@@ -298,7 +301,7 @@ pub fn correct(tests: &Path, curves: &[CurvePoint]) -> Result<Vec<Corrected>, St
         let (s, s_sd) = match (num("speed_over_c_R")?, num("speed_m_s")?) {
             (Some(s), None) => (s, speed_sd),
             (None, Some(v)) => {
-                let c_r = curve_c_r(curves, rt).map_err(at)?;
+                let c_r = curve_c_r(curves, rt).map_err(within)?;
                 (v / c_r, speed_sd / c_r)
             }
             _ => {
@@ -307,12 +310,12 @@ pub fn correct(tests: &Path, curves: &[CurvePoint]) -> Result<Vec<Corrected>, St
                 ));
             }
         };
-        let (ratio, slope) = interpolate(curves, rt, s).map_err(at)?;
+        let (ratio, slope) = interpolate(curves, rt, s).map_err(within)?;
         let g_i0 = match (num("G_I0_J_m2")?, row.get("force_displacement")) {
             (Some(g), None) if g <= 0.0 => return Err(at(format!("G_I0_J_m2 must be positive, got {g}"))),
             (Some(g), None) => (g, sd("G_I0_sd_J_m2")?),
             (None, Some(file)) => {
-                let work = work_from_file(&tests.parent().unwrap_or(Path::new(".")).join(file)).map_err(at)?;
+                let work = work_from_file(&tests.parent().unwrap_or(Path::new(".")).join(file)).map_err(within)?;
                 let area = num("crack_area_m2")?
                     .ok_or_else(|| at("crack_area_m2 is needed with force_displacement".into()))?;
                 if area <= 0.0 {
@@ -346,9 +349,9 @@ pub fn correct(tests: &Path, curves: &[CurvePoint]) -> Result<Vec<Corrected>, St
 }
 
 /// A CSV reading error of `path`, with its line and what it means here.
-fn csv_error(path: &Path, e: &csv::Error) -> String {
+fn csv_error(path: &Path, e: &csv::Error) -> Error {
     let line = e.position().map_or(String::new(), |p| format!(":{}", p.line()));
-    match e.kind() {
+    Error::Input(match e.kind() {
         csv::ErrorKind::UnequalLengths { expected_len, len, .. } => format!(
             "{}{line}: {len} cells where the header has {expected_len}{}",
             path.display(),
@@ -359,7 +362,7 @@ fn csv_error(path: &Path, e: &csv::Error) -> String {
             }
         ),
         _ => format!("{}{line}: {e}", path.display()),
-    }
+    })
 }
 
 /// Header of the corrected table; units after the last underscore.
@@ -423,7 +426,12 @@ mod tests {
             ]
         );
         std::fs::write(dir.join("fracture_sphere.csv"), "series,speed_over_c_R_1\n").unwrap();
-        assert!(read_curves(&dir).unwrap_err().contains("no column thickness_ratio_1"));
+        assert!(
+            read_curves(&dir)
+                .unwrap_err()
+                .to_string()
+                .contains("no column thickness_ratio_1")
+        );
         let _ = std::fs::remove_dir_all(&dir);
     }
 
@@ -447,11 +455,13 @@ mod tests {
         assert!(
             interpolate(&curve(), 0.08, 0.6)
                 .unwrap_err()
+                .to_string()
                 .contains("outside the simulated range")
         );
         assert!(
             interpolate(&curve(), 0.043, 0.3)
                 .unwrap_err()
+                .to_string()
                 .contains("no simulated curve")
         );
     }
@@ -490,6 +500,7 @@ mod tests {
         assert!(
             correct(&dir.join("bad.csv"), &curve())
                 .unwrap_err()
+                .to_string()
                 .contains("bad.csv:2: speed v/c_R = 0.9000 lies outside")
         );
         std::fs::remove_dir_all(dir).unwrap();
@@ -521,7 +532,7 @@ mod tests {
                 .unwrap()
                 .starts_with("\"sphere 3, batch B\",0.08,")
         );
-        let err = |name: &str, text: &str| run(name, text).unwrap_err();
+        let err = |name: &str, text: &str| run(name, text).unwrap_err().to_string();
         let header = "name,thickness_ratio,speed_over_c_R,G_I0_J_m2\n";
         let e = err("commas.csv", &format!("{header}a,0,08,0,2,100\n"));
         assert!(

@@ -9,6 +9,7 @@ pub mod bench;
 pub mod bench_static;
 pub mod correct;
 pub mod dem;
+pub mod error;
 pub mod fracture;
 pub mod geometry;
 pub mod material;
@@ -17,3 +18,5 @@ pub mod output;
 pub mod report;
 pub mod scene;
 pub mod sweep;
+
+pub use error::Error;

@@ -245,19 +245,36 @@ impl Failure {
     }
 }
 
-/// `.input()?` and `.other()?`: an error of the library, classified.
-trait Classify<T> {
-    fn input(self) -> Result<T, Failure>;
-    fn other(self) -> Result<T, Failure>;
+/// The library's errors know whose fault they are ([`shellcrack::error::Kind`]): that
+/// decides the exit code.
+impl From<shellcrack::Error> for Failure {
+    fn from(e: shellcrack::Error) -> Self {
+        use shellcrack::error::Kind;
+        let message = e.to_string();
+        match e.kind() {
+            Kind::Input => Failure::Input(message),
+            Kind::Run => Failure::Run(message),
+            Kind::Other => Failure::Other(message),
+        }
+    }
 }
 
-impl<T, E: std::fmt::Display> Classify<T> for Result<T, E> {
-    fn input(self) -> Result<T, Failure> {
-        self.map_err(|e| Failure::Input(e.to_string()))
+impl From<shellcrack::scene::SceneError> for Failure {
+    fn from(e: shellcrack::scene::SceneError) -> Self {
+        shellcrack::Error::from(e).into()
     }
-    fn other(self) -> Result<T, Failure> {
-        self.map_err(|e| Failure::Other(e.to_string()))
+}
+
+impl From<shellcrack::memory::OverLimit> for Failure {
+    fn from(e: shellcrack::memory::OverLimit) -> Self {
+        shellcrack::Error::from(e).into()
     }
+}
+
+/// An output that cannot be written, as a [`Failure`].
+fn unwritable(path: &std::path::Path) -> impl FnOnce(std::io::Error) -> Failure {
+    let f = shellcrack::Error::write(path);
+    move |e| f(e).into()
 }
 
 /// Bad input, as a `Result`.
@@ -328,11 +345,10 @@ impl std::io::Write for RunLogWriter {
 /// Opens the run's log file at `path` and writes what was logged before into it.
 fn open_run_log(path: &std::path::Path) -> Result<(), Failure> {
     use std::io::Write;
-    let mut f =
-        std::fs::File::create(path).map_err(|e| Failure::Other(format!("cannot write {}: {e}", path.display())))?;
+    let mut f = std::fs::File::create(path).map_err(unwritable(path))?;
     let mut log = RUN_LOG.lock().unwrap_or_else(|e| e.into_inner());
     f.write_all(&std::mem::take(&mut log.pending))
-        .map_err(|e| Failure::Other(format!("cannot write {}: {e}", path.display())))?;
+        .map_err(unwritable(path))?;
     log.file = Some(f);
     Ok(())
 }
@@ -441,11 +457,11 @@ fn run(io: SceneIo, threads: Option<usize>) -> Result<(), Failure> {
             .build_global()
             .map_err(|e| Failure::Other(format!("cannot start {t} threads: {e}")))?;
     }
-    let loaded = load_scene(&scene, &set).input()?;
+    let loaded = load_scene(&scene, &set)?;
     warn(&loaded);
     let loaded_warnings = loaded.warnings.len();
-    let built = build_scene(&loaded).input()?;
-    prepare_output_dir(&out, force).other()?;
+    let built = build_scene(&loaded)?;
+    prepare_output_dir(&out, force)?;
     open_run_log(&out.join("run.log"))?;
     for w in &loaded.warnings {
         tracing::info!("warning: {w}");
@@ -454,8 +470,8 @@ fn run(io: SceneIo, threads: Option<usize>) -> Result<(), Failure> {
     let provenance = shellcrack::output::Provenance::now(&scene);
     let resolved = ron::ser::to_string_pretty(&loaded.scene, ron::ser::PrettyConfig::default())
         .map_err(|e| Failure::Other(format!("cannot write the resolved scene: {e}")))?;
-    shellcrack::output::write_atomic(&out.join("scene.ron"), &(resolved + "\n"))
-        .map_err(|e| Failure::Other(format!("cannot write to {}: {e}", out.display())))?;
+    let resolved_file = out.join("scene.ron");
+    shellcrack::output::write_atomic(&resolved_file, &(resolved + "\n")).map_err(unwritable(&resolved_file))?;
     // Ctrl-C or SIGTERM: the run stops at the end of its tick and writes what it has; a second
     // one exits at once.
     let _ = ctrlc::set_handler(|| {
@@ -474,9 +490,7 @@ fn run(io: SceneIo, threads: Option<usize>) -> Result<(), Failure> {
         },
     );
     outcome.summary.provenance = Some(provenance);
-    outcome
-        .write(&out)
-        .map_err(|e| Failure::Other(format!("cannot write results to {}: {e}", out.display())))?;
+    outcome.write(&out).map_err(unwritable(&out))?;
     let s = &outcome.summary;
     for w in s.warnings.iter().skip(loaded_warnings) {
         eprintln!("warning: {w}");
@@ -519,16 +533,16 @@ fn build(io: SceneIo) -> Result<(), Failure> {
         set,
         quiet,
     } = io;
-    let loaded = load_scene(&scene, &set).input()?;
+    let loaded = load_scene(&scene, &set)?;
     warn(&loaded);
-    prepare_output_dir(&out, force).other()?;
+    prepare_output_dir(&out, force)?;
     let bar = if !quiet && std::io::stderr().is_terminal() {
         indicatif::ProgressBar::new(100)
     } else {
         indicatif::ProgressBar::hidden()
     };
     bar.set_message("packing");
-    let report = shellcrack::scene::lattice_report(&loaded, &|f| bar.set_position((f * 100.0) as u64)).input()?;
+    let report = shellcrack::scene::lattice_report(&loaded, &|f| bar.set_position((f * 100.0) as u64))?;
     bar.finish_and_clear();
     std::fs::write(
         out.join("lattice.json"),
@@ -542,7 +556,7 @@ fn build(io: SceneIo) -> Result<(), Failure> {
             &report.geometry.pairs,
         )
     })
-    .map_err(|e| Failure::Other(format!("cannot write to {}: {e}", out.display())))?;
+    .map_err(unwritable(&out))?;
     println!("{}", report.text);
     Ok(())
 }
@@ -556,16 +570,15 @@ fn report(which: ReportKind, out: PathBuf, quick: bool, only: Vec<String>, resum
                 }
                 return Ok(());
             }
-            shellcrack::report::fracture::check_only(&only).input()?;
-            shellcrack::report::report_fracture(&out, quick, &only, resume, &|line| eprintln!("{line}")).other()?;
+            shellcrack::report::fracture::check_only(&only)?;
+            shellcrack::report::report_fracture(&out, quick, &only, resume, &|line| eprintln!("{line}"))?;
             println!("fracture report in {}", out.join("fracture.md").display());
         }
         ReportKind::Elastic => {
             if !only.is_empty() || resume {
                 return bad("--only and --resume are for `report fracture`; `report elastic` runs whole");
             }
-            let (_, failed) =
-                shellcrack::report::elastic::report_elastic(&out, quick, &|line| eprintln!("{line}")).other()?;
+            let (_, failed) = shellcrack::report::elastic::report_elastic(&out, quick, &|line| eprintln!("{line}"))?;
             if !failed.is_empty() {
                 eprintln!(
                     "warning: {} run(s) did not finish; the report lists them and why",
@@ -590,13 +603,13 @@ fn correct(tests: PathBuf, curves: Vec<PathBuf>, out: Option<PathBuf>, force: bo
     }
     let mut points = Vec::new();
     for dir in &curves {
-        points.extend(shellcrack::correct::read_curves(dir).input()?);
+        points.extend(shellcrack::correct::read_curves(dir)?);
     }
-    let rows = shellcrack::correct::correct(&tests, &points).input()?;
+    let rows = shellcrack::correct::correct(&tests, &points)?;
     let csv = shellcrack::correct::to_csv(&rows);
     print!("{csv}");
     if let Some(p) = out {
-        std::fs::write(&p, &csv).map_err(|e| Failure::Other(format!("cannot write {}: {e}", p.display())))?;
+        std::fs::write(&p, &csv).map_err(unwritable(&p))?;
     }
     Ok(())
 }
@@ -609,7 +622,7 @@ fn run_sweep(
     slurm: bool,
     combine: bool,
 ) -> Result<(), Failure> {
-    let spec = shellcrack::sweep::read_sweep(&sweep).input()?;
+    let spec = shellcrack::sweep::read_sweep(&sweep)?;
     let n = shellcrack::sweep::cases(&spec).len();
     if [case.is_some(), list, slurm, combine].iter().filter(|&&b| b).count() > 1 {
         return bad("--case, --list, --slurm and --combine go one at a time");
@@ -630,7 +643,7 @@ fn run_sweep(
         }
     };
     if combine {
-        let failed = shellcrack::sweep::combine(&spec, &out).other()?;
+        let failed = shellcrack::sweep::combine(&spec, &out)?;
         println!(
             "{}: {n} cases gathered in {}",
             sweep.display(),
@@ -639,10 +652,10 @@ fn run_sweep(
         return did_not_complete(failed);
     }
     if slurm {
-        shellcrack::sweep::validate_cases(&spec, &sweep).input()?;
-        std::fs::create_dir_all(&out).other()?;
+        shellcrack::sweep::validate_cases(&spec, &sweep)?;
+        std::fs::create_dir_all(&out).map_err(unwritable(&out))?;
         let path = out.join("sweep.slurm");
-        std::fs::write(&path, shellcrack::sweep::slurm_script(&spec, &sweep, &out)).other()?;
+        std::fs::write(&path, shellcrack::sweep::slurm_script(&spec, &sweep, &out)).map_err(unwritable(&path))?;
         println!(
             "{}: {n} tasks; submit with `sbatch {}`",
             sweep.display(),
@@ -651,12 +664,7 @@ fn run_sweep(
         return Ok(());
     }
     let t = std::time::Instant::now();
-    use shellcrack::sweep::SweepError;
-    let r =
-        shellcrack::sweep::run_sweep(&spec, &sweep, &out, case, &|line| eprintln!("{line}")).map_err(|e| match e {
-            SweepError::Input(m) => Failure::Input(m),
-            SweepError::Other(m) => Failure::Other(m),
-        })?;
+    let r = shellcrack::sweep::run_sweep(&spec, &sweep, &out, case, &|line| eprintln!("{line}"))?;
     println!(
         "{}: {} cases run, {} already done, in {:.1} s; {}",
         sweep.display(),
@@ -673,9 +681,9 @@ fn run_sweep(
 }
 
 fn check(scene: PathBuf, set: Vec<String>) -> Result<(), Failure> {
-    let loaded = load_scene(&scene, &set).input()?;
+    let loaded = load_scene(&scene, &set)?;
     warn(&loaded);
-    let b = build_scene(&loaded).input()?;
+    let b = build_scene(&loaded)?;
     for w in b.warnings.iter().skip(loaded.warnings.len()) {
         eprintln!("warning: {w}");
     }
@@ -725,9 +733,13 @@ fn bench_static(
     };
     let mut rows = Vec::new();
     for file in &scenes {
-        rows.extend(
-            shellcrack::bench_static::bench_scene(file, &set, &solvers, growth, &|line| eprintln!("{line}")).input()?,
-        );
+        rows.extend(shellcrack::bench_static::bench_scene(
+            file,
+            &set,
+            &solvers,
+            growth,
+            &|line| eprintln!("{line}"),
+        )?);
     }
     if json {
         println!("{}", serde_json::to_string_pretty(&rows).expect("serialises"));
@@ -755,7 +767,7 @@ fn bench(elements: usize, steps: u64, json: bool) -> Result<(), Failure> {
 fn calibrate(scene: PathBuf, set: Vec<String>, out: Option<PathBuf>) -> Result<(), Failure> {
     use shellcrack::material::calibration::{cache_dir, cached_table, invert};
     use shellcrack::scene::schema::Material;
-    let loaded = load_scene(&scene, &set).input()?;
+    let loaded = load_scene(&scene, &set)?;
     warn(&loaded);
     let s = &loaded.scene;
     let (young, poisson, density, beam_poisson) = match &s.material {
@@ -827,7 +839,7 @@ fn calibrate(scene: PathBuf, set: Vec<String>, out: Option<PathBuf>) -> Result<(
                     serde_json::to_string_pretty(&json).expect("serialises"),
                 )
             })
-            .map_err(|e| Failure::Other(format!("cannot write {}: {e}", dir.display())))?;
+            .map_err(unwritable(&dir))?;
     }
     Ok(())
 }
@@ -841,8 +853,15 @@ fn view(
     steps_per_frame: Option<u64>,
     look: Look,
 ) -> Result<(), Failure> {
-    let options = shellcrack::app::view::view_options(&look.colour, look.clip.as_deref(), look.beams).input()?;
-    shellcrack::app::view::run_viewer(scene, set, screenshot, frames, steps_per_frame, options).input()
+    let options = shellcrack::app::view::view_options(&look.colour, look.clip.as_deref(), look.beams)?;
+    Ok(shellcrack::app::view::run_viewer(
+        scene,
+        set,
+        screenshot,
+        frames,
+        steps_per_frame,
+        options,
+    )?)
 }
 
 #[cfg(not(feature = "gui"))]

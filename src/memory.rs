@@ -58,20 +58,55 @@ fn show(x: f64) -> String {
     }
 }
 
+/// More memory asked for than the limit allows: what, how much and the limit.
+#[derive(Clone, Debug, PartialEq)]
+pub struct OverLimit {
+    /// what needs the memory
+    pub what: String,
+    /// the estimate [bytes]
+    pub needed: f64,
+    /// the limit [bytes]
+    pub limit: f64,
+    /// where the limit comes from
+    pub origin: &'static str,
+}
+
+impl std::fmt::Display for OverLimit {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "{}: about {} GiB needed; the memory limit is {} GiB ({})",
+            self.what,
+            show(gib(self.needed)),
+            show(gib(self.limit)),
+            self.origin
+        )
+    }
+}
+
+impl std::error::Error for OverLimit {}
+
+impl From<OverLimit> for crate::Error {
+    fn from(e: OverLimit) -> Self {
+        crate::Error::Input(e.to_string())
+    }
+}
+
 /// Refuses `needed` bytes for `what` when they exceed the limit, naming both.
-pub fn check(what: &str, needed: f64) -> Result<(), String> {
+pub fn check(what: &str, needed: f64) -> Result<(), OverLimit> {
     match limit() {
-        Some((l, source)) if needed > l || !needed.is_finite() => Err(format!(
-            "{what}: about {} GiB needed; the memory limit is {} GiB ({source})",
-            show(gib(needed)),
-            show(gib(l))
-        )),
+        Some((l, source)) if needed > l || !needed.is_finite() => Err(OverLimit {
+            what: what.to_string(),
+            needed,
+            limit: l,
+            origin: source,
+        }),
         _ => Ok(()),
     }
 }
 
 /// Refuses a run of about `elements` elements that would not fit in the limit.
-pub fn check_elements(elements: f64) -> Result<(), String> {
+pub fn check_elements(elements: f64) -> Result<(), OverLimit> {
     check(
         &format!(
             "about {elements:.3e} elements ({:.0} KiB each)",
@@ -91,7 +126,7 @@ mod tests {
         assert_eq!(parse_mem_total(text), Some(24554040.0 * 1024.0));
         assert_eq!(parse_mem_total("nothing"), None);
         // 1e12 elements need about 3.7 PiB: more than any limit here.
-        let e = check_elements(1e12).unwrap_err();
+        let e = check_elements(1e12).unwrap_err().to_string();
         assert!(
             e.contains("about 1.000e12 elements (4 KiB each): about 3.815e6 GiB needed"),
             "{e}"

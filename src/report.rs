@@ -51,7 +51,7 @@ pub struct Frame<'a> {
 }
 
 /// Writes a PNG plot (1000×700) with axes, labels and a legend.
-pub fn plot_png(path: &Path, frame: &Frame, series: &[Series]) -> Result<(), String> {
+pub fn plot_png(path: &Path, frame: &Frame, series: &[Series]) -> crate::error::Result<()> {
     let Frame {
         title,
         x_label,
@@ -67,7 +67,7 @@ pub fn plot_png(path: &Path, frame: &Frame, series: &[Series]) -> Result<(), Str
         let _ = plotters::style::register_font("sans-serif", FontStyle::Normal, font);
     });
     let root = BitMapBackend::new(path, (1000, 700)).into_drawing_area();
-    let err = |e: &dyn std::fmt::Display| format!("{}: {e}", path.display());
+    let err = |e: &dyn std::fmt::Display| crate::Error::Other(format!("cannot draw {}: {e}", path.display()));
     root.fill(&WHITE).map_err(|e| err(&e))?;
     let mut chart = ChartBuilder::on(&root)
         .caption(title, ("sans-serif", 26))

@@ -3,6 +3,7 @@
 //! not run again), and a combined `sweep.csv`.
 
 use crate::app::{HeadlessOptions, run_headless};
+use crate::error::{Error, Result};
 use crate::scene::{build_scene, load_scene};
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
@@ -64,15 +65,15 @@ pub fn cases(spec: &SweepSpec) -> Vec<Case> {
 }
 
 /// Reads a sweep file.
-pub fn read_sweep(path: &Path) -> Result<SweepSpec, String> {
-    let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
-    let spec: SweepSpec =
-        ron::from_str(&text).map_err(|e| format!("{}:{}: {}", path.display(), e.span.start.line, e.code))?;
+pub fn read_sweep(path: &Path) -> Result<SweepSpec> {
+    let text = std::fs::read_to_string(path).map_err(Error::read(path))?;
+    let spec: SweepSpec = ron::from_str(&text)
+        .map_err(|e| Error::Input(format!("{}:{}: {}", path.display(), e.span.start.line, e.code)))?;
     if spec.parameters.is_empty() || spec.parameters.iter().any(|(_, v)| v.is_empty()) {
-        return Err(format!(
+        return Err(Error::Input(format!(
             "{}: parameters: give at least one parameter, each with at least one value",
             path.display()
-        ));
+        )));
     }
     Ok(spec)
 }
@@ -83,10 +84,10 @@ fn scene_of(spec: &SweepSpec, sweep_file: &Path) -> std::path::PathBuf {
 }
 
 /// Loads and validates the scene of every case (bad input: the first case that fails, and why).
-pub fn validate_cases(spec: &SweepSpec, sweep_file: &Path) -> Result<(), String> {
+pub fn validate_cases(spec: &SweepSpec, sweep_file: &Path) -> Result<()> {
     let scene = scene_of(spec, sweep_file);
     for c in &cases(spec) {
-        load_scene(&scene, &c.overrides).map_err(|e| format!("{}: {e}", c.name))?;
+        load_scene(&scene, &c.overrides).map_err(|e| Error::from(e).context(&c.name))?;
     }
     Ok(())
 }
@@ -115,26 +116,11 @@ pub struct SweepRun {
 }
 
 /// Runs every case not yet finished (in parallel), then writes `<out>/sweep.csv`. Returns the
-/// number of cases run now and skipped. `progress` gets one line per case.
+/// number of cases run now and skipped. `progress` gets one line per case. Bad input (a case
+/// out of range, a case's scene refused) is found before anything runs; a case that could not
+/// be built or written fails the sweep after the others have run, with the kind of the first
+/// such error.
 ///
-/// Why a sweep could not run: bad input (a case out of range, a case's scene refused) before
-/// anything ran, or a failure while running or writing.
-#[derive(Clone, Debug, PartialEq)]
-pub enum SweepError {
-    /// bad input: nothing was run
-    Input(String),
-    /// a case could not be built or written, or the table could not be written
-    Other(String),
-}
-
-impl std::fmt::Display for SweepError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            SweepError::Input(m) | SweepError::Other(m) => f.write_str(m),
-        }
-    }
-}
-
 /// With `only = Some(n)` it runs case `n` alone (for one task of a job array) and leaves
 /// `sweep.csv` to [`combine`], since other tasks may be writing beside it.
 pub fn run_sweep(
@@ -143,20 +129,20 @@ pub fn run_sweep(
     out: &Path,
     only: Option<usize>,
     progress: &(dyn Fn(String) + Sync),
-) -> Result<SweepRun, SweepError> {
+) -> Result<SweepRun> {
     let scene = scene_of(spec, sweep_file);
     let mut all = cases(spec);
     if let Some(n) = only {
         if n >= all.len() {
-            return Err(SweepError::Input(format!(
+            return Err(Error::Input(format!(
                 "--case {n}: the sweep has cases 0 to {} (`--list` prints them)",
                 all.len() - 1
             )));
         }
         all = vec![all.swap_remove(n)];
     }
-    validate_cases(spec, sweep_file).map_err(SweepError::Input)?;
-    std::fs::create_dir_all(out).map_err(|e| SweepError::Other(format!("{}: {e}", out.display())))?;
+    validate_cases(spec, sweep_file)?;
+    std::fs::create_dir_all(out).map_err(Error::write(out))?;
     let todo: Vec<&Case> = all.iter().filter(|c| finished(&out.join(&c.name)).is_none()).collect();
     let skipped = all.len() - todo.len();
     let n = all.len();
@@ -174,15 +160,15 @@ pub fn run_sweep(
             s.spawn(|| {
                 while let Some(c) = todo.get(next.fetch_add(1, std::sync::atomic::Ordering::Relaxed)) {
                     let dir: PathBuf = out.join(&c.name);
-                    let run = || -> Result<String, String> {
-                        let built = build_scene(&load_scene(&scene, &c.overrides).map_err(|e| e.to_string())?)
-                            .map_err(|e| e.to_string())?;
-                        std::fs::create_dir_all(&dir).map_err(|e| e.to_string())?;
+                    let run = || -> Result<String> {
+                        let built = build_scene(&load_scene(&scene, &c.overrides)?)?;
+                        std::fs::create_dir_all(&dir).map_err(Error::write(&dir))?;
+                        let case_file = dir.join("case.json");
                         std::fs::write(
-                            dir.join("case.json"),
+                            &case_file,
                             serde_json::to_string_pretty(&c.overrides).expect("serialises"),
                         )
-                        .map_err(|e| e.to_string())?;
+                        .map_err(Error::write(&case_file))?;
                         let o = run_headless(
                             built,
                             &HeadlessOptions {
@@ -191,7 +177,7 @@ pub fn run_sweep(
                                 ..Default::default()
                             },
                         );
-                        o.write(&dir).map_err(|e| e.to_string())?;
+                        o.write(&dir).map_err(Error::write(&dir))?;
                         let ratio = o
                             .fracture
                             .as_ref()
@@ -206,19 +192,20 @@ pub fn run_sweep(
                     };
                     match run() {
                         Ok(line) => progress(line),
-                        Err(e) => errors.lock().expect("not poisoned").push(format!("{}: {e}", c.name)),
+                        Err(e) => errors.lock().expect("not poisoned").push(e.context(&c.name)),
                     }
                 }
             });
         }
     });
     let mut errors = errors.into_inner().expect("not poisoned");
-    errors.sort();
+    errors.sort_by_key(|e| e.to_string());
     if only.is_none() {
-        write_table(spec, &all, out).map_err(SweepError::Other)?;
+        write_table(spec, &all, out)?;
     }
-    if !errors.is_empty() {
-        return Err(SweepError::Other(errors.join("\n")));
+    if let Some(first) = errors.first() {
+        let all: Vec<String> = errors.iter().map(|e| e.to_string()).collect();
+        return Err(Error::of_kind(first.kind(), all.join("\n")));
     }
     progress(format!("{} cases: {} run now, {skipped} already done", n, todo.len()));
     Ok(SweepRun {
@@ -242,7 +229,7 @@ fn not_completed(all: &[Case], out: &Path) -> Vec<String> {
 
 /// Writes `out/sweep.csv` from the case folders there (after the tasks of a job array);
 /// returns the cases that did not complete.
-pub fn combine(spec: &SweepSpec, out: &Path) -> Result<Vec<String>, String> {
+pub fn combine(spec: &SweepSpec, out: &Path) -> Result<Vec<String>> {
     let all = cases(spec);
     write_table(spec, &all, out)?;
     Ok(not_completed(&all, out))
@@ -289,7 +276,7 @@ exec {exe} sweep {sweep} --out {out} --case ${{SLURM_ARRAY_TASK_ID}}
 }
 
 /// Writes `sweep.csv`: one row per case with its parameters and the summary's main figures.
-fn write_table(spec: &SweepSpec, all: &[Case], out: &Path) -> Result<(), String> {
+fn write_table(spec: &SweepSpec, all: &[Case], out: &Path) -> Result<()> {
     let path = out.join("sweep.csv");
     let keys = ["speed_over_c_R", "speed_m_s", "G_ID", "G_I0", "ratio"];
     let mut header: Vec<String> = vec!["case".into()];
@@ -313,7 +300,7 @@ fn write_table(spec: &SweepSpec, all: &[Case], out: &Path) -> Result<(), String>
         row.extend(keys.iter().map(|k| num(&s["fracture"][k])));
         row
     });
-    std::fs::write(&path, crate::output::csv_text(&header, rows)).map_err(|e| format!("{}: {e}", path.display()))
+    std::fs::write(&path, crate::output::csv_text(&header, rows)).map_err(Error::write(&path))
 }
 
 #[cfg(test)]

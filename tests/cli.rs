@@ -692,3 +692,41 @@ fn force_removes_the_old_results_and_only_those() {
     );
     let _ = std::fs::remove_dir_all(&out);
 }
+
+#[test]
+fn each_failure_takes_its_exit_code_from_the_kind_of_its_error() {
+    let dir = tmp("kinds");
+    std::fs::create_dir_all(&dir).unwrap();
+    // An input file that is not there: bad input.
+    let o = bin()
+        .arg("correct")
+        .arg(dir.join("no_tests.csv"))
+        .arg("--curves")
+        .arg(dir.join("no_curves"))
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+    assert!(text(&o).contains("no_curves: cannot read"), "{}", text(&o));
+    // A scene that is not what the command needs: bad input.
+    let o = bin()
+        .args(["bench", "--static", "--scene"])
+        .arg(scene("pulled_bar.ron"))
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+    assert!(text(&o).contains("not a crack scene"), "{}", text(&o));
+    // An output folder that cannot be made (a file is in its way): not the input's fault.
+    let file = dir.join("a_file");
+    std::fs::write(&file, "mine").unwrap();
+    let o = bin()
+        .args(["run", "--quiet"])
+        .arg(scene("pulled_bar.ron"))
+        .arg("--out")
+        .arg(file.join("results"))
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(1), "{}", text(&o));
+    assert!(text(&o).contains("cannot write"), "{}", text(&o));
+    assert_eq!(std::fs::read_to_string(&file).unwrap(), "mine");
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -257,14 +257,12 @@ fn no_display() -> Option<String> {
     None
 }
 
-fn load(scene: Option<&Path>, overrides: &[String]) -> Result<(Built, String), String> {
+fn load(scene: Option<&Path>, overrides: &[String]) -> crate::error::Result<(Built, String)> {
     let loaded = match scene {
-        Some(p) => load_scene(p, overrides).map_err(|e| e.to_string())?,
-        None => {
-            parse_scene(DEFAULT_SCENE, Path::new("built-in:crack_demo.ron"), overrides).map_err(|e| e.to_string())?
-        }
+        Some(p) => load_scene(p, overrides)?,
+        None => parse_scene(DEFAULT_SCENE, Path::new("built-in:crack_demo.ron"), overrides)?,
     };
-    let built = build_scene(&loaded).map_err(|e| e.to_string())?;
+    let built = build_scene(&loaded)?;
     let label = scene.map_or_else(|| "built-in: crack_demo".to_string(), |p| p.display().to_string());
     Ok((built, label))
 }
@@ -294,18 +292,26 @@ fn new_simulation(built: &Built, hold_crack: bool, steps_per_tick: Option<u64>) 
 
 /// The starting view options from the command line: colour `displacement`, `velocity` or
 /// `stress`; clipping plane `AXIS:FRACTION` (x, y or z; 0–1 across the box); beams shown.
-pub fn view_options(colour: &str, clip: Option<&str>, beams: bool) -> Result<ViewOptions, String> {
+pub fn view_options(colour: &str, clip: Option<&str>, beams: bool) -> crate::error::Result<ViewOptions> {
+    let bad = |m: String| crate::Error::Input(m);
     let colour_by = match colour {
         "displacement" => ColourBy::Displacement,
         "velocity" => ColourBy::Velocity,
         "stress" => ColourBy::BeamStress,
-        other => return Err(format!("--colour {other}: expected displacement, velocity or stress")),
+        other => {
+            return Err(bad(format!(
+                "--colour {other}: expected displacement, velocity or stress"
+            )));
+        }
     };
     let (clip, clip_axis) = match clip {
         None => (1.0, 1),
         Some(c) => {
-            let bad =
-                || format!("--clip {c}: expected AXIS:FRACTION with AXIS x, y or z and FRACTION in [0, 1], e.g. y:0.5");
+            let bad = || {
+                bad(format!(
+                    "--clip {c}: expected AXIS:FRACTION with AXIS x, y or z and FRACTION in [0, 1], e.g. y:0.5"
+                ))
+            };
             let (axis, f) = c.split_once(':').ok_or_else(bad)?;
             let axis = ["x", "y", "z"].iter().position(|a| *a == axis).ok_or_else(bad)?;
             let f: f32 = f.parse().map_err(|_| bad())?;
@@ -335,9 +341,9 @@ pub fn run_viewer(
     frames: u32,
     steps_per_tick: Option<u64>,
     options: ViewOptions,
-) -> Result<(), String> {
+) -> crate::error::Result<()> {
     if let Some(why) = no_display() {
-        return Err(why);
+        return Err(crate::Error::Input(why));
     }
     let (built, label) = load(scene.as_deref(), &overrides)?;
     let hold_crack = screenshot.is_none();
@@ -842,7 +848,8 @@ fn screenshot_plan(
     }
 }
 
-fn save_recording(sim: &Simulation, state: &SceneState, from: usize) -> Result<String, String> {
+fn save_recording(sim: &Simulation, state: &SceneState, from: usize) -> crate::error::Result<String> {
+    use crate::Error;
     let stamp = std::time::SystemTime::now()
         .duration_since(std::time::UNIX_EPOCH)
         .map_or(0, |d| d.as_secs());
@@ -854,11 +861,13 @@ fn save_recording(sim: &Simulation, state: &SceneState, from: usize) -> Result<S
             &state.built.name
         }
     ));
-    std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    std::fs::create_dir_all(&dir).map_err(Error::write(&dir))?;
     let rows = &sim.rows[from.min(sim.rows.len())..];
-    write_energies(&dir.join("energies.csv"), rows).map_err(|e| e.to_string())?;
+    let energies = dir.join("energies.csv");
+    write_energies(&energies, rows).map_err(Error::write(&energies))?;
     let summary: Summary = super::headless::summarise(&state.built.name, sim);
-    write_summary(&dir.join("summary.json"), &summary).map_err(|e| e.to_string())?;
+    let file = dir.join("summary.json");
+    write_summary(&file, &summary).map_err(Error::write(&file))?;
     Ok(dir.display().to_string())
 }
 

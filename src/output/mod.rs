@@ -286,26 +286,26 @@ pub fn write_summary(path: &Path, s: &Summary) -> std::io::Result<()> {
 
 /// Prepares an output folder: refuses a non-empty existing one unless `force`, which removes
 /// this program's own files from it (a user's other files stay).
-pub fn prepare_output_dir(dir: &Path, force: bool) -> Result<(), String> {
+/// Every failure is an output-folder problem ([`crate::Error::Other`] or `Write`: exit 1),
+/// not bad input.
+pub fn prepare_output_dir(dir: &Path, force: bool) -> crate::error::Result<()> {
+    use crate::Error;
     if dir.exists() {
         if !dir.is_dir() {
-            return Err(format!("{} exists and is not a directory", dir.display()));
+            return Err(Error::Other(format!("{} exists and is not a directory", dir.display())));
         }
-        let non_empty = std::fs::read_dir(dir)
-            .map_err(|e| format!("{}: {e}", dir.display()))?
-            .next()
-            .is_some();
+        let non_empty = std::fs::read_dir(dir).map_err(Error::write(dir))?.next().is_some();
         if non_empty && !force {
-            return Err(format!(
+            return Err(Error::Other(format!(
                 "output directory {} already exists and is not empty; pass --force to overwrite it",
                 dir.display()
-            ));
+            )));
         }
         if force {
-            remove_own_files(dir).map_err(|e| format!("{}: cannot remove the old results: {e}", dir.display()))?;
+            remove_own_files(dir).map_err(Error::write(dir))?;
         }
     }
-    std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))
+    std::fs::create_dir_all(dir).map_err(Error::write(dir))
 }
 
 #[cfg(test)]

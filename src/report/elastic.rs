@@ -7,6 +7,7 @@
 //! (`measured_material`), so the analytic values use the moduli the lattice really has.
 
 use crate::dem::{Motion, World};
+use crate::error::{Error, Result};
 use crate::report::{Frame, Series, Style, plot_png};
 use crate::scene::build::{MaterialReport, beam_material, measured_material, packing_recipe};
 use crate::scene::schema::{DomainSpec, Geometry, GroupMotion, Scene, Shell};
@@ -154,14 +155,14 @@ pub fn reissner_pole_stiffness(young: f64, nu: f64, e: f64, r_m: f64) -> f64 {
 
 /// A validation scene with `overrides`, built, with the lattice's measured moduli (tension
 /// tests on its packing recipe) and the scene itself.
-fn build(scene: (&str, &str), overrides: &[String]) -> Result<(World, MaterialReport, Scene), String> {
-    let loaded = parse_scene(scene.1, Path::new(scene.0), overrides).map_err(|e| e.to_string())?;
+fn build(scene: (&str, &str), overrides: &[String]) -> Result<(World, MaterialReport, Scene)> {
+    let loaded = parse_scene(scene.1, Path::new(scene.0), overrides)?;
     // The beams as the scene gives them, or as its calibration makes them; then the moduli of
     // the lattice at those beams by tension tests (not the calibration's interpolation).
-    let (beams, _) = beam_material(&loaded).map_err(|e| e.to_string())?;
+    let (beams, _) = beam_material(&loaded)?;
     let recipe = packing_recipe(&loaded.scene, beams.poisson)
-        .ok_or_else(|| format!("{}: the validations use a packing", scene.0))?;
-    let built = build_scene(&loaded).map_err(|e| e.to_string())?;
+        .ok_or_else(|| Error::Other(format!("{}: the validations use a packing", scene.0)))?;
+    let built = build_scene(&loaded)?;
     let mat = measured_material(&recipe, &beams, loaded.scene.material.density());
     Ok((built.world, mat, loaded.scene))
 }
@@ -175,32 +176,35 @@ fn resolution(n: f64, safety: f64) -> Vec<String> {
 }
 
 /// The scene's packed domain.
-fn domain(s: &Scene) -> Result<DomainSpec, String> {
+fn domain(s: &Scene) -> Result<DomainSpec> {
     match &s.geometry {
         Geometry::Packing { domain, .. } => Ok(domain.clone()),
-        _ => Err("the validations use a packing".into()),
+        _ => Err(Error::Other("the validations use a packing".into())),
     }
 }
 
 /// Brings `w` to equilibrium by `method`; returns (steps or evaluations, dt) or an error.
 /// Relaxation runs at damping `rate` [1/s] until `World::residual` is below `relax_tol` (the
 /// largest free force over the largest held reaction, or in newtons when nothing is held).
-fn equilibrate(w: &mut World, method: Method, rate: f64, relax_tol: f64) -> Result<(u64, Option<f64>), String> {
+fn equilibrate(w: &mut World, method: Method, rate: f64, relax_tol: f64) -> Result<(u64, Option<f64>)> {
     match method {
         Method::Static => {
             let s = w.solve_static(STATIC_TOL, 200_000);
             if !s.converged && s.residual > 1e-5 {
-                return Err(format!("static solve stopped at residual {:.1e}", s.residual));
+                return Err(Error::Run(format!(
+                    "static solve stopped at residual {:.1e}",
+                    s.residual
+                )));
             }
             Ok((s.evaluations as u64, None))
         }
         Method::Relax(_) => {
             let r = w.relax(rate, relax_tol, 2_000_000);
             if !r.converged {
-                return Err(format!(
+                return Err(Error::Run(format!(
                     "relaxation stopped at residual {:.1e} after {} steps",
                     r.residual, r.steps
-                ));
+                )));
             }
             Ok((r.steps, Some(w.dt)))
         }
@@ -219,20 +223,18 @@ fn method_parts(method: Method) -> (&'static str, Option<f64>, f64) {
 /// pushed down by 1 µm and held in z, the plate starts from the Kirchhoff shape and reaches
 /// equilibrium; the stiffness is their reaction over 1 µm, against Kirchhoff's with Mindlin's
 /// shear deflection added (about 2 % at h/a = 0.05).
-pub fn plate_case(support: Support, n: f64, method: Method, seed: u64) -> Result<CaseResult, String> {
+pub fn plate_case(support: Support, n: f64, method: Method, seed: u64) -> Result<CaseResult> {
     let t0 = Instant::now();
     let (name, safety, s) = method_parts(method);
     let mut overrides = resolution(n, s);
     overrides.push(format!("geometry.seed={seed}"));
-    let scene = parse_scene(PLATE_SCENE.1, Path::new(PLATE_SCENE.0), &overrides)
-        .map_err(|e| e.to_string())?
-        .scene;
+    let scene = parse_scene(PLATE_SCENE.1, Path::new(PLATE_SCENE.0), &overrides)?.scene;
     let DomainSpec::Disc {
         radius: a,
         thickness: h,
     } = domain(&scene)?
     else {
-        return Err(format!("{}: the plate case needs a Disc", PLATE_SCENE.0));
+        return Err(Error::Other(format!("{}: the plate case needs a Disc", PLATE_SCENE.0)));
     };
     let clamped = support == Support::Clamped;
     // A clamp is a held annulus h wide outside r = a (holding one ring of elements would
@@ -326,15 +328,15 @@ pub fn crossing_time(t: &[f64], v: &[f64], level: f64) -> Option<f64> {
 /// Young's modulus of a bar along x from a static tension of the lattice `w` itself [Pa]: a
 /// strain of 1e-4, the ends (within `grip` of x = 0 and x = `length`) in sliding grips, the
 /// far grip's reaction over the cross-section `area` [m²].
-pub fn axial_modulus(w: &World, length: f64, grip: f64, area: f64) -> Result<f64, String> {
+pub fn axial_modulus(w: &World, length: f64, grip: f64, area: f64) -> Result<f64> {
     let mut w = w.clone();
     let strain = 1e-4;
     let (s, f) = crate::material::calibration::pull(&mut w, 0, length, grip, strain);
     if !s.converged && s.residual > 1e-6 {
-        return Err(format!(
+        return Err(Error::Run(format!(
             "the bar's tension solve stopped at residual {:.1e}",
             s.residual
-        ));
+        )));
     }
     Ok(f / area / strain)
 }
@@ -345,23 +347,24 @@ pub fn axial_modulus(w: &World, length: f64, grip: f64, area: f64) -> Result<f64
 /// times the stations' mean axial velocity reaches half the step; against `√(E/ρ)`, and against
 /// `√(E_bar/ρ)` with the bar's own static modulus, which separates the dynamics from the
 /// softness of a thin lattice.
-pub fn bar_case(n: f64, safety: f64, seed: u64) -> Result<CaseResult, String> {
+pub fn bar_case(n: f64, safety: f64, seed: u64) -> Result<CaseResult> {
     let t0 = Instant::now();
     let mut overrides = resolution(n, safety);
     overrides.push(format!("geometry.seed={seed}"));
-    let scene = parse_scene(BAR_SCENE.1, Path::new(BAR_SCENE.0), &overrides)
-        .map_err(|e| e.to_string())?
-        .scene;
+    let scene = parse_scene(BAR_SCENE.1, Path::new(BAR_SCENE.0), &overrides)?.scene;
     let DomainSpec::Box { size: [l, b, _], .. } = domain(&scene)? else {
-        return Err(format!("{}: the bar case needs a Box", BAR_SCENE.0));
+        return Err(Error::Other(format!("{}: the bar case needs a Box", BAR_SCENE.0)));
     };
     let GroupMotion::Velocity([v0, _, _]) = scene
         .groups
         .first()
         .map(|g| g.motion.clone())
-        .ok_or_else(|| format!("{}: the driven end is its first group", BAR_SCENE.0))?
+        .ok_or_else(|| Error::Other(format!("{}: the driven end is its first group", BAR_SCENE.0)))?
     else {
-        return Err(format!("{}: the driven end moves at a velocity", BAR_SCENE.0));
+        return Err(Error::Other(format!(
+            "{}: the driven end moves at a velocity",
+            BAR_SCENE.0
+        )));
     };
     let rbar = b / (2.0 * n);
     // The driven end: one layer of elements.
@@ -381,7 +384,7 @@ pub fn bar_case(n: f64, safety: f64, seed: u64) -> Result<CaseResult, String> {
         })
         .collect();
     if members.iter().any(|m| m.is_empty()) {
-        return Err("a bar station holds no element".into());
+        return Err(Error::Run("a bar station holds no element".into()));
     }
     // Until the front has passed the far station (its first crossing comes before the
     // reflection from the free end, which returns there at 1.5 L / c), at most 4 L / c_bar.
@@ -397,7 +400,10 @@ pub fn bar_case(n: f64, safety: f64, seed: u64) -> Result<CaseResult, String> {
         }
     }
     let (Some(t1), Some(t2)) = (crossed[0], crossed[1]) else {
-        return Err(format!("the front did not reach the stations by {:.3e} s", w.time));
+        return Err(Error::Run(format!(
+            "the front did not reach the stations by {:.3e} s",
+            w.time
+        )));
     };
     let dem = (stations[1] - stations[0]) / (t2 - t1);
     let solved = Solved {
@@ -418,16 +424,16 @@ pub fn bar_case(n: f64, safety: f64, seed: u64) -> Result<CaseResult, String> {
 }
 
 /// Outer radius [m] and Rt = e / r_m [-] of the validation sphere.
-fn sphere_of(s: &Scene) -> Result<(f64, f64), String> {
+fn sphere_of(s: &Scene) -> Result<(f64, f64)> {
     match domain(s)? {
         DomainSpec::HollowSphere {
             outer_radius,
             shell: Shell::Ratio(rt),
         } => Ok((outer_radius, rt)),
-        _ => Err(format!(
+        _ => Err(Error::Run(format!(
             "{}: the sphere case needs a HollowSphere with shell: Ratio(..)",
             SPHERE_SCENE.0
-        )),
+        ))),
     }
 }
 
@@ -452,7 +458,7 @@ pub fn shell_shear_ratio(young: f64, nu: f64, e: f64, r_m: f64, c: f64) -> f64 {
 /// moved 0.5 µm towards the centre and held along the axis; after equilibrium the stiffness
 /// is the caps' reaction over the 1 µm approach, against Reissner's two poles in series,
 /// `K_pole / 2` (the load spread over the same patch radius e/2 as the plate's).
-pub fn sphere_case(n: f64, method: Method, seed: u64) -> Result<CaseResult, String> {
+pub fn sphere_case(n: f64, method: Method, seed: u64) -> Result<CaseResult> {
     let t0 = Instant::now();
     let (name, safety, s) = method_parts(method);
     let mut overrides = resolution(n, s);
@@ -475,7 +481,7 @@ pub fn sphere_case(n: f64, method: Method, seed: u64) -> Result<CaseResult, Stri
         }
     }
     if top.is_empty() {
-        return Err("no element at the pole".into());
+        return Err(Error::Run("no element at the pole".into()));
     }
     w.refresh_motions();
     w.compute_forces();
@@ -507,7 +513,7 @@ pub fn sphere_case(n: f64, method: Method, seed: u64) -> Result<CaseResult, Stri
 /// centre and held; after equilibrium the stiffness is the platen force (the readout of
 /// physics.md §5) over their 1 µm approach, against Reissner's two poles in series. Unlike the
 /// caps, this includes the local indentation under the contacts.
-pub fn sphere_platens_case(n: f64, method: Method, seed: u64) -> Result<CaseResult, String> {
+pub fn sphere_platens_case(n: f64, method: Method, seed: u64) -> Result<CaseResult> {
     let t0 = Instant::now();
     let (name, safety, s) = method_parts(method);
     let mut overrides = resolution(n, s);
@@ -515,7 +521,10 @@ pub fn sphere_platens_case(n: f64, method: Method, seed: u64) -> Result<CaseResu
     let (mut w, mat, scene) = build(SPHERE_SCENE, &overrides)?;
     let (r_ext, rt) = sphere_of(&scene)?;
     if w.platens.len() != 2 {
-        return Err(format!("{}: the platen case needs two platens", SPHERE_SCENE.0));
+        return Err(Error::Other(format!(
+            "{}: the platen case needs two platens",
+            SPHERE_SCENE.0
+        )));
     }
     let (young, nu) = (mat.calibrated.young, mat.calibrated.poisson);
     let (r_m, e_wall) = shell_dimensions(r_ext, rt);
@@ -558,7 +567,7 @@ enum Plan {
 }
 
 impl Plan {
-    fn run(self) -> Result<CaseResult, String> {
+    fn run(self) -> Result<CaseResult> {
         match self {
             Plan::Plate(s, n, m) => plate_case(s, n, m, 1),
             Plan::Bar(n, safety) => bar_case(n, safety, 1),
@@ -635,12 +644,8 @@ pub struct Failed {
 
 /// Runs the elastic report and writes `elastic.md`, `elastic.csv` and `elastic.png` into
 /// `dir`; returns the runs that finished and those that did not.
-pub fn report_elastic(
-    dir: &Path,
-    quick: bool,
-    progress: &dyn Fn(&str),
-) -> Result<(Vec<CaseResult>, Vec<Failed>), String> {
-    std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+pub fn report_elastic(dir: &Path, quick: bool, progress: &dyn Fn(&str)) -> Result<(Vec<CaseResult>, Vec<Failed>)> {
+    std::fs::create_dir_all(dir).map_err(Error::write(dir))?;
     let t = Instant::now();
     let plan = plans(quick);
     let (mut done, mut failed) = (Vec::new(), Vec::new());
@@ -661,20 +666,20 @@ pub fn report_elastic(
                 progress(&format!("[{}/{}] {}: failed: {reason}", k + 1, plan.len(), p.label()));
                 failed.push(Failed {
                     label: p.label(),
-                    reason,
+                    reason: reason.to_string(),
                 });
             }
         }
     }
     let total = t.elapsed().as_secs_f64();
     write_csv(&dir.join("elastic.csv"), &done)?;
-    std::fs::write(dir.join("elastic.md"), markdown(&done, &failed, quick, total))
-        .map_err(|e| format!("{}: {e}", dir.display()))?;
+    let md = dir.join("elastic.md");
+    std::fs::write(&md, markdown(&done, &failed, quick, total)).map_err(Error::write(&md))?;
     plot(&dir.join("elastic.png"), &done)?;
     Ok((done, failed))
 }
 
-fn write_csv(path: &Path, rows: &[CaseResult]) -> Result<(), String> {
+fn write_csv(path: &Path, rows: &[CaseResult]) -> Result<()> {
     let header = "case,quantity,through_1,method,safety_1,elements,beams,dt_s,steps,wall_time_s,young_Pa,poisson_1,analytic,dem,error_1,specimen_young_Pa,specimen_error_1";
     let opt = |v: Option<f64>| v.map_or(String::new(), |x| format!("{x:.6e}"));
     let lines = rows.iter().map(|r| {
@@ -699,7 +704,7 @@ fn write_csv(path: &Path, rows: &[CaseResult]) -> Result<(), String> {
         ]
     });
     let csv = crate::output::csv_text(&header.split(',').collect::<Vec<_>>(), lines);
-    std::fs::write(path, csv).map_err(|e| format!("{}: {e}", path.display()))
+    std::fs::write(path, csv).map_err(Error::write(path))
 }
 
 /// What each case compares against, for the Markdown.
@@ -750,7 +755,7 @@ fn markdown(rows: &[CaseResult], failed: &[Failed], quick: bool, total: f64) -> 
         if case == "sphere_rt080" {
             // The embedded scene parses: every case above was built from it.
             let sphere = parse_scene(SPHERE_SCENE.1, Path::new(SPHERE_SCENE.0), &[])
-                .map_err(|e| e.to_string())
+                .map_err(Error::from)
                 .and_then(|l| sphere_of(&l.scene))
                 .expect("the embedded sphere scene");
             let (r_m, e) = shell_dimensions(sphere.0, sphere.1);
@@ -796,7 +801,7 @@ fn markdown(rows: &[CaseResult], failed: &[Failed], quick: bool, total: f64) -> 
 }
 
 /// |error| against wall time, log–log, one line per case and method (points by resolution).
-fn plot(path: &Path, rows: &[CaseResult]) -> Result<(), String> {
+fn plot(path: &Path, rows: &[CaseResult]) -> Result<()> {
     // Ten distinguishable colours (matplotlib's tab10).
     let colours = [
         RGBColor(31, 119, 180),

@@ -17,6 +17,7 @@
 use super::{Frame, Series, Style, plot_png};
 use crate::app::{HeadlessOptions, run_headless};
 use crate::dem::{Action, Program, Status};
+use crate::error::{Error, Result};
 use crate::fracture::reference::{freund_g, plane_strain_equivalent};
 use crate::fracture::{FRACTURE_HEADER, FractureRow, analyse_shared};
 use crate::material::lattice_waves::{MeasuredWave, PLATE, ShellCut, WaveKind, measure, measure_shell_edge};
@@ -190,18 +191,17 @@ fn saved_path(dir: &Path, key: &str) -> std::path::PathBuf {
 }
 
 /// Keeps a finished series for `--resume`.
-fn save_series(dir: &Path, p: &SeriesPlan, s: &SpeedSeries) -> Result<(), String> {
+fn save_series(dir: &Path, p: &SeriesPlan, s: &SpeedSeries) -> Result<()> {
     let path = saved_path(dir, &s.key);
     let saved = SavedSeries {
         plan: plan_text(p),
         series: s.clone(),
         curves: s.curves.clone(),
     };
-    std::fs::create_dir_all(dir.join("series"))
-        .map_err(|e| e.to_string())
-        .and_then(|_| ron::to_string(&saved).map_err(|e| e.to_string()))
-        .and_then(|text| crate::output::write_atomic(&path, &text).map_err(|e| e.to_string()))
-        .map_err(|e| format!("{}: {e}", path.display()))
+    let folder = dir.join("series");
+    std::fs::create_dir_all(&folder).map_err(Error::write(&folder))?;
+    let text = ron::to_string(&saved).map_err(|e| Error::Other(format!("{}: {e}", path.display())))?;
+    crate::output::write_atomic(&path, &text).map_err(Error::write(&path))
 }
 
 /// The series `p` finished earlier in `dir`, if its plan is the same.
@@ -232,7 +232,7 @@ impl SpeedSeries {
 
 /// Runs the plan's scene once up to its crack stage, then its crack stage at each of the
 /// plan's speeds, and one quasi-static growth for all; `progress` gets a line per step.
-pub fn speed_series(plan: &SeriesPlan, progress: &dyn Fn(&str)) -> Result<SpeedSeries, String> {
+pub fn speed_series(plan: &SeriesPlan, progress: &dyn Fn(&str)) -> Result<SpeedSeries> {
     let SeriesPlan {
         ref key,
         ref label,
@@ -245,24 +245,24 @@ pub fn speed_series(plan: &SeriesPlan, progress: &dyn Fn(&str)) -> Result<SpeedS
     } = *plan;
     let t0 = Instant::now();
     let peak_memory_own = crate::bench_static::reset_peak_memory();
-    let loaded = parse_scene(scene, Path::new(file), overrides).map_err(|e| e.to_string())?;
+    let loaded = parse_scene(scene, Path::new(file), overrides)?;
     let plane_strain = matches!(
         loaded.scene.crack.as_ref().map(|c| c.rayleigh),
         Some(crate::scene::schema::RayleighVariant::ThreeD)
     );
-    let built = build_scene(&loaded).map_err(|e| e.to_string())?;
+    let built = build_scene(&loaded)?;
     let setup = built
         .fracture
         .clone()
-        .ok_or_else(|| format!("{file}: not a crack scene"))?;
+        .ok_or_else(|| Error::Run(format!("{file}: not a crack scene")))?;
     let c_r = setup
         .c_r
-        .ok_or_else(|| format!("{file}: the crack speed needs the lattice's c_R"))?;
+        .ok_or_else(|| Error::Run(format!("{file}: the crack speed needs the lattice's c_R")))?;
     let poisson = built.calibration.as_ref().map_or(f64::NAN, |m| m.calibrated.poisson);
     let k = built
         .program
         .crack_stage()
-        .ok_or_else(|| format!("{file}: no Crack stage"))?;
+        .ok_or_else(|| Error::Run(format!("{file}: no Crack stage")))?;
     let Action::Crack { steps: scene_steps } = built.program.actions[k] else {
         unreachable!("crack_stage finds a Crack")
     };
@@ -279,10 +279,10 @@ pub fn speed_series(plan: &SeriesPlan, progress: &dyn Fn(&str)) -> Result<SpeedS
         },
     );
     if pre_run.sim.world.status() != &Status::Running {
-        return Err(format!(
+        return Err(Error::Run(format!(
             "{label}: the stages before the crack stopped: {:?}",
             pre_run.sim.world.status()
-        ));
+        )));
     }
     for line in &pre_run.sim.program.log {
         progress(&format!("{label}: {line}"));
@@ -295,7 +295,10 @@ pub fn speed_series(plan: &SeriesPlan, progress: &dyn Fn(&str)) -> Result<SpeedS
         let t = Instant::now();
         let mut w = loaded_state.clone();
         let speed = v * c_r;
-        let crack = w.crack.as_mut().ok_or("the world has no crack")?;
+        let crack = w
+            .crack
+            .as_mut()
+            .ok_or_else(|| Error::Other("the world has no crack".into()))?;
         crack.speed = speed;
         let steps = match run {
             CrackRun::AsScene => scene_steps,
@@ -313,10 +316,10 @@ pub fn speed_series(plan: &SeriesPlan, progress: &dyn Fn(&str)) -> Result<SpeedS
             },
         );
         if r.sim.world.status() != &Status::Running {
-            return Err(format!(
+            return Err(Error::Run(format!(
                 "{label}, v/c_R = {v}: the crack stage stopped: {:?}",
                 r.sim.world.status()
-            ));
+            )));
         }
         let wall = t.elapsed().as_secs_f64();
         progress(&format!("{label}: v/c_R = {v}: {steps} crack steps in {wall:.1} s"));
@@ -325,7 +328,7 @@ pub fn speed_series(plan: &SeriesPlan, progress: &dyn Fn(&str)) -> Result<SpeedS
     let start = runs
         .first()
         .and_then(|r| r.3.sim.program.crack_start.clone())
-        .ok_or("no crack run")?;
+        .ok_or_else(|| Error::Other("no crack run".into()))?;
     let settings = setup.analysis_settings(setup.static_increments.max(1));
     let ends: Vec<_> = runs.iter().map(|r| (&r.3.sim.world, r.3.sim.rows.as_slice())).collect();
     let (results, statics) = analyse_shared(&start, &ends, &settings, &|done, all| {
@@ -345,11 +348,11 @@ pub fn speed_series(plan: &SeriesPlan, progress: &dyn Fn(&str)) -> Result<SpeedS
             )
         })
         .next()
-        .ok_or_else(|| format!("{label}: no fracture result"))?;
+        .ok_or_else(|| Error::Run(format!("{label}: no fracture result")))?;
     let mut points = Vec::new();
     let mut curves = Vec::new();
     for ((v, steps, wall, r), f) in runs.iter().zip(results) {
-        let f = f.ok_or_else(|| format!("{label}, v/c_R = {v}: no fracture result"))?;
+        let f = f.ok_or_else(|| Error::Run(format!("{label}, v/c_R = {v}: no fracture result")))?;
         curves.push(f.rows.clone());
         let reference = reference.at(*v, poisson, plane_strain);
         progress(&format!(
@@ -687,7 +690,7 @@ pub struct WaveRow {
 /// through and free out of plane at 2 through, and c_R along the cut wall of the Rt = 0.08
 /// crack sphere at 2 through, pulses of width Δ = 0.75 mm and 4Δ (quick: 2 through held and
 /// the shell, width Δ).
-pub fn wave_rows(quick: bool, progress: &dyn Fn(&str)) -> Result<Vec<WaveRow>, String> {
+pub fn wave_rows(quick: bool, progress: &dyn Fn(&str)) -> Result<Vec<WaveRow>> {
     let cases: Vec<(u32, bool)> = if quick {
         vec![(2, true)]
     } else {
@@ -710,12 +713,11 @@ pub fn wave_rows(quick: bool, progress: &dyn Fn(&str)) -> Result<Vec<WaveRow>, S
             "crack=None".into(),
             "stages=[Run(Steps(1))]".into(),
         ];
-        let built = build_scene(&parse_scene(KFIELD_SCENE, Path::new(KFIELD_FILE), &set).map_err(|e| e.to_string())?)
-            .map_err(|e| e.to_string())?;
+        let built = build_scene(&parse_scene(KFIELD_SCENE, Path::new(KFIELD_FILE), &set)?)?;
         let ws = built
             .calibration
             .as_ref()
-            .ok_or("the K-field recipe is calibrated")?
+            .ok_or_else(|| Error::Other("the K-field scene has no packing recipe to calibrate".into()))?
             .wave_speeds;
         for kind in [WaveKind::Dilatational, WaveKind::Shear, WaveKind::Rayleigh] {
             let calibrated = match (kind, held) {
@@ -752,7 +754,7 @@ pub fn wave_rows(quick: bool, progress: &dyn Fn(&str)) -> Result<Vec<WaveRow>, S
 
 /// c_R along the wall of the Rt = 0.08 crack sphere at 2 through: the shell cut in two along
 /// its crack's meridian plane, a pulse at the equator on the cut (`measure_shell_edge`).
-fn shell_wave_rows(widths: &[f64], progress: &dyn Fn(&str)) -> Result<Vec<WaveRow>, String> {
+fn shell_wave_rows(widths: &[f64], progress: &dyn Fn(&str)) -> Result<Vec<WaveRow>> {
     let set: Vec<String> = vec![
         "platens=[]".into(),
         // Never run: the built world is only the lattice, cut along the crack's plane below
@@ -761,16 +763,18 @@ fn shell_wave_rows(widths: &[f64], progress: &dyn Fn(&str)) -> Result<Vec<WaveRo
         "crack.initial_length=0.0".into(),
     ];
     let file = "scenes/sphere_rt080_crack.ron";
-    let built = build_scene(&parse_scene(SPHERE_080, Path::new(file), &set).map_err(|e| e.to_string())?)
-        .map_err(|e| e.to_string())?;
+    let built = build_scene(&parse_scene(SPHERE_080, Path::new(file), &set)?)?;
     let calibrated = built
         .calibration
         .as_ref()
-        .ok_or("the sphere recipe is calibrated")?
+        .ok_or_else(|| Error::Other("the sphere scene has no packing recipe to calibrate".into()))?
         .wave_speeds
         .c_r_plane_stress;
     let mut world = built.world;
-    let crack = world.crack.as_ref().ok_or("the sphere scene has a crack")?;
+    let crack = world
+        .crack
+        .as_ref()
+        .ok_or_else(|| Error::Other("the sphere scene has no crack".into()))?;
     let all = crack.path_length() + crack.release_length;
     let crate::dem::CrackPath::Meridian {
         center,
@@ -779,7 +783,7 @@ fn shell_wave_rows(widths: &[f64], progress: &dyn Fn(&str)) -> Result<Vec<WaveRo
         radius,
     } = crack.path
     else {
-        return Err("the sphere's crack runs along a meridian".into());
+        return Err(Error::Other("the sphere's crack does not run along a meridian".into()));
     };
     world.set_crack_length(all);
     // The equator point on the cut, 90° from the pole the crack starts at; stations towards it.
@@ -1032,13 +1036,7 @@ fn waves_md(rows: &[WaveRow]) -> String {
 /// The ratio against v/c_R of `series`, with Freund's g(v) (ν of the first series, plane
 /// strain) and 1 − v/c_R, or each series' reference table; the legend where the curves are
 /// not.
-fn plot(
-    path: &Path,
-    title: &str,
-    series: &[SpeedSeries],
-    freund: bool,
-    legend_upper_right: bool,
-) -> Result<(), String> {
+fn plot(path: &Path, title: &str, series: &[SpeedSeries], freund: bool, legend_upper_right: bool) -> Result<()> {
     let mut lines = vec![Series {
         name: "1 − v/c_R",
         points: vec![(0.0, 1.0), (1.0, 0.0)],
@@ -1094,7 +1092,7 @@ fn plot(
 /// The spheres' ratio against v/c_R: per thickness ratio, the finest resolution's curve and
 /// the band the resolutions span (its edges, lighter), and the series without face contact
 /// as markers.
-fn plot_spheres(path: &Path, all: &[SpeedSeries]) -> Result<(), String> {
+fn plot_spheres(path: &Path, all: &[SpeedSeries]) -> Result<()> {
     let (without, spheres): (Vec<SpeedSeries>, Vec<SpeedSeries>) =
         all.iter().cloned().partition(|s| s.key.ends_with(WITHOUT_CONTACT));
     let mut lines = Vec::new();
@@ -1280,7 +1278,7 @@ fn speed_error(series: &[SpeedSeries]) -> Vec<ErrorCase> {
     out
 }
 
-fn plot_speed_error(path: &Path, data: &[ErrorCase]) -> Result<(), String> {
+fn plot_speed_error(path: &Path, data: &[ErrorCase]) -> Result<()> {
     let lines: Vec<Series> = data
         .iter()
         .zip(COLOURS.iter().cycle())
@@ -1334,7 +1332,7 @@ pub fn report_fracture(
     only: &[String],
     resume: bool,
     progress: &dyn Fn(&str),
-) -> Result<FractureReport, String> {
+) -> Result<FractureReport> {
     check_only(only)?;
     let keys = series_keys();
     let chosen = |key: &str| {
@@ -1347,7 +1345,7 @@ pub fn report_fracture(
                 }
             })
     };
-    std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    std::fs::create_dir_all(dir).map_err(Error::write(dir))?;
     let t = Instant::now();
     let mut done = FractureReport::default();
     #[derive(Clone, Copy, PartialEq)]
@@ -1413,12 +1411,12 @@ pub fn report_fracture(
 }
 
 /// Refuses an `--only` text that is no series key and in none.
-pub fn check_only(only: &[String]) -> Result<(), String> {
+pub fn check_only(only: &[String]) -> Result<()> {
     let keys = series_keys();
     match only.iter().find(|o| !keys.iter().any(|k| k.contains(o.as_str()))) {
-        Some(o) => Err(format!(
+        Some(o) => Err(Error::Input(format!(
             "--only {o}: no series key contains it (the keys: `report fracture --only list`)"
-        )),
+        ))),
         None => Ok(()),
     }
 }
@@ -1439,8 +1437,8 @@ pub fn series_keys() -> Vec<String> {
 }
 
 /// Writes the report's files for what `r` holds; `partial`: more is still to come.
-fn write_report(dir: &Path, quick: bool, r: &FractureReport, total: f64, partial: bool) -> Result<(), String> {
-    let write = |name: &str, text: String| std::fs::write(dir.join(name), text).map_err(|e| format!("{name}: {e}"));
+fn write_report(dir: &Path, quick: bool, r: &FractureReport, total: f64, partial: bool) -> Result<()> {
+    let write = |name: &str, text: String| std::fs::write(dir.join(name), text).map_err(Error::write(dir.join(name)));
     let mut md = format!(
         "# Fracture report{}{}\n\nEach series runs its scene once up to the crack stage, then the crack stage from that state at every speed (undamped), and grows the same crack quasi-statically once for all speeds to get G_I0 on the same crack lengths. Total {total:.0} s on this machine.\n\n",
         if quick {

@@ -250,7 +250,8 @@ pub fn read_element_file(path: &std::path::Path) -> Result<Arrangement, SceneErr
     if !meta.is_file() {
         return Err(data("not a regular file: an element list is a text file".into()));
     }
-    crate::memory::check(&format!("reading its {} bytes", meta.len()), meta.len() as f64).map_err(data)?;
+    crate::memory::check(&format!("reading its {} bytes", meta.len()), meta.len() as f64)
+        .map_err(|e| data(e.to_string()))?;
     let text = std::fs::read_to_string(path).map_err(io)?;
     let lines = text
         .lines()

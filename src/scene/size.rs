@@ -44,7 +44,7 @@ fn mean_radius(element: &ElementSize, thickness: f64) -> f64 {
 /// Refuses a packing element larger than half its domain's thinnest dimension (no centre can
 /// be placed half a radius inside it: the packing would never finish) and a scene whose
 /// elements would not fit in memory, as (field, message).
-pub fn check_size(s: &Scene) -> Result<(), (String, String)> {
+pub(crate) fn check_size(s: &Scene) -> Result<(), (String, String)> {
     if let Geometry::Packing { domain, element, .. } = &s.geometry {
         let t = domain_of(domain).thickness();
         let r = mean_radius(element, t);

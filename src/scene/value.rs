@@ -7,7 +7,7 @@
 use serde_json::{Map, Value};
 
 /// Parses one RON value.
-pub fn ron_to_json(text: &str) -> Result<Value, String> {
+pub(crate) fn ron_to_json(text: &str) -> Result<Value, String> {
     let mut p = Parser {
         s: text.as_bytes(),
         i: 0,

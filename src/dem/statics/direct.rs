@@ -50,9 +50,31 @@ pub struct Symbolic {
     pub analysis_s: f64,
 }
 
+/// Why the direct solver cannot factorise: the factor does not fit in memory (the
+/// matrix-free solver then takes over), or the matrix is not positive definite (a larger
+/// shift may help), or the analysis failed.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum FactorError {
+    /// the factor or its workspace does not fit
+    #[error("{0}")]
+    Memory(String),
+    /// a non-positive pivot: the tangent has lost stability
+    #[error("{0}")]
+    NotPositiveDefinite(String),
+    /// the ordering or the symbolic analysis failed
+    #[error("{0}")]
+    Analysis(String),
+}
+
+impl From<crate::memory::OverLimit> for FactorError {
+    fn from(e: crate::memory::OverLimit) -> Self {
+        FactorError::Memory(e.to_string())
+    }
+}
+
 impl Symbolic {
     /// Orders and analyses the lower triangle of `t` on `pattern`.
-    pub fn new(pattern: Pattern, t: &Tangent) -> Result<Self, String> {
+    pub fn new(pattern: Pattern, t: &Tangent) -> Result<Self, FactorError> {
         let start = std::time::Instant::now();
         let (col_ptr, row_idx, _) = t.symmetric_lower(&pattern, 0.0, 0.0);
         let n = pattern.dofs;
@@ -62,9 +84,10 @@ impl Symbolic {
         let mut fwd = vec![0u32; ne];
         let mut inv = vec![0u32; ne];
         let req = faer::sparse::linalg::amd::order_scratch::<u32>(ne, pattern.rows.len());
-        let mut mem = MemBuffer::try_new(req).map_err(|_| "out of memory ordering the stiffness matrix".to_string())?;
+        let mut mem = MemBuffer::try_new(req)
+            .map_err(|_| FactorError::Memory("out of memory ordering the stiffness matrix".to_string()))?;
         faer::sparse::linalg::amd::order(&mut fwd, &mut inv, graph, Default::default(), MemStack::new(&mut mem))
-            .map_err(|e| format!("ordering the stiffness matrix: {e:?}"))?;
+            .map_err(|e| FactorError::Analysis(format!("ordering the stiffness matrix: {e:?}")))?;
         // Expand the element order to the elements' free components.
         let mut dof_fwd = Vec::with_capacity(n);
         for &el in &fwd {
@@ -80,7 +103,7 @@ impl Symbolic {
         let sym = SymbolicSparseColMatRef::new_checked(n, n, &col_ptr, None, &row_idx);
         let cholesky =
             factorize_symbolic_cholesky(sym, Side::Lower, SymmetricOrdering::Custom(perm), Default::default())
-                .map_err(|e| format!("symbolic factorisation of the stiffness matrix: {e:?}"))?;
+                .map_err(|e| FactorError::Analysis(format!("symbolic factorisation of the stiffness matrix: {e:?}")))?;
         let factor_entries = cholesky.len_val();
         if tracing::enabled!(tracing::Level::DEBUG) {
             tracing::debug!(
@@ -139,7 +162,7 @@ impl Numeric {
         mu: f64,
         pins: &[usize],
         modes: &[Vec<f64>],
-    ) -> Result<Self, String> {
+    ) -> Result<Self, FactorError> {
         let clock = std::time::Instant::now();
         let p = &symbolic.pattern;
         let (dt, dr) = t.diagonal_scales(p);
@@ -165,18 +188,18 @@ impl Numeric {
         )?;
         let mut values = Vec::new();
         values.try_reserve_exact(symbolic.factor_entries).map_err(|_| {
-            format!(
+            FactorError::Memory(format!(
                 "out of memory: the factor needs {:.1} GiB",
                 symbolic.factor_bytes() as f64 / 1073741824.0
-            )
+            ))
         })?;
         values.resize(symbolic.factor_entries, 0.0);
         let par = Par::rayon(0);
         let req = symbolic
             .cholesky
             .factorize_numeric_llt_scratch::<Fp>(par, Default::default());
-        let mut mem =
-            MemBuffer::try_new(req).map_err(|_| "out of memory factorising the stiffness matrix".to_string())?;
+        let mut mem = MemBuffer::try_new(req)
+            .map_err(|_| FactorError::Memory("out of memory factorising the stiffness matrix".to_string()))?;
         symbolic
             .cholesky
             .factorize_numeric_llt(
@@ -195,10 +218,10 @@ impl Numeric {
                     .perm()
                     .map_or(index, |perm| perm.arrays().0[index] as usize);
                 let a = p.first.partition_point(|&f| f as usize <= dof) - 1;
-                format!(
+                FactorError::NotPositiveDefinite(format!(
                     "the stiffness matrix is not positive definite (pivot {index}: element {a}, its dof {})",
                     dof - p.first[a] as usize
-                )
+                ))
             })?;
         let mut f = Self {
             symbolic: symbolic.clone(),

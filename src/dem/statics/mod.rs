@@ -31,7 +31,7 @@ pub mod tangent;
 use super::elements::Motion;
 use super::integrator::rotate;
 use super::world::World;
-use direct::{Numeric, Symbolic};
+use direct::{FactorError, Numeric, Symbolic};
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
 use std::sync::Arc;
@@ -465,7 +465,7 @@ impl World {
 
     /// The direct solver's symbolic analysis for the free components `free`: the shared one
     /// when it fits, otherwise a new one (then shared by this world and its later copies).
-    fn direct_state(&mut self, free: Vec<FreeMask>, rigid: &[Dofs]) -> Result<DirectState, String> {
+    fn direct_state(&mut self, free: Vec<FreeMask>, rigid: &[Dofs]) -> Result<DirectState, FactorError> {
         let fits = |s: &Symbolic| s.pattern.free == free && s.pattern.beam_block.len() == self.beams.len();
         let symbolic = match &self.static_symbolic {
             Some(s) if fits(s) => s.clone(),
@@ -503,7 +503,7 @@ impl World {
         goal: f64,
         mu: f64,
         factorisations: &mut usize,
-    ) -> Result<Dofs, String> {
+    ) -> Result<Dofs, FactorError> {
         let debug = tracing::enabled!(tracing::Level::DEBUG);
         let clock = std::time::Instant::now();
         let t = Tangent::assemble(self, &st.symbolic.pattern);
@@ -555,7 +555,7 @@ impl World {
         t: &Tangent,
         mu: f64,
         factorisations: &mut usize,
-    ) -> Result<(), String> {
+    ) -> Result<(), FactorError> {
         if st.pins.is_none() {
             let (dt, dr) = t.diagonal_scales(&st.symbolic.pattern);
             st.pins = Some(pin_dofs(&st.symbolic.pattern, &st.modes, dt, dr));
@@ -635,7 +635,7 @@ impl World {
         if self.statics.solver == StaticSolver::Direct && res > tol * scale {
             match self.direct_state(free_bits(&mask), &rigid) {
                 Ok(s) => direct = Some(s),
-                Err(e) => fallback_warning(&e),
+                Err(e) => fallback_warning(&e.to_string()),
             }
         }
         // Levenberg–Marquardt shift μ: 0 is Newton; raised when a step fails to descend (a
@@ -650,7 +650,7 @@ impl World {
             let d = match direct.as_mut() {
                 Some(st) => match self.direct_direction(st, &r, goal, mu, &mut factorisations) {
                     Ok(d) => d,
-                    Err(e) if e.contains("memory") => {
+                    Err(FactorError::Memory(e)) => {
                         // The factor does not fit: the matrix-free solver needs no factor.
                         fallback_warning(&e);
                         direct = None;
