@@ -1,7 +1,7 @@
 //! The `shellcrack` command line: view (default), run, build, calibrate, sweep, correct, report, check, bench.
 
 use clap::{Parser, Subcommand};
-use shellcrack::app::{HeadlessOptions, run_headless};
+use shellcrack::app::{HeadlessOptions, run_headless_from};
 use shellcrack::output::prepare_output_dir;
 use shellcrack::scene::{build_scene, load_scene};
 use std::io::IsTerminal;
@@ -60,13 +60,31 @@ enum Command {
         #[command(flatten)]
         look: Look,
     },
-    /// Run a scene headless and write energies.csv and summary.json.
+    /// Run a scene headless and write energies.csv and summary.json; or continue an
+    /// interrupted run from its checkpoint (--resume).
     Run {
-        #[command(flatten)]
-        io: SceneIo,
+        /// scene file (.ron)
+        #[arg(required_unless_present = "resume")]
+        scene: Option<PathBuf>,
+        /// output directory
+        #[arg(long, required_unless_present = "resume")]
+        out: Option<PathBuf>,
+        /// overwrite a non-empty output directory
+        #[arg(long)]
+        force: bool,
+        /// override a scene field, e.g. --set time_step.safety=0.2 (repeatable)
+        #[arg(long = "set", value_name = "PATH=VALUE")]
+        set: Vec<String>,
+        /// no progress bar
+        #[arg(long)]
+        quiet: bool,
         /// solver threads (default: all cores)
         #[arg(long)]
         threads: Option<usize>,
+        /// continue the run in DIR from its checkpoint (DIR/checkpoint.bin); it ends as the
+        /// run would have ended had it never stopped
+        #[arg(long, value_name = "DIR", conflicts_with_all = ["scene", "out", "force", "set"])]
+        resume: Option<PathBuf>,
     },
     /// Build a scene's geometry only: write lattice.json (statistics) and lattice.vtu (ParaView).
     Build {
@@ -342,10 +360,17 @@ impl std::io::Write for RunLogWriter {
     }
 }
 
-/// Opens the run's log file at `path` and writes what was logged before into it.
-fn open_run_log(path: &std::path::Path) -> Result<(), Failure> {
+/// Opens the run's log file at `path` (after what it holds when `append`) and writes what was
+/// logged before into it.
+fn open_run_log(path: &std::path::Path, append: bool) -> Result<(), Failure> {
     use std::io::Write;
-    let mut f = std::fs::File::create(path).map_err(unwritable(path))?;
+    let mut f = std::fs::OpenOptions::new()
+        .create(true)
+        .write(true)
+        .append(append)
+        .truncate(!append)
+        .open(path)
+        .map_err(unwritable(path))?;
     let mut log = RUN_LOG.lock().unwrap_or_else(|e| e.into_inner());
     f.write_all(&std::mem::take(&mut log.pending))
         .map_err(unwritable(path))?;
@@ -389,7 +414,28 @@ fn dispatch(cli: Cli) -> Result<(), Failure> {
         steps_per_frame: None,
         look: Look::default(),
     }) {
-        Command::Run { io, threads } => run(io, threads),
+        Command::Run {
+            scene,
+            out,
+            force,
+            set,
+            quiet,
+            threads,
+            resume,
+        } => {
+            start_threads(threads)?;
+            match (resume, scene, out) {
+                (Some(dir), ..) => resume_run(dir, quiet),
+                (None, Some(scene), Some(out)) => run(SceneIo {
+                    scene,
+                    out,
+                    force,
+                    set,
+                    quiet,
+                }),
+                _ => bad("run needs a scene and --out, or --resume DIR"),
+            }
+        }
         Command::Build { io } => build(io),
         Command::Calibrate { scene, set, out } => calibrate(scene, set, out),
         Command::Report {
@@ -437,14 +483,18 @@ fn dispatch(cli: Cli) -> Result<(), Failure> {
     }
 }
 
-fn run(io: SceneIo, threads: Option<usize>) -> Result<(), Failure> {
-    let SceneIo {
-        scene,
-        out,
-        force,
-        set,
-        quiet,
-    } = io;
+/// Ctrl-C or SIGTERM: a headless run stops at the end of its tick and writes a checkpoint and
+/// what it has; a second one exits at once.
+fn catch_interrupts() {
+    let _ = ctrlc::set_handler(|| {
+        if shellcrack::app::headless::interrupt() {
+            std::process::exit(130);
+        }
+    });
+}
+
+/// The solver's thread pool: `threads` threads, or one per core.
+fn start_threads(threads: Option<usize>) -> Result<(), Failure> {
     if let Some(t) = threads {
         if t == 0 || t > max_threads() {
             return bad(format!(
@@ -457,12 +507,22 @@ fn run(io: SceneIo, threads: Option<usize>) -> Result<(), Failure> {
             .build_global()
             .map_err(|e| Failure::Other(format!("cannot start {t} threads: {e}")))?;
     }
+    Ok(())
+}
+
+fn run(io: SceneIo) -> Result<(), Failure> {
+    let SceneIo {
+        scene,
+        out,
+        force,
+        set,
+        quiet,
+    } = io;
     let loaded = load_scene(&scene, &set)?;
     warn(&loaded);
-    let loaded_warnings = loaded.warnings.len();
     let built = build_scene(&loaded)?;
     prepare_output_dir(&out, force)?;
-    open_run_log(&out.join("run.log"))?;
+    open_run_log(&out.join("run.log"), false)?;
     for w in &loaded.warnings {
         tracing::info!("warning: {w}");
     }
@@ -471,26 +531,122 @@ fn run(io: SceneIo, threads: Option<usize>) -> Result<(), Failure> {
     let resolved = ron::ser::to_string_pretty(&loaded.scene, ron::ser::PrettyConfig::default())
         .map_err(|e| Failure::Other(format!("cannot write the resolved scene: {e}")))?;
     let resolved_file = out.join("scene.ron");
-    shellcrack::output::write_atomic(&resolved_file, &(resolved + "\n")).map_err(unwritable(&resolved_file))?;
-    // Ctrl-C or SIGTERM: the run stops at the end of its tick and writes what it has; a second
-    // one exits at once.
-    let _ = ctrlc::set_handler(|| {
-        if shellcrack::app::headless::interrupt() {
-            std::process::exit(130);
-        }
-    });
-    let progress = !quiet && std::io::stderr().is_terminal();
-    let mut outcome = run_headless(
+    shellcrack::output::write_atomic(&resolved_file, &(resolved.clone() + "\n")).map_err(unwritable(&resolved_file))?;
+    // Relative paths in the scene (an element file) are relative to it, wherever a resumed
+    // run is started from.
+    let scene_file = std::path::absolute(&scene).unwrap_or_else(|_| scene.clone());
+    let checkpointing = shellcrack::app::Checkpointing {
+        dir: out.clone(),
+        scene_file: scene_file.display().to_string(),
+        scene: resolved,
+    };
+    let label = scene.display().to_string();
+    run_to_end(
         built,
+        None,
+        &label,
+        &out,
+        quiet,
+        checkpointing,
+        provenance,
+        loaded.warnings.len(),
+    )
+}
+
+/// `run --resume DIR`: the scene of DIR's checkpoint built again, and run on from the
+/// checkpoint's state, into DIR.
+fn resume_run(dir: PathBuf, quiet: bool) -> Result<(), Failure> {
+    use shellcrack::app::checkpoint;
+    let path = dir.join(checkpoint::CHECKPOINT_FILE);
+    if !path.is_file() {
+        return bad(format!(
+            "{}: no checkpoint here (a run writes one as its scene's record.checkpoint says, and when interrupted)",
+            path.display()
+        ));
+    }
+    let (header, state) = checkpoint::read(&path)?;
+    let scene_file = PathBuf::from(&header.scene_file);
+    let loaded = shellcrack::scene::parse_scene(&header.scene, &scene_file, &[])?;
+    warn(&loaded);
+    let built = build_scene(&loaded)?;
+    if (built.world.elements.len(), built.world.beams.len()) != (state.world.elements.len(), state.world.beams.len()) {
+        return bad(format!(
+            "{}: its state has {} elements and {} beams, but its scene builds {} and {}: the scene's files changed since",
+            path.display(),
+            state.world.elements.len(),
+            state.world.beams.len(),
+            built.world.elements.len(),
+            built.world.beams.len()
+        ));
+    }
+    open_run_log(&dir.join("run.log"), true)?;
+    let commit = env!("SHELLCRACK_GIT_COMMIT");
+    if header.git_commit != commit {
+        let w = format!(
+            "the checkpoint was written by commit {}, this is {commit}: the run goes on, but may not end bit-identical to one never stopped",
+            header.git_commit
+        );
+        eprintln!("warning: {w}");
+        tracing::warn!("{w}");
+    }
+    let line = format!(
+        "resuming from step {} (t = {:.4e} s) of {}",
+        header.step,
+        header.time,
+        path.display()
+    );
+    tracing::info!("{line}");
+    if !quiet {
+        eprintln!("{line}");
+    }
+    let mut provenance = shellcrack::output::Provenance::now(&scene_file);
+    provenance.resumed_at_step = Some(header.step);
+    let checkpointing = shellcrack::app::Checkpointing {
+        dir: dir.clone(),
+        scene_file: header.scene_file.clone(),
+        scene: header.scene.clone(),
+    };
+    let label = header.scene_file.clone();
+    run_to_end(
+        built,
+        Some(state),
+        &label,
+        &dir,
+        quiet,
+        checkpointing,
+        provenance,
+        loaded.warnings.len(),
+    )
+}
+
+/// Runs `built` (from `resume` when given) into `out`, writes its results and says how it
+/// ended.
+#[allow(clippy::too_many_arguments)]
+fn run_to_end(
+    built: shellcrack::scene::Built,
+    resume: Option<shellcrack::app::checkpoint::SavedState>,
+    label: &str,
+    out: &std::path::Path,
+    quiet: bool,
+    checkpoint: shellcrack::app::Checkpointing,
+    provenance: shellcrack::output::Provenance,
+    loaded_warnings: usize,
+) -> Result<(), Failure> {
+    catch_interrupts();
+    let progress = !quiet && std::io::stderr().is_terminal();
+    let mut outcome = run_headless_from(
+        built,
+        resume,
         &HeadlessOptions {
             progress,
-            vtk_dir: Some(out.clone()),
-            stream_dir: Some(out.clone()),
+            vtk_dir: Some(out.to_path_buf()),
+            stream_dir: Some(out.to_path_buf()),
+            checkpoint: Some(checkpoint),
             ..Default::default()
         },
     );
     outcome.summary.provenance = Some(provenance);
-    outcome.write(&out).map_err(unwritable(&out))?;
+    outcome.write(out).map_err(unwritable(out))?;
     let s = &outcome.summary;
     for w in s.warnings.iter().skip(loaded_warnings) {
         eprintln!("warning: {w}");
@@ -509,8 +665,7 @@ fn run(io: SceneIo, threads: Option<usize>) -> Result<(), Failure> {
         )));
     }
     let done = format!(
-        "{}: {} elements, {} beams, dt = {:.3e} s, {} steps in {:.2} s ({:.3e} beam-steps/s), energy balance error {:.2e}; results in {}",
-        scene.display(),
+        "{label}: {} elements, {} beams, dt = {:.3e} s, {} steps in {:.2} s ({:.3e} beam-steps/s), energy balance error {:.2e}; results in {}",
         s.elements,
         s.beams,
         s.dt,
@@ -664,6 +819,7 @@ fn run_sweep(
         return Ok(());
     }
     let t = std::time::Instant::now();
+    catch_interrupts();
     let r = shellcrack::sweep::run_sweep(&spec, &sweep, &out, case, &|line| eprintln!("{line}"))?;
     println!(
         "{}: {} cases run, {} already done, in {:.1} s; {}",
@@ -677,6 +833,12 @@ fn run_sweep(
             format!("table in {}", out.join("sweep.csv").display())
         }
     );
+    if shellcrack::app::headless::interrupted() {
+        return Err(Failure::Interrupted(format!(
+            "interrupted: the running cases wrote checkpoints, and the same command goes on from them ({} case(s) not completed)",
+            r.failed.len()
+        )));
+    }
     did_not_complete(r.failed)
 }
 

@@ -2,7 +2,8 @@
 //! cases in parallel, one folder per case, resumable (a case with a completed summary.json is
 //! not run again), and a combined `sweep.csv`.
 
-use crate::app::{HeadlessOptions, run_headless};
+use crate::app::checkpoint::{self, CHECKPOINT_FILE, SavedState};
+use crate::app::{Checkpointing, HeadlessOptions, run_headless_from};
 use crate::error::{Error, Result};
 use crate::scene::{build_scene, load_scene};
 use serde::Deserialize;
@@ -92,6 +93,20 @@ pub fn validate_cases(spec: &SweepSpec, sweep_file: &Path) -> Result<()> {
     Ok(())
 }
 
+/// Where a case goes on from: the state of its checkpoint when it has one of the same scene
+/// (an interrupted case), and a note saying so; else the start.
+fn resume_point(dir: &Path, resolved: &str) -> (Option<SavedState>, String) {
+    let path = dir.join(CHECKPOINT_FILE);
+    if !path.is_file() {
+        return (None, String::new());
+    }
+    match checkpoint::read(&path) {
+        Ok((h, state)) if h.scene == resolved => (Some(state), format!(", resumed from step {}", h.step)),
+        Ok(_) => (None, ", run from the start (its checkpoint is of another scene)".into()),
+        Err(e) => (None, format!(", run from the start ({e})")),
+    }
+}
+
 /// A case's summary, if it has one.
 fn summary_of(dir: &Path) -> Option<serde_json::Value> {
     serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).ok()?).ok()
@@ -159,9 +174,13 @@ pub fn run_sweep(
         for _ in 0..workers {
             s.spawn(|| {
                 while let Some(c) = todo.get(next.fetch_add(1, std::sync::atomic::Ordering::Relaxed)) {
+                    if crate::app::headless::interrupted() {
+                        break;
+                    }
                     let dir: PathBuf = out.join(&c.name);
                     let run = || -> Result<String> {
-                        let built = build_scene(&load_scene(&scene, &c.overrides)?)?;
+                        let loaded = load_scene(&scene, &c.overrides)?;
+                        let built = build_scene(&loaded)?;
                         std::fs::create_dir_all(&dir).map_err(Error::write(&dir))?;
                         let case_file = dir.join("case.json");
                         std::fs::write(
@@ -169,11 +188,23 @@ pub fn run_sweep(
                             serde_json::to_string_pretty(&c.overrides).expect("serialises"),
                         )
                         .map_err(Error::write(&case_file))?;
-                        let o = run_headless(
+                        let resolved = ron::ser::to_string_pretty(&loaded.scene, ron::ser::PrettyConfig::default())
+                            .map_err(|e| Error::Other(format!("cannot write the resolved scene: {e}")))?;
+                        let (resume, from) = resume_point(&dir, &resolved);
+                        let o = run_headless_from(
                             built,
+                            resume,
                             &HeadlessOptions {
                                 progress: false,
                                 vtk_dir: Some(dir.clone()),
+                                checkpoint: Some(Checkpointing {
+                                    dir: dir.clone(),
+                                    scene_file: std::path::absolute(&scene)
+                                        .unwrap_or_else(|_| scene.clone())
+                                        .display()
+                                        .to_string(),
+                                    scene: resolved,
+                                }),
                                 ..Default::default()
                             },
                         );
@@ -183,7 +214,7 @@ pub fn run_sweep(
                             .as_ref()
                             .map_or(String::new(), |f| format!(", G_ID/G_I0 = {:.3}", f.ratio));
                         Ok(format!(
-                            "{}: {} ({}) in {:.1} s{ratio}",
+                            "{}: {} ({}) in {:.1} s{ratio}{from}",
                             c.name,
                             o.summary.status,
                             c.values.join(", "),

@@ -730,3 +730,157 @@ fn each_failure_takes_its_exit_code_from_the_kind_of_its_error() {
     assert_eq!(std::fs::read_to_string(&file).unwrap(), "mine");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn an_interrupted_run_resumes_from_its_checkpoint_and_ends_as_if_never_stopped() {
+    let (whole, stopped) = (tmp("whole"), tmp("stopped"));
+    let args = ["--set", "run=Steps(3000)", "--set", "record.every=20"];
+    let o = bin()
+        .args(["run", "--quiet"])
+        .arg(scene("random_box.ron"))
+        .arg("--out")
+        .arg(&whole)
+        .args(args)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", text(&o));
+    assert!(
+        !whole.join("checkpoint.bin").exists(),
+        "a finished run keeps no checkpoint"
+    );
+    let child = bin()
+        .args(["run", "--quiet"])
+        .arg(scene("random_box.ron"))
+        .arg("--out")
+        .arg(&stopped)
+        .args(args)
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let rows = || {
+        std::fs::read_to_string(stopped.join("energies.csv"))
+            .map(|t| t.lines().count())
+            .unwrap_or(0)
+    };
+    let start = std::time::Instant::now();
+    while rows() < 5 {
+        assert!(start.elapsed().as_secs() < 60, "no rows streamed");
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    let kill = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(kill.success());
+    let o = child.wait_with_output().unwrap();
+    assert_eq!(
+        o.status.code(),
+        Some(130),
+        "the run ended before the signal: {}",
+        text(&o)
+    );
+    assert!(text(&o).contains("--resume"), "{}", text(&o));
+    assert!(stopped.join("checkpoint.bin").exists());
+    let o = bin()
+        .args(["run", "--quiet", "--resume"])
+        .arg(&stopped)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", text(&o));
+    let read = |d: &Path, f: &str| std::fs::read_to_string(d.join(f)).unwrap();
+    assert!(
+        read(&whole, "energies.csv") == read(&stopped, "energies.csv"),
+        "the resumed run's energies differ from the whole run's"
+    );
+    let summary: serde_json::Value = serde_json::from_str(&read(&stopped, "summary.json")).unwrap();
+    assert_eq!(summary["status"], "completed");
+    assert_eq!(summary["steps"], 3000);
+    assert!(summary["provenance"]["resumed_at_step"].as_u64().unwrap() > 0);
+    assert!(!stopped.join("checkpoint.bin").exists());
+    assert!(read(&stopped, "run.log").contains("resuming from step"));
+    // Nothing to resume from.
+    let o = bin().args(["run", "--resume"]).arg(&whole).output().unwrap();
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+    assert!(text(&o).contains("no checkpoint here"), "{}", text(&o));
+    let _ = std::fs::remove_dir_all(&whole);
+    let _ = std::fs::remove_dir_all(&stopped);
+}
+
+#[test]
+fn an_interrupted_sweep_resumes_its_cases_from_their_checkpoints() {
+    let dir = tmp("sweep_resume");
+    std::fs::create_dir_all(&dir).unwrap();
+    let box_scene = scene("random_box.ron");
+    std::fs::write(
+        dir.join("sweep.ron"),
+        format!(
+            r#"(scene: "{}", fixed: ["run=Steps(3000)", "record.every=20"], parameters: [("time_step.safety", ["0.3"])])"#,
+            box_scene.display()
+        ),
+    )
+    .unwrap();
+    let out = dir.join("out");
+    let case = out.join("case-000");
+    let child = bin()
+        .arg("sweep")
+        .arg(dir.join("sweep.ron"))
+        .arg("--out")
+        .arg(&out)
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let start = std::time::Instant::now();
+    while !case.join("case.json").exists() {
+        assert!(start.elapsed().as_secs() < 60, "the case did not start");
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    std::thread::sleep(std::time::Duration::from_millis(300));
+    let kill = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(kill.success());
+    let o = child.wait_with_output().unwrap();
+    assert_eq!(o.status.code(), Some(130), "{}", text(&o));
+    assert!(case.join("checkpoint.bin").exists(), "{}", text(&o));
+    let o = bin()
+        .arg("sweep")
+        .arg(dir.join("sweep.ron"))
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", text(&o));
+    assert!(
+        text(&o).contains("case-000: completed") && text(&o).contains("resumed from step"),
+        "{}",
+        text(&o)
+    );
+    // The same case as a run of its own, never stopped.
+    let alone = dir.join("alone");
+    let o = bin()
+        .args(["run", "--quiet"])
+        .arg(&box_scene)
+        .arg("--out")
+        .arg(&alone)
+        .args([
+            "--set",
+            "run=Steps(3000)",
+            "--set",
+            "record.every=20",
+            "--set",
+            "time_step.safety=0.3",
+        ])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", text(&o));
+    let read = |d: &Path| std::fs::read_to_string(d.join("energies.csv")).unwrap();
+    assert!(
+        read(&case) == read(&alone),
+        "the resumed case differs from the run never stopped"
+    );
+    assert!(!case.join("checkpoint.bin").exists());
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -1,11 +1,13 @@
 //! Headless runs: the same ECS app and `SimPlugin` as the visualiser, without window or
 //! renderer, driven by `app.update()` until the scene's step count is reached.
 
+use super::checkpoint::SavedState;
 use super::sim::{SimPlugin, Simulation};
 use crate::dem::Status;
 use crate::fracture::{Fracture, analyse, write_fracture};
 use crate::output::{Summary, write_energies, write_platens, write_summary};
 use crate::scene::Built;
+use crate::scene::schema::CheckpointEvery;
 use bevy::prelude::*;
 use bevy::time::TimeUpdateStrategy;
 use std::path::Path;
@@ -23,6 +25,21 @@ pub struct HeadlessOptions {
     pub skip_quasi_static: bool,
     /// write `energies.csv` (and `platens.csv`) here as the rows are recorded
     pub stream_dir: Option<std::path::PathBuf>,
+    /// write checkpoints (as the scene's `record.checkpoint` says, and when interrupted)
+    pub checkpoint: Option<Checkpointing>,
+    /// stop once this step is reached, as if interrupted (a checkpoint is written there)
+    pub stop_at_step: Option<u64>,
+}
+
+/// Where and of what a run writes its checkpoints.
+#[derive(Clone, Debug, Default)]
+pub struct Checkpointing {
+    /// the output folder (gets `checkpoint.bin`)
+    pub dir: std::path::PathBuf,
+    /// the scene file as given (for the header)
+    pub scene_file: String,
+    /// the resolved scene, RON (for the header)
+    pub scene: String,
 }
 
 /// Set by [`interrupt`]: runs stop at the end of their current tick.
@@ -32,6 +49,11 @@ static INTERRUPTED: AtomicBool = AtomicBool::new(false);
 /// signal handler calls it); returns whether it had been asked already.
 pub fn interrupt() -> bool {
     INTERRUPTED.swap(true, Ordering::SeqCst)
+}
+
+/// Whether [`interrupt`] was called.
+pub fn interrupted() -> bool {
+    INTERRUPTED.load(Ordering::SeqCst)
 }
 
 /// What a headless run produced.
@@ -74,16 +96,29 @@ pub fn headless_app(sim: Simulation) -> App {
 
 /// Runs a built scene to its end in the headless app.
 pub fn run_headless(built: Built, opts: &HeadlessOptions) -> RunOutcome {
+    run_headless_from(built, None, opts)
+}
+
+/// Runs a built scene to its end in the headless app, from the state of a checkpoint of
+/// the same scene when `resume` has one (see [`super::checkpoint`]).
+pub fn run_headless_from(built: Built, resume: Option<SavedState>, opts: &HeadlessOptions) -> RunOutcome {
     let beams = built.world.beams.len().max(1) as u64;
     let total = built.steps;
     let mut sim = Simulation::new(built.world, built.record_every, Some(built.program));
     if let (Some(every), Some(dir)) = (built.vtk_every, &opts.vtk_dir) {
         let mut v = super::sim::VtkRecorder::new(dir.clone(), every);
-        v.frame(&sim.world);
+        if resume.is_none() {
+            v.frame(&sim.world);
+        }
         sim.vtk = Some(v);
     }
+    if let Some(state) = resume {
+        sim.restore(state);
+    }
     // About 2 million beam-steps per tick keeps the progress bar lively at little overhead.
-    sim.playback.steps_per_tick = (2_000_000 / beams).clamp(1, 100_000);
+    let per_tick = (2_000_000 / beams).clamp(1, 100_000);
+    sim.playback.steps_per_tick = per_tick;
+    let mut checkpoints = Checkpoints::new(built.checkpoint, sim.world.step);
     let mut app = headless_app(sim);
     let bar = if opts.progress {
         indicatif::ProgressBar::new(total)
@@ -106,7 +141,16 @@ pub fn run_headless(built: Built, opts: &HeadlessOptions) -> RunOutcome {
         }
     }
     let mut interrupted = false;
+    let mut checkpoint_error = None;
+    let mut checkpoint_step = None;
     loop {
+        // A tick ends where a checkpoint or the stop is due, so that both fall on their step.
+        {
+            let mut sim = app.world_mut().resource_mut::<Simulation>();
+            let step = sim.world.step;
+            let next = checkpoints.next_step().into_iter().chain(opts.stop_at_step).min();
+            sim.playback.steps_per_tick = next.map_or(per_tick, |n| per_tick.min(n.saturating_sub(step).max(1)));
+        }
         app.update();
         let sim = app.world().resource::<Simulation>();
         bar.set_position(sim.world.step);
@@ -119,7 +163,18 @@ pub fn run_headless(built: Built, opts: &HeadlessOptions) -> RunOutcome {
         if sim.finished() {
             break;
         }
-        if INTERRUPTED.load(Ordering::SeqCst) {
+        let stop = INTERRUPTED.load(Ordering::SeqCst) || opts.stop_at_step.is_some_and(|s| sim.world.step >= s);
+        if let Some(c) = &opts.checkpoint
+            && sim.program.at_step_boundary()
+            && (stop || checkpoints.due(sim.world.step))
+        {
+            match super::checkpoint::write(&c.dir, &c.scene_file, &c.scene, sim) {
+                Ok(()) => checkpoint_step = Some(sim.world.step),
+                Err(e) => checkpoint_error = Some(e.to_string()),
+            }
+            checkpoints.written(sim.world.step);
+        }
+        if stop {
             interrupted = true;
             break;
         }
@@ -132,12 +187,28 @@ pub fn run_headless(built: Built, opts: &HeadlessOptions) -> RunOutcome {
     let mut summary = summarise(&built.name, &sim);
     if interrupted {
         summary.status = "interrupted".into();
+        let resume = match (&opts.checkpoint, checkpoint_step) {
+            (Some(c), Some(s)) if s == sim.world.step => {
+                format!("; `shellcrack run --resume {}` continues from it", c.dir.display())
+            }
+            (Some(c), Some(s)) => format!(
+                "; `shellcrack run --resume {}` continues from step {s}, its last checkpoint",
+                c.dir.display()
+            ),
+            _ => String::new(),
+        };
         summary.message = Some(format!(
-            "interrupted at step {} (t = {:.4e} s) of {total}; the results are those up to it",
+            "interrupted at step {} (t = {:.4e} s) of {total}; the results are those up to it{resume}",
             sim.world.step, sim.world.time
         ));
+    } else if let Some(c) = &opts.checkpoint {
+        // A run that ended (completed, or blown up: it would blow up again) needs none.
+        let _ = std::fs::remove_file(c.dir.join(super::checkpoint::CHECKPOINT_FILE));
     }
     summary.warnings = built.warnings.clone();
+    if let Some(e) = checkpoint_error {
+        summary.warnings.push(format!("a checkpoint could not be written: {e}"));
+    }
     if let Some(e) = stream_error {
         summary.warnings.push(format!(
             "energies.csv could not be written as the run went ({e}); it is written at the end"
@@ -177,6 +248,44 @@ pub fn run_headless(built: Built, opts: &HeadlessOptions) -> RunOutcome {
     };
     summary.fracture = fracture.as_ref().map(|f| serde_json::to_value(f).expect("serialises"));
     RunOutcome { sim, summary, fracture }
+}
+
+/// When checkpoints are due: every so many steps or minutes after the last one.
+struct Checkpoints {
+    every: CheckpointEvery,
+    last_step: u64,
+    last_time: std::time::Instant,
+}
+
+impl Checkpoints {
+    fn new(every: CheckpointEvery, step: u64) -> Self {
+        Self {
+            every,
+            last_step: step,
+            last_time: std::time::Instant::now(),
+        }
+    }
+
+    /// The step at which the next one is due, when that is counted in steps.
+    fn next_step(&self) -> Option<u64> {
+        match self.every {
+            CheckpointEvery::Steps(n) => Some(self.last_step + n),
+            _ => None,
+        }
+    }
+
+    fn due(&self, step: u64) -> bool {
+        match self.every {
+            CheckpointEvery::Steps(n) => step >= self.last_step + n,
+            CheckpointEvery::Minutes(m) => self.last_time.elapsed().as_secs_f64() >= 60.0 * m,
+            CheckpointEvery::Never => false,
+        }
+    }
+
+    fn written(&mut self, step: u64) {
+        self.last_step = step;
+        self.last_time = std::time::Instant::now();
+    }
 }
 
 /// The summary of a simulation's state.

@@ -1,6 +1,7 @@
 //! The bevy layer: `SimPlugin` runs the DEM step in `FixedUpdate`, headless or under the
 //! visualiser (feature `gui`).
 
+pub mod checkpoint;
 pub mod headless;
 #[cfg(feature = "gui")]
 pub mod render;
@@ -8,5 +9,5 @@ pub mod sim;
 #[cfg(feature = "gui")]
 pub mod view;
 
-pub use headless::{HeadlessOptions, RunOutcome, run_headless};
+pub use headless::{Checkpointing, HeadlessOptions, RunOutcome, run_headless, run_headless_from};
 pub use sim::{Playback, SimPlugin, Simulation};

@@ -124,6 +124,19 @@ impl Simulation {
             || (self.program.finished() && !self.open_ended)
     }
 
+    /// Takes up the state of a checkpoint (see [`super::checkpoint`]): world, programme,
+    /// rows, ledger tracker, wall time and VTK frames.
+    pub fn restore(&mut self, s: super::checkpoint::SavedState) {
+        self.world = s.world;
+        self.program = s.program;
+        self.rows = s.rows;
+        self.balance = s.balance;
+        self.step_wall_s = s.step_wall_s;
+        if let (Some(v), Some(frames)) = (self.vtk.as_mut(), s.vtk_frames) {
+            v.frames = frames;
+        }
+    }
+
     /// Goes back to the start of the crack stage (once it has started): the state then, the
     /// crack held until released again. Returns false when there is no such state.
     pub fn reset_to_crack(&mut self) -> bool {

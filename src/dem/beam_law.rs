@@ -29,7 +29,7 @@ use super::real::{Q, Real, V3, mat_vec};
 use glam::{DMat3, DQuat, DVec3};
 
 /// Stiffness constants of one beam, fixed at creation.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct BeamStiffness {
     /// axial stiffness `E A / L0` [N/m]
     pub k_axial: f64,

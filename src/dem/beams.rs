@@ -21,7 +21,7 @@ pub struct BeamMaterial {
 }
 
 /// All beams, struct of arrays.
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug, Default, serde::Serialize, serde::Deserialize)]
 pub struct BeamSet {
     /// first element
     pub i: Vec<u32>,
@@ -41,7 +41,7 @@ pub struct BeamSet {
 }
 
 /// One entry of an element's beam list: the beam and which end the element is.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub struct Incidence {
     /// beam index
     pub beam: u32,
@@ -50,7 +50,7 @@ pub struct Incidence {
 }
 
 /// For each element, the beams that touch it (compressed rows, beams in increasing order).
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug, Default, serde::Serialize, serde::Deserialize)]
 pub struct Adjacency {
     /// row start per element, length = elements + 1
     pub start: Vec<u32>,

@@ -10,7 +10,7 @@ use super::beams::BeamSet;
 use glam::DVec3;
 
 /// The surface the crack runs on, and how distance along it is measured.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub enum CrackPath {
     /// a plane through `start` with unit `normal`; the front coordinate is the distance
     /// `(c − start)·direction` of a beam's crossing point `c` along the unit in-plane `direction` [m]
@@ -89,7 +89,7 @@ impl CrackPath {
 }
 
 /// How many fronts run from the start point.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum Fronts {
     /// one front, towards positive coordinates
     One,
@@ -109,7 +109,7 @@ pub fn release_factor(s: f64, a: f64, delta: f64, p: f64) -> f64 {
 }
 
 /// A crack in a lattice: its path beams and fronts.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Crack {
     /// the path surface
     pub path: CrackPath,

@@ -27,7 +27,7 @@ pub enum Motion {
 }
 
 /// All elements. Every vector has one entry per element.
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug, Default, serde::Serialize, serde::Deserialize)]
 pub struct ElementSet {
     /// centre [m]
     pub position: Vec<DVec3>,

@@ -7,7 +7,7 @@ use super::beam_law::StrainEnergy;
 use serde::Serialize;
 
 /// Cumulative energy flows since the start of the run [J].
-#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, serde::Deserialize)]
 pub struct Flows {
     /// work done on the system by prescribed motions (and, later, platens) [J]
     pub external_work: f64,
@@ -24,7 +24,7 @@ pub struct Flows {
 }
 
 /// One snapshot of all energies [J].
-#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, serde::Deserialize)]
 pub struct Energies {
     /// translational kinetic energy `Σ ½ m v²` [J]
     pub kinetic_translational: f64,
@@ -79,7 +79,7 @@ impl Energies {
 }
 
 /// Tracks the balance error over a run.
-#[derive(Clone, Copy, Debug, Default)]
+#[derive(Clone, Copy, Debug, Default, serde::Serialize, serde::Deserialize)]
 pub struct BalanceTracker {
     initial: Option<f64>,
     /// largest `T + U` seen [J]

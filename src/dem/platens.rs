@@ -4,7 +4,7 @@
 use glam::DVec3;
 
 /// A rigid plane. Elements sit on the side its normal points to.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Platen {
     /// a point of the plane at t = 0 [m]
     pub origin: DVec3,

@@ -7,7 +7,7 @@ use super::world::{ViscousDamping, World};
 use glam::DVec3;
 
 /// One stage, with its step count resolved.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub enum Action {
     /// `x_axis += strain (x_axis − about)` for every element at once; the strain energy it
     /// adds is booked as external work (the grips did it)
@@ -92,7 +92,7 @@ impl Action {
 const MAX_STATIC_EVALUATIONS: usize = 1_000_000;
 
 /// A programme being run.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
 pub struct Program {
     /// the stages
     pub actions: Vec<Action>,
@@ -147,6 +147,13 @@ impl Program {
     /// The current stage, if any.
     pub fn stage(&self) -> Option<&Action> {
         self.actions.get(self.current)
+    }
+
+    /// True inside a dynamic stage (or after the last stage): between two of its steps, where
+    /// the state is the world, the programme and nothing else (no static solve half done, no
+    /// factorisation kept), so that a checkpoint taken here resumes exactly.
+    pub fn at_step_boundary(&self) -> bool {
+        self.stage_end.is_some() || self.finished()
     }
 
     /// True while held at the start of the crack stage.
@@ -260,14 +267,17 @@ impl Program {
                         p.origin = here - p.velocity * t;
                     }
                     w.damping = self.damping;
+                    w.forget_factorisation();
                     self.stage_end = Some(w.step + steps);
                 }
                 Action::Run { steps } => {
                     w.damping = self.damping;
+                    w.forget_factorisation();
                     self.stage_end = Some(w.step + steps);
                 }
                 Action::Crack { steps } => {
                     w.damping = None;
+                    w.forget_factorisation();
                     if let Some(c) = w.crack.as_mut() {
                         c.running = true;
                         c.history.clear();

@@ -30,7 +30,7 @@ const SNAPSHOT_EVERY: u64 = 64;
 
 /// Global viscous damping, applied as an exact decay `v ← v e^{−α h/2}` in each half kick;
 /// the kinetic energy it removes is recorded.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ViscousDamping {
     /// decay rate α [1/s]
     pub rate: f64,
@@ -69,9 +69,10 @@ impl std::fmt::Display for Blowup {
 }
 
 /// Outcome of a step.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq)]
 pub enum Status {
     /// the state is healthy
+    #[default]
     Running,
     /// the run stopped; the world holds the last good state and refuses to step
     BlownUp(Blowup),
@@ -87,7 +88,7 @@ struct Load3 {
     tj: DVec3,
 }
 
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
 struct Snapshot {
     step: u64,
     time: f64,
@@ -103,13 +104,15 @@ struct Snapshot {
 }
 
 /// The simulated system and its time stepping.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
 pub struct World {
     /// the elements
     pub elements: ElementSet,
     /// the beams
     pub beams: BeamSet,
     adjacency: Adjacency,
+    /// scratch: each beam's load of the current step (not saved; sized on use)
+    #[serde(skip)]
     loads: Vec<Load3>,
     /// time step [s]
     pub dt: f64,
@@ -133,13 +136,19 @@ pub struct World {
     pub safety: f64,
     /// the imposed crack, if any
     pub crack: Option<Crack>,
+    /// not saved: a checkpoint is taken of a running world only
+    #[serde(skip)]
     status: Status,
     snapshot: Option<Snapshot>,
     /// how static solves are made
     pub statics: StaticSettings,
-    /// the direct solver's symbolic analysis, shared by copies of this world
+    /// the direct solver's symbolic analysis, shared by copies of this world (not saved: it
+    /// is made again from the same pattern, the same)
+    #[serde(skip)]
     pub(crate) static_symbolic: Option<Arc<Symbolic>>,
-    /// the direct solver's last factorisation, reused while it still converges fast
+    /// the direct solver's last factorisation, reused while it still converges fast (not
+    /// saved; see [`World::forget_factorisation`])
+    #[serde(skip)]
     pub(crate) static_numeric: Option<Arc<Numeric>>,
 }
 
@@ -364,6 +373,7 @@ impl World {
 
     /// Stage 2 of a step: every beam's load into its own slot.
     pub fn compute_beam_loads(&mut self) {
+        self.loads.resize(self.beams.len(), Load3::default());
         let e = &self.elements;
         let b = &self.beams;
         self.loads
@@ -587,6 +597,13 @@ impl World {
         }
         self.crack = Some(crack);
         self.take_snapshot();
+    }
+
+    /// Drops the direct solver's last factorisation (a dynamic stage moves the configuration
+    /// away from it, and a checkpoint does not keep it: a static solve after either starts
+    /// from a new one, the same in a resumed run as in one never stopped).
+    pub fn forget_factorisation(&mut self) {
+        self.static_numeric = None;
     }
 
     /// Moves the crack front to length `a` [m] at once, releasing the path beams by the

@@ -8,7 +8,7 @@ use serde::Serialize;
 use std::path::Path;
 
 /// One recorded row of the energy time series.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Serialize, serde::Deserialize)]
 pub struct EnergyRow {
     /// step number
     pub step: u64,
@@ -197,6 +197,9 @@ pub struct Provenance {
     pub started: String,
     /// the machine's name
     pub host: String,
+    /// `run --resume`: the step of the checkpoint it went on from
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub resumed_at_step: Option<u64>,
 }
 
 impl Provenance {
@@ -213,6 +216,7 @@ impl Provenance {
             host: std::fs::read_to_string("/etc/hostname")
                 .map(|h| h.trim().to_string())
                 .unwrap_or_default(),
+            resumed_at_step: None,
         }
     }
 }
@@ -225,6 +229,8 @@ pub const OWN_FILES: &[&str] = &[
     "fracture.csv",
     "summary.json",
     "summary.json.tmp",
+    "checkpoint.bin",
+    "checkpoint.bin.tmp",
     "scene.ron",
     "run.log",
     "states.pvd",

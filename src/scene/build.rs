@@ -34,6 +34,8 @@ pub struct Built {
     pub record_every: u64,
     /// write a VTK state every this many steps
     pub vtk_every: Option<u64>,
+    /// how often a headless run writes its checkpoint
+    pub checkpoint: super::schema::CheckpointEvery,
     /// scene name
     pub name: String,
     /// the calibration, for a `Calibrated` material (or the measured lattice moduli of a
@@ -618,6 +620,7 @@ pub fn build_scene_with(loaded: &LoadedScene, progress: &dyn Fn(f64)) -> Result<
         steps,
         record_every: s.record.every,
         vtk_every: s.record.vtk_every,
+        checkpoint: s.record.checkpoint,
         name: s.name.clone(),
         calibration,
         program,

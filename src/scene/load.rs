@@ -747,6 +747,18 @@ fn validate_record(s: &Scene) -> Check {
     if s.record.vtk_every == Some(0) {
         return Err(("record.vtk_every".into(), "must be at least 1".into()));
     }
+    match s.record.checkpoint {
+        super::schema::CheckpointEvery::Steps(0) => {
+            return Err(("record.checkpoint".into(), "Steps(n) needs n ≥ 1".into()));
+        }
+        super::schema::CheckpointEvery::Minutes(m) if !(m > 0.0 && m.is_finite()) => {
+            return Err((
+                "record.checkpoint".into(),
+                format!("Minutes(m) needs a positive, finite m, got {m}"),
+            ));
+        }
+        _ => {}
+    }
     Ok(())
 }
 

@@ -449,6 +449,10 @@ pub struct Record {
     /// many steps (headless runs)
     #[serde(default)]
     pub vtk_every: Option<u64>,
+    /// how often a headless `run` writes `checkpoint.bin`, the whole state, from which `run
+    /// --resume` continues (an interrupted run writes one as it stops)
+    #[serde(default)]
+    pub checkpoint: CheckpointEvery,
 }
 
 fn default_every() -> u64 {
@@ -460,7 +464,27 @@ impl Default for Record {
         Self {
             every: default_every(),
             vtk_every: None,
+            checkpoint: CheckpointEvery::default(),
         }
+    }
+}
+
+/// How often a run writes its checkpoint; it is written between two steps of a dynamic stage
+/// (not inside a static solve), at the first such point once due.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub enum CheckpointEvery {
+    /// every this many steps
+    Steps(u64),
+    /// every this many minutes of wall time
+    Minutes(f64),
+    /// only when the run is interrupted
+    Never,
+}
+
+impl Default for CheckpointEvery {
+    /// Ten minutes: a long run loses at most that much, a short one writes none.
+    fn default() -> Self {
+        CheckpointEvery::Minutes(10.0)
     }
 }
 

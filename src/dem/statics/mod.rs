@@ -48,7 +48,7 @@ pub enum StaticSolver {
 }
 
 /// How static solves are made.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct StaticSettings {
     /// how each Newton step is solved
     pub solver: StaticSolver,

@@ -1,0 +1,129 @@
+//! Checkpoints: the whole state of a headless run (world, programme stage, crack, ledger,
+//! recorded rows and VTK frames) in one binary file, `checkpoint.bin`, written atomically, from
+//! which a run continues and ends bit-identical to one never stopped.
+//!
+//! The file: [`MAGIC`], then (postcard, serde's compact binary form, f64 as its 8 bytes) a
+//! [`Header`] — the format, the commit, the scene file and the resolved scene — and the state.
+//! A resumed run builds its scene again from the header and takes everything that moves from
+//! the state; the lattice itself is saved too, and must match the rebuilt one.
+
+use super::sim::Simulation;
+use crate::dem::{BalanceTracker, Program, World};
+use crate::error::{Error, Result};
+use crate::output::EnergyRow;
+use serde::{Deserialize, Serialize};
+use std::io::Write;
+use std::path::Path;
+
+/// The checkpoint's file name in a run's output folder.
+pub const CHECKPOINT_FILE: &str = "checkpoint.bin";
+
+/// The first bytes of a checkpoint.
+pub const MAGIC: &[u8; 22] = b"shellcrack checkpoint\n";
+
+/// The layout of the state this build writes and reads.
+pub const FORMAT: u32 = 1;
+
+/// What a checkpoint says about itself.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Header {
+    /// [`FORMAT`] of the writer
+    pub format: u32,
+    /// the git commit of the writer (a resumed run is bit-identical under the same build)
+    pub git_commit: String,
+    /// the scene file as given to the run (relative paths in the scene are relative to it)
+    pub scene_file: String,
+    /// the scene with every override applied (RON), as in `scene.ron`
+    pub scene: String,
+    /// the step of the state [-]
+    pub step: u64,
+    /// the simulated time of the state [s]
+    pub time: f64,
+}
+
+/// The state as written (borrowed from the simulation: nothing is copied).
+#[derive(Serialize)]
+struct StateRef<'a> {
+    world: &'a World,
+    program: &'a Program,
+    rows: &'a [EnergyRow],
+    balance: &'a BalanceTracker,
+    step_wall_s: f64,
+    vtk_frames: Option<&'a [(f64, String)]>,
+}
+
+/// The state as read: everything of a [`Simulation`] that its continuation depends on.
+#[derive(Clone, Debug, Deserialize)]
+pub struct SavedState {
+    /// the world (elements, beams and their release factors, crack, platens, flows, the last
+    /// good state kept for a blow-up)
+    pub world: World,
+    /// the programme at its stage (with the state at the crack's start)
+    pub program: Program,
+    /// the rows recorded so far
+    pub rows: Vec<EnergyRow>,
+    /// the balance tracker over those rows
+    pub balance: BalanceTracker,
+    /// wall time spent in DEM steps so far [s]
+    pub step_wall_s: f64,
+    /// the VTK frames written so far: (time [s], file)
+    pub vtk_frames: Option<Vec<(f64, String)>>,
+}
+
+/// Writes the checkpoint of `sim` to `dir/checkpoint.bin` (through a temporary file and a
+/// rename: a checkpoint on disk is always whole). `scene_file` and `scene`: see [`Header`].
+pub fn write(dir: &Path, scene_file: &str, scene: &str, sim: &Simulation) -> Result<()> {
+    let path = dir.join(CHECKPOINT_FILE);
+    let tmp = dir.join(format!("{CHECKPOINT_FILE}.tmp"));
+    let header = Header {
+        format: FORMAT,
+        git_commit: env!("SHELLCRACK_GIT_COMMIT").into(),
+        scene_file: scene_file.into(),
+        scene: scene.into(),
+        step: sim.world.step,
+        time: sim.world.time,
+    };
+    let state = StateRef {
+        world: &sim.world,
+        program: &sim.program,
+        rows: &sim.rows,
+        balance: &sim.balance,
+        step_wall_s: sim.step_wall_s,
+        vtk_frames: sim.vtk.as_ref().map(|v| v.frames.as_slice()),
+    };
+    let serialise = |e: postcard::Error| Error::Other(format!("{}: cannot serialise the state: {e}", tmp.display()));
+    let file = std::fs::File::create(&tmp).map_err(Error::write(&tmp))?;
+    let mut out = std::io::BufWriter::new(file);
+    out.write_all(MAGIC).map_err(Error::write(&tmp))?;
+    let out = postcard::to_io(&header, out).map_err(serialise)?;
+    let mut out = postcard::to_io(&state, out).map_err(serialise)?;
+    out.flush().map_err(Error::write(&tmp))?;
+    out.get_ref().sync_all().map_err(Error::write(&tmp))?;
+    drop(out);
+    std::fs::rename(&tmp, &path).map_err(Error::write(&path))
+}
+
+/// Reads a checkpoint written by [`write`]: its header and state. A file that is not one,
+/// or one of another format, is refused with the reason.
+pub fn read(path: &Path) -> Result<(Header, SavedState)> {
+    let bytes = std::fs::read(path).map_err(Error::read(path))?;
+    let bad = |why: String| Error::Input(format!("{}: {why}", path.display()));
+    let body = bytes
+        .strip_prefix(MAGIC.as_slice())
+        .ok_or_else(|| bad("not a shellcrack checkpoint".into()))?;
+    let (header, rest): (Header, &[u8]) =
+        postcard::take_from_bytes(body).map_err(|e| bad(format!("its header cannot be read: {e}")))?;
+    if header.format != FORMAT {
+        return Err(bad(format!(
+            "a checkpoint of format {}; this build reads format {FORMAT}",
+            header.format
+        )));
+    }
+    let state: SavedState = postcard::from_bytes(rest).map_err(|e| {
+        bad(format!(
+            "its state cannot be read ({e}): the file is cut short or damaged, or written by another build ({})",
+            header.git_commit
+        ))
+    })?;
+    Ok((header, state))
+}
