@@ -7,10 +7,10 @@
 //! stretch raised) by a tenth of what the stages did, and (2) the crack grown by one
 //! increment `growth` [m] per front at that load, which gives G_I0 over the increment.
 
-use crate::app::{HeadlessOptions, run_headless};
 use crate::dem::statics::DirectStats;
 use crate::dem::{Action, Program, StaticSolver, Status, World};
 use crate::error::{Error, Result};
+use crate::runner::{HeadlessOptions, run_headless};
 use crate::scene::{build_scene, load_scene};
 use serde::Serialize;
 use std::path::Path;

@@ -2,7 +2,8 @@
 //!
 //! Elements (rigid spheres) are linked by cohesive Euler–Bernoulli beams; the solver core
 //! ([`dem`]) knows nothing about bevy or files. Scenes ([`scene`]) describe a run in RON;
-//! [`app`] runs the solver inside a bevy ECS app, headless or (feature `gui`) with a window.
+//! [`runner`] steps a scene's world through its programme with recorders (batch runs, no
+//! bevy); [`app`] runs the same runner inside a bevy ECS app, with a window (feature `gui`).
 
 pub mod app;
 pub mod bench;
@@ -16,6 +17,7 @@ pub mod material;
 pub mod memory;
 pub mod output;
 pub mod report;
+pub mod runner;
 pub mod scene;
 pub mod sweep;
 

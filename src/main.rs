@@ -1,8 +1,8 @@
 //! The `shellcrack` command line: view (default), run, build, calibrate, sweep, correct, report, check, bench.
 
 use clap::{Parser, Subcommand};
-use shellcrack::app::{HeadlessOptions, run_headless_from};
 use shellcrack::output::prepare_output_dir;
+use shellcrack::runner::{HeadlessOptions, run_headless_from};
 use shellcrack::scene::{build_scene, load_scene};
 use std::io::IsTerminal;
 use std::path::PathBuf;
@@ -487,7 +487,7 @@ fn dispatch(cli: Cli) -> Result<(), Failure> {
 /// what it has; a second one exits at once.
 fn catch_interrupts() {
     let _ = ctrlc::set_handler(|| {
-        if shellcrack::app::headless::interrupt() {
+        if shellcrack::runner::interrupt() {
             std::process::exit(130);
         }
     });
@@ -535,7 +535,7 @@ fn run(io: SceneIo) -> Result<(), Failure> {
     // Relative paths in the scene (an element file) are relative to it, wherever a resumed
     // run is started from.
     let scene_file = std::path::absolute(&scene).unwrap_or_else(|_| scene.clone());
-    let checkpointing = shellcrack::app::Checkpointing {
+    let checkpointing = shellcrack::runner::Checkpointing {
         dir: out.clone(),
         scene_file: scene_file.display().to_string(),
         scene: resolved,
@@ -556,7 +556,7 @@ fn run(io: SceneIo) -> Result<(), Failure> {
 /// `run --resume DIR`: the scene of DIR's checkpoint built again, and run on from the
 /// checkpoint's state, into DIR.
 fn resume_run(dir: PathBuf, quiet: bool) -> Result<(), Failure> {
-    use shellcrack::app::checkpoint;
+    use shellcrack::runner::checkpoint;
     let path = dir.join(checkpoint::CHECKPOINT_FILE);
     if !path.is_file() {
         return bad(format!(
@@ -601,7 +601,7 @@ fn resume_run(dir: PathBuf, quiet: bool) -> Result<(), Failure> {
     }
     let mut provenance = shellcrack::output::Provenance::now(&scene_file);
     provenance.resumed_at_step = Some(header.step);
-    let checkpointing = shellcrack::app::Checkpointing {
+    let checkpointing = shellcrack::runner::Checkpointing {
         dir: dir.clone(),
         scene_file: header.scene_file.clone(),
         scene: header.scene.clone(),
@@ -624,11 +624,11 @@ fn resume_run(dir: PathBuf, quiet: bool) -> Result<(), Failure> {
 #[allow(clippy::too_many_arguments)]
 fn run_to_end(
     built: shellcrack::scene::Built,
-    resume: Option<shellcrack::app::checkpoint::SavedState>,
+    resume: Option<shellcrack::runner::checkpoint::SavedState>,
     label: &str,
     out: &std::path::Path,
     quiet: bool,
-    checkpoint: shellcrack::app::Checkpointing,
+    checkpoint: shellcrack::runner::Checkpointing,
     provenance: shellcrack::output::Provenance,
     loaded_warnings: usize,
 ) -> Result<(), Failure> {
@@ -833,7 +833,7 @@ fn run_sweep(
             format!("table in {}", out.join("sweep.csv").display())
         }
     );
-    if shellcrack::app::headless::interrupted() {
+    if shellcrack::runner::interrupted() {
         return Err(Failure::Interrupted(format!(
             "interrupted: the running cases wrote checkpoints, and the same command goes on from them ({} case(s) not completed)",
             r.failed.len()

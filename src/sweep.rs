@@ -2,9 +2,9 @@
 //! cases in parallel, one folder per case, resumable (a case with a completed summary.json is
 //! not run again), and a combined `sweep.csv`.
 
-use crate::app::checkpoint::{self, CHECKPOINT_FILE, SavedState};
-use crate::app::{Checkpointing, HeadlessOptions, run_headless_from};
 use crate::error::{Error, Result};
+use crate::runner::checkpoint::{self, CHECKPOINT_FILE, SavedState};
+use crate::runner::{Checkpointing, HeadlessOptions, run_headless_from};
 use crate::scene::{build_scene, load_scene};
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
@@ -161,9 +161,10 @@ pub fn run_sweep(
     let todo: Vec<&Case> = all.iter().filter(|c| finished(&out.join(&c.name)).is_none()).collect();
     let skipped = all.len() - todo.len();
     let n = all.len();
-    // Cases run on plain threads, each stepping its world on the shared rayon pool. Running
-    // them inside rayon tasks instead deadlocks on real scenes: a case's bevy app blocks its
-    // rayon worker while the DEM step waits for rayon workers that are all blocked the same way.
+    // Cases run on plain threads, one per core, each stepping its world on the shared rayon
+    // pool (a case is plain rayon work, no bevy app). Not rayon tasks: a worker waiting inside
+    // one case's step would steal and start another case, and hold more worlds in memory than
+    // there are cores.
     let next = std::sync::atomic::AtomicUsize::new(0);
     let errors = std::sync::Mutex::new(Vec::new());
     let workers = std::thread::available_parallelism()
@@ -174,7 +175,7 @@ pub fn run_sweep(
         for _ in 0..workers {
             s.spawn(|| {
                 while let Some(c) = todo.get(next.fetch_add(1, std::sync::atomic::Ordering::Relaxed)) {
-                    if crate::app::headless::interrupted() {
+                    if crate::runner::interrupted() {
                         break;
                     }
                     let dir: PathBuf = out.join(&c.name);

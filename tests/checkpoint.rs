@@ -3,8 +3,8 @@
 //! — whether the checkpoint was taken in a dynamic stage before the crack or inside the crack
 //! stage; a run that ends removes its checkpoint; a damaged file is refused with the reason.
 
-use shellcrack::app::checkpoint::{self, CHECKPOINT_FILE};
-use shellcrack::app::{Checkpointing, HeadlessOptions, RunOutcome, run_headless, run_headless_from};
+use shellcrack::runner::checkpoint::{self, CHECKPOINT_FILE};
+use shellcrack::runner::{Checkpointing, HeadlessOptions, RunOutcome, run_headless, run_headless_from};
 use shellcrack::scene::{build_scene, parse_scene};
 use std::path::{Path, PathBuf};
 
@@ -131,4 +131,45 @@ fn checkpoints_are_written_as_the_scene_says_and_a_damaged_one_is_refused() {
     let e = checkpoint::read(&path).unwrap_err().to_string();
     assert!(e.contains("not a shellcrack checkpoint"), "{e}");
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn a_resumed_run_goes_on_with_its_vtk_series() {
+    let with_vtk =
+        || build_scene(&parse_scene(PLATE, Path::new("plate.ron"), &["record.vtk_every=40".into()]).unwrap()).unwrap();
+    let (whole, stopped) = (tmp("vtk_whole"), tmp("vtk_stopped"));
+    let vtk = |dir: &Path, stop| HeadlessOptions {
+        vtk_dir: Some(dir.to_path_buf()),
+        ..options(dir, stop)
+    };
+    let o = run_headless(with_vtk(), &vtk(&whole, None));
+    assert_eq!(o.summary.status, "completed");
+    let o = run_headless(with_vtk(), &vtk(&stopped, Some(100)));
+    assert_eq!(o.summary.status, "interrupted");
+    // What the stopped run wrote after its checkpoint would be written again.
+    let (_, state) = checkpoint::read(&stopped.join(CHECKPOINT_FILE)).unwrap();
+    let o = run_headless_from(with_vtk(), Some(state), &vtk(&stopped, None));
+    assert_eq!(o.summary.status, "completed");
+    let pvd = |d: &Path| std::fs::read_to_string(d.join("states.pvd")).unwrap();
+    assert!(pvd(&whole).lines().count() > 6, "{}", pvd(&whole));
+    assert_eq!(pvd(&whole), pvd(&stopped));
+    let last = pvd(&whole)
+        .lines()
+        .rev()
+        .nth(1)
+        .unwrap()
+        .split("file=\"")
+        .nth(1)
+        .unwrap()
+        .split('"')
+        .next()
+        .unwrap()
+        .to_string();
+    assert_eq!(
+        std::fs::read(whole.join(&last)).unwrap(),
+        std::fs::read(stopped.join(&last)).unwrap(),
+        "{last}"
+    );
+    let _ = std::fs::remove_dir_all(&whole);
+    let _ = std::fs::remove_dir_all(&stopped);
 }

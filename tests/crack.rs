@@ -3,7 +3,7 @@
 //! balances through the release, a change of speed, an abrupt release and a crack at 0.95 c_R,
 //! on a plate and on a hollow sphere. G_ID/G_I0 falls below 1 for a running crack.
 
-use shellcrack::app::{HeadlessOptions, run_headless};
+use shellcrack::runner::{HeadlessOptions, run_headless};
 use shellcrack::scene::{build_scene, parse_scene};
 use std::path::Path;
 
@@ -21,7 +21,7 @@ fn plate(extra: &[&str]) -> shellcrack::scene::Built {
     build_scene(&parse_scene(text, Path::new("plate.ron"), &overrides).unwrap()).unwrap()
 }
 
-fn fracture(o: &shellcrack::app::RunOutcome) -> &shellcrack::fracture::Fracture {
+fn fracture(o: &shellcrack::runner::RunOutcome) -> &shellcrack::fracture::Fracture {
     o.fracture.as_ref().expect("a crack scene has a fracture result")
 }
 
@@ -66,7 +66,7 @@ fn plate_crack_balances_energy_and_releases_less_than_static() {
 #[test]
 fn a_change_of_speed_keeps_the_ledger_balanced() {
     let b = plate(&["crack.static_increments=0"]);
-    let mut sim = shellcrack::app::Simulation::new(b.world, 10, Some(b.program));
+    let mut sim = shellcrack::runner::Runner::new(b.world, 10, Some(b.program));
     let half = b.steps - 150;
     sim.advance(half);
     let (a1, v1) = {
@@ -115,7 +115,7 @@ fn abrupt_release_and_a_crack_at_095_c_r_stay_stable() {
 /// both ways from the top pole, with G_I0 from two quasi-static increments. Its static
 /// equilibria between frictionless platens converge only because the solver leaves out the
 /// sphere's free slide, spin and roll (before, they crept and the test asked for 1e-2).
-fn cracked_sphere(face_contact: bool) -> shellcrack::app::RunOutcome {
+fn cracked_sphere(face_contact: bool) -> shellcrack::runner::RunOutcome {
     let text = r#"(version: 1,
         material: Beam(young: 18.8e9, poisson: 0.3, radius_ratio: 0.6, density: 2150.0),
         geometry: Packing(domain: HollowSphere(outer_radius: 14.85e-3, shell: Ratio(0.08)), element: ThroughThickness(1.0), seed: 1, lattice: Delaunay(gap: 0.2)),

@@ -94,7 +94,7 @@ fn small_sphere(stages: &str) -> shellcrack::scene::Built {
 
 #[test]
 fn static_squeeze_matches_a_damped_squeeze_and_its_equilibrium() {
-    use shellcrack::app::{HeadlessOptions, run_headless};
+    use shellcrack::runner::{HeadlessOptions, run_headless};
     let o = run_headless(
         small_sphere("[StaticSqueeze(advance: 2e-5, increments: 4)]"),
         &HeadlessOptions::default(),

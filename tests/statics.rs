@@ -6,9 +6,9 @@
 //! regularisation does not change G_I0; and a body nothing holds is refused with a message.
 
 use glam::{DQuat, DVec3};
-use shellcrack::app::{HeadlessOptions, run_headless};
 use shellcrack::dem::statics::tangent::{Pattern, Tangent};
 use shellcrack::dem::{BeamMaterial, BeamSet, ElementSet, Motion, Platen, StaticSettings, StaticSolver, World};
+use shellcrack::runner::{HeadlessOptions, run_headless};
 use shellcrack::scene::{build_scene, parse_scene};
 use std::path::Path;
 

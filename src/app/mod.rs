@@ -1,7 +1,6 @@
-//! The bevy layer: `SimPlugin` runs the DEM step in `FixedUpdate`, headless or under the
-//! visualiser (feature `gui`).
+//! The bevy layer: `SimPlugin` runs a [`crate::runner::Runner`] in `FixedUpdate`, under the
+//! visualiser (feature `gui`) or in the headless app of the app's own tests.
 
-pub mod checkpoint;
 pub mod headless;
 #[cfg(feature = "gui")]
 pub mod render;
@@ -9,5 +8,5 @@ pub mod sim;
 #[cfg(feature = "gui")]
 pub mod view;
 
-pub use headless::{Checkpointing, HeadlessOptions, RunOutcome, run_headless, run_headless_from};
-pub use sim::{Playback, SimPlugin, Simulation};
+pub use headless::headless_app;
+pub use sim::{Playback, SimPlugin, SimSystems, Simulation};

@@ -1,4 +1,4 @@
-//! The interactive visualiser (feature `gui`): the same `SimPlugin` as headless runs, with a
+//! The interactive visualiser (feature `gui`): `SimPlugin` stepping a `Runner`, with a
 //! window, elements drawn as low-poly spheres and beams as one line-list mesh, both coloured
 //! by displacement or velocity magnitude or beam stress with viridis, a clipping plane, an
 //! orbit camera and an egui panel.
@@ -8,7 +8,7 @@
 //! rewritten in place each frame.
 
 use super::render::{BeamLineMaterial, ElementMaterial, NO_CLIP, ViewMaterialsPlugin, linear};
-use super::sim::{SimPlugin, Simulation};
+use super::sim::{SimPlugin, SimSystems, Simulation};
 use crate::output::colormap::{tag, viridis};
 use crate::output::{Summary, write_energies, write_summary};
 use crate::scene::{Built, build_scene, load_scene, parse_scene};
@@ -395,11 +395,15 @@ pub fn run_viewer(
         .add_systems(Startup, setup)
         // sync_beams uses the colour range and values that sync_elements finds.
         .add_systems(
+            PreUpdate,
+            (keyboard, orbit_camera)
+                .in_set(SimSystems::Input)
+                .after(bevy::input::InputSystems),
+        )
+        .add_systems(
             Update,
             (
-                keyboard,
-                orbit_camera,
-                (sync_elements, sync_beams, sync_clip).chain(),
+                (sync_elements, sync_beams, sync_clip).chain().in_set(SimSystems::Sync),
                 frame_stats,
                 screenshot_plan,
             ),
@@ -865,7 +869,7 @@ fn save_recording(sim: &Simulation, state: &SceneState, from: usize) -> crate::e
     let rows = &sim.rows[from.min(sim.rows.len())..];
     let energies = dir.join("energies.csv");
     write_energies(&energies, rows).map_err(Error::write(&energies))?;
-    let summary: Summary = super::headless::summarise(&state.built.name, sim);
+    let summary: Summary = crate::runner::summarise(&state.built.name, sim);
     let file = dir.join("summary.json");
     write_summary(&file, &summary).map_err(Error::write(&file))?;
     Ok(dir.display().to_string())
@@ -1042,7 +1046,7 @@ fn panel(
                     c.distance = 1.6 * size;
                 }
             }
-            Err(e) => state.error = Some(e),
+            Err(e) => state.error = Some(e.to_string()),
         }
     }
     timer.seconds += start.elapsed().as_secs_f64();
@@ -1094,7 +1098,8 @@ fn crack_controls(
         }
         ui.checkbox(&mut opts.show_released, "show released beams");
     });
-    let crack = sim.world.crack.as_mut().expect("checked");
+    let world = &mut sim.world;
+    let crack = world.crack.as_mut().expect("checked");
     if let Some(cr) = c_r {
         let mut f = crack.speed / cr;
         ui.add(egui::Slider::new(&mut f, 0.01..=0.99).text("crack speed v/c_R"));
@@ -1109,7 +1114,7 @@ fn crack_controls(
         );
         crack.speed = v;
     }
-    let released = crack.released(&sim.world.beams);
+    let released = crack.released(&world.beams);
     // Live G_ID: dD/dA over the last fifth of the crack's history.
     let h = &crack.history;
     let g = (h.len() > 10).then(|| {

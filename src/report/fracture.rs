@@ -15,12 +15,12 @@
 //! - Speed against error: the ratio's error against wall time per resolution.
 
 use super::{Frame, Series, Style, plot_png};
-use crate::app::{HeadlessOptions, run_headless};
 use crate::dem::{Action, Program, Status};
 use crate::error::{Error, Result};
 use crate::fracture::reference::{freund_g, plane_strain_equivalent};
 use crate::fracture::{FRACTURE_HEADER, FractureRow, analyse_shared};
 use crate::material::lattice_waves::{MeasuredWave, PLATE, ShellCut, WaveKind, measure, measure_shell_edge};
+use crate::runner::{HeadlessOptions, run_headless};
 use crate::scene::{build_scene, parse_scene};
 use plotters::style::RGBColor;
 use std::path::Path;

@@ -1,13 +1,15 @@
-//! Checkpoints: the whole state of a headless run (world, programme stage, crack, ledger,
-//! recorded rows and VTK frames) in one binary file, `checkpoint.bin`, written atomically, from
-//! which a run continues and ends bit-identical to one never stopped.
+//! Checkpoints: the whole state of a batch run (world, programme stage, crack, ledger,
+//! recorded rows) in one binary file, `checkpoint.bin`, written atomically, from which a run
+//! continues and ends bit-identical to one never stopped. The recorders keep their own
+//! positions: the streamed CSV files are written again from the rows, the VTK series reads
+//! its `states.pvd` back.
 //!
 //! The file: [`MAGIC`], then (postcard, serde's compact binary form, f64 as its 8 bytes) a
 //! [`Header`] — the format, the commit, the scene file and the resolved scene — and the state.
 //! A resumed run builds its scene again from the header and takes everything that moves from
 //! the state; the lattice itself is saved too, and must match the rebuilt one.
 
-use super::sim::Simulation;
+use super::Runner;
 use crate::dem::{BalanceTracker, Program, World};
 use crate::error::{Error, Result};
 use crate::output::EnergyRow;
@@ -49,10 +51,9 @@ struct StateRef<'a> {
     rows: &'a [EnergyRow],
     balance: &'a BalanceTracker,
     step_wall_s: f64,
-    vtk_frames: Option<&'a [(f64, String)]>,
 }
 
-/// The state as read: everything of a [`Simulation`] that its continuation depends on.
+/// The state as read: everything of a [`Runner`] that its continuation depends on.
 #[derive(Clone, Debug, Deserialize)]
 pub struct SavedState {
     /// the world (elements, beams and their release factors, crack, platens, flows, the last
@@ -66,13 +67,11 @@ pub struct SavedState {
     pub balance: BalanceTracker,
     /// wall time spent in DEM steps so far [s]
     pub step_wall_s: f64,
-    /// the VTK frames written so far: (time [s], file)
-    pub vtk_frames: Option<Vec<(f64, String)>>,
 }
 
 /// Writes the checkpoint of `sim` to `dir/checkpoint.bin` (through a temporary file and a
 /// rename: a checkpoint on disk is always whole). `scene_file` and `scene`: see [`Header`].
-pub fn write(dir: &Path, scene_file: &str, scene: &str, sim: &Simulation) -> Result<()> {
+pub fn write(dir: &Path, scene_file: &str, scene: &str, sim: &Runner) -> Result<()> {
     let path = dir.join(CHECKPOINT_FILE);
     let tmp = dir.join(format!("{CHECKPOINT_FILE}.tmp"));
     let header = Header {
@@ -89,7 +88,6 @@ pub fn write(dir: &Path, scene_file: &str, scene: &str, sim: &Simulation) -> Res
         rows: &sim.rows,
         balance: &sim.balance,
         step_wall_s: sim.step_wall_s,
-        vtk_frames: sim.vtk.as_ref().map(|v| v.frames.as_slice()),
     };
     let serialise = |e: postcard::Error| Error::Other(format!("{}: cannot serialise the state: {e}", tmp.display()));
     let file = std::fs::File::create(&tmp).map_err(Error::write(&tmp))?;
