@@ -528,18 +528,10 @@ fn run(io: SceneIo) -> Result<(), Failure> {
     }
     // What made this folder, before anything runs: the resolved scene beside the results.
     let provenance = shellcrack::output::Provenance::now(&scene);
-    let resolved = ron::ser::to_string_pretty(&loaded.scene, ron::ser::PrettyConfig::default())
-        .map_err(|e| Failure::Other(format!("cannot write the resolved scene: {e}")))?;
+    let checkpointing = shellcrack::runner::Checkpointing::of(&out, &scene, &loaded)?;
     let resolved_file = out.join("scene.ron");
-    shellcrack::output::write_atomic(&resolved_file, &(resolved.clone() + "\n")).map_err(unwritable(&resolved_file))?;
-    // Relative paths in the scene (an element file) are relative to it, wherever a resumed
-    // run is started from.
-    let scene_file = std::path::absolute(&scene).unwrap_or_else(|_| scene.clone());
-    let checkpointing = shellcrack::runner::Checkpointing {
-        dir: out.clone(),
-        scene_file: scene_file.display().to_string(),
-        scene: resolved,
-    };
+    shellcrack::output::write_atomic(&resolved_file, &(checkpointing.scene.clone() + "\n"))
+        .map_err(unwritable(&resolved_file))?;
     let label = scene.display().to_string();
     run_to_end(
         built,

@@ -189,23 +189,15 @@ pub fn run_sweep(
                             serde_json::to_string_pretty(&c.overrides).expect("serialises"),
                         )
                         .map_err(Error::write(&case_file))?;
-                        let resolved = ron::ser::to_string_pretty(&loaded.scene, ron::ser::PrettyConfig::default())
-                            .map_err(|e| Error::Other(format!("cannot write the resolved scene: {e}")))?;
-                        let (resume, from) = resume_point(&dir, &resolved);
+                        let checkpointing = Checkpointing::of(&dir, &scene, &loaded)?;
+                        let (resume, from) = resume_point(&dir, &checkpointing.scene);
                         let o = run_headless_from(
                             built,
                             resume,
                             &HeadlessOptions {
                                 progress: false,
                                 vtk_dir: Some(dir.clone()),
-                                checkpoint: Some(Checkpointing {
-                                    dir: dir.clone(),
-                                    scene_file: std::path::absolute(&scene)
-                                        .unwrap_or_else(|_| scene.clone())
-                                        .display()
-                                        .to_string(),
-                                    scene: resolved,
-                                }),
+                                checkpoint: Some(checkpointing),
                                 ..Default::default()
                             },
                         );

@@ -29,6 +29,35 @@ fn text(o: &Output) -> String {
     )
 }
 
+/// Runs `cmd`, sends it SIGINT once `ready()` holds (checked every 20 ms, at most 60 s; then
+/// `settle_ms` later), and returns what it printed and how it exited.
+fn interrupt_when(cmd: &mut Command, ready: impl Fn() -> bool, waiting_for: &str, settle_ms: u64) -> Output {
+    let child = cmd
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let start = std::time::Instant::now();
+    while !ready() {
+        assert!(start.elapsed().as_secs() < 60, "{waiting_for}");
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    std::thread::sleep(std::time::Duration::from_millis(settle_ms));
+    let kill = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(kill.success());
+    child.wait_with_output().unwrap()
+}
+
+/// Lines of `dir/energies.csv` so far (header included; 0 while it is not there).
+fn streamed_rows(dir: &Path) -> usize {
+    std::fs::read_to_string(dir.join("energies.csv"))
+        .map(|t| t.lines().count())
+        .unwrap_or(0)
+}
+
 #[test]
 fn run_writes_csv_and_summary() {
     let out = tmp("run");
@@ -606,33 +635,18 @@ fn careless_input_is_refused_or_warned_with_the_reason() {
 #[test]
 fn an_interrupted_run_keeps_what_it_recorded_and_says_so() {
     let out = tmp("interrupt");
-    let child = bin()
-        .arg("run")
-        .arg(scene("random_box.ron"))
-        .arg("--out")
-        .arg(&out)
-        .args(["--set", "run=Steps(100000000)", "--set", "record.every=20"])
-        .stdout(std::process::Stdio::piped())
-        .stderr(std::process::Stdio::piped())
-        .spawn()
-        .unwrap();
     // The rows are on disk while it runs.
-    let rows = || {
-        std::fs::read_to_string(out.join("energies.csv"))
-            .map(|t| t.lines().count())
-            .unwrap_or(0)
-    };
-    let start = std::time::Instant::now();
-    while rows() < 5 {
-        assert!(start.elapsed().as_secs() < 60, "no rows streamed");
-        std::thread::sleep(std::time::Duration::from_millis(50));
-    }
-    let kill = Command::new("kill")
-        .args(["-INT", &child.id().to_string()])
-        .status()
-        .unwrap();
-    assert!(kill.success());
-    let o = child.wait_with_output().unwrap();
+    let o = interrupt_when(
+        bin()
+            .arg("run")
+            .arg(scene("random_box.ron"))
+            .arg("--out")
+            .arg(&out)
+            .args(["--set", "run=Steps(100000000)", "--set", "record.every=20"]),
+        || streamed_rows(&out) >= 5,
+        "no rows streamed",
+        0,
+    );
     assert_eq!(o.status.code(), Some(130), "{}", text(&o));
     assert!(text(&o).contains("interrupted at step"), "{}", text(&o));
     let summary: serde_json::Value =
@@ -748,32 +762,17 @@ fn an_interrupted_run_resumes_from_its_checkpoint_and_ends_as_if_never_stopped()
         !whole.join("checkpoint.bin").exists(),
         "a finished run keeps no checkpoint"
     );
-    let child = bin()
-        .args(["run", "--quiet"])
-        .arg(scene("random_box.ron"))
-        .arg("--out")
-        .arg(&stopped)
-        .args(args)
-        .stdout(std::process::Stdio::piped())
-        .stderr(std::process::Stdio::piped())
-        .spawn()
-        .unwrap();
-    let rows = || {
-        std::fs::read_to_string(stopped.join("energies.csv"))
-            .map(|t| t.lines().count())
-            .unwrap_or(0)
-    };
-    let start = std::time::Instant::now();
-    while rows() < 5 {
-        assert!(start.elapsed().as_secs() < 60, "no rows streamed");
-        std::thread::sleep(std::time::Duration::from_millis(20));
-    }
-    let kill = Command::new("kill")
-        .args(["-INT", &child.id().to_string()])
-        .status()
-        .unwrap();
-    assert!(kill.success());
-    let o = child.wait_with_output().unwrap();
+    let o = interrupt_when(
+        bin()
+            .args(["run", "--quiet"])
+            .arg(scene("random_box.ron"))
+            .arg("--out")
+            .arg(&stopped)
+            .args(args),
+        || streamed_rows(&stopped) >= 5,
+        "no rows streamed",
+        0,
+    );
     assert_eq!(
         o.status.code(),
         Some(130),
@@ -822,27 +821,12 @@ fn an_interrupted_sweep_resumes_its_cases_from_their_checkpoints() {
     .unwrap();
     let out = dir.join("out");
     let case = out.join("case-000");
-    let child = bin()
-        .arg("sweep")
-        .arg(dir.join("sweep.ron"))
-        .arg("--out")
-        .arg(&out)
-        .stdout(std::process::Stdio::piped())
-        .stderr(std::process::Stdio::piped())
-        .spawn()
-        .unwrap();
-    let start = std::time::Instant::now();
-    while !case.join("case.json").exists() {
-        assert!(start.elapsed().as_secs() < 60, "the case did not start");
-        std::thread::sleep(std::time::Duration::from_millis(20));
-    }
-    std::thread::sleep(std::time::Duration::from_millis(300));
-    let kill = Command::new("kill")
-        .args(["-INT", &child.id().to_string()])
-        .status()
-        .unwrap();
-    assert!(kill.success());
-    let o = child.wait_with_output().unwrap();
+    let o = interrupt_when(
+        bin().arg("sweep").arg(dir.join("sweep.ron")).arg("--out").arg(&out),
+        || case.join("case.json").exists(),
+        "the case did not start",
+        300,
+    );
     assert_eq!(o.status.code(), Some(130), "{}", text(&o));
     assert!(case.join("checkpoint.bin").exists(), "{}", text(&o));
     let o = bin()

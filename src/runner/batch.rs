@@ -35,10 +35,28 @@ pub struct HeadlessOptions {
 pub struct Checkpointing {
     /// the output folder (gets `checkpoint.bin`)
     pub dir: std::path::PathBuf,
-    /// the scene file as given (for the header)
+    /// the scene file, absolute (for the header: relative paths in the scene are relative to
+    /// it, wherever a resumed run is started from)
     pub scene_file: String,
     /// the resolved scene, RON (for the header)
     pub scene: String,
+}
+
+impl Checkpointing {
+    /// Checkpoints into `dir` of the scene `loaded` (overrides applied), read from
+    /// `scene_file`.
+    pub fn of(dir: &Path, scene_file: &Path, loaded: &crate::scene::LoadedScene) -> crate::error::Result<Self> {
+        let scene = ron::ser::to_string_pretty(&loaded.scene, ron::ser::PrettyConfig::default())
+            .map_err(|e| crate::Error::Other(format!("cannot write the resolved scene: {e}")))?;
+        Ok(Self {
+            dir: dir.to_path_buf(),
+            scene_file: std::path::absolute(scene_file)
+                .unwrap_or_else(|_| scene_file.to_path_buf())
+                .display()
+                .to_string(),
+            scene,
+        })
+    }
 }
 
 /// Set by [`interrupt`]: runs stop at the end of their current chunk.
@@ -121,7 +139,7 @@ pub fn run_headless_from(built: Built, resume: Option<SavedState>, opts: &Headle
     let mut progress = ProgressRecorder::new(opts.progress, total);
     // About 2 million beam-steps per chunk keeps the progress bar lively at little overhead.
     let per_chunk = (2_000_000 / beams).clamp(1, 100_000);
-    let mut interrupted = false;
+    let mut stopped = false;
     loop {
         let mut recorders: Vec<&mut dyn Recorder> = vec![&mut progress];
         if let Some(v) = vtk.as_mut() {
@@ -145,27 +163,25 @@ pub fn run_headless_from(built: Built, resume: Option<SavedState>, opts: &Headle
         if sim.finished() {
             break;
         }
-        if INTERRUPTED.load(Ordering::SeqCst) || opts.stop_at_step.is_some_and(|s| sim.world.step >= s) {
+        if interrupted() || opts.stop_at_step.is_some_and(|s| sim.world.step >= s) {
             for r in recorders.iter_mut() {
                 r.see(&sim, When::Stop);
             }
-            interrupted = true;
+            stopped = true;
             break;
         }
     }
     progress.finish();
     let mut summary = summarise(&built.name, &sim);
-    if interrupted {
+    if stopped {
         summary.status = "interrupted".into();
-        let resume = match (&opts.checkpoint, checkpoints.as_ref().and_then(|c| c.written)) {
-            (Some(c), Some(s)) if s == sim.world.step => {
-                format!("; `shellcrack run --resume {}` continues from it", c.dir.display())
-            }
-            (Some(c), Some(s)) => format!(
-                "; `shellcrack run --resume {}` continues from step {s}, its last checkpoint",
-                c.dir.display()
-            ),
-            _ => String::new(),
+        let resume = match checkpoints
+            .as_ref()
+            .and_then(|c| Some((c.target.dir.display(), c.written?)))
+        {
+            Some((dir, s)) if s == sim.world.step => format!("; `shellcrack run --resume {dir}` continues from it"),
+            Some((dir, s)) => format!("; `shellcrack run --resume {dir}` continues from step {s}, its last checkpoint"),
+            None => String::new(),
         };
         summary.message = Some(format!(
             "interrupted at step {} (t = {:.4e} s) of {total}; the results are those up to it{resume}",
@@ -194,18 +210,12 @@ pub fn run_headless_from(built: Built, resume: Option<SavedState>, opts: &Headle
         .as_ref()
         .map(|c| serde_json::to_value(c).expect("serialises"));
     let fracture = match (&built.fracture, &sim.program.crack_start) {
-        (Some(f), Some(start)) if sim.world.status() == &Status::Running && !interrupted => {
+        (Some(f), Some(start)) if sim.world.status() == &Status::Running && !stopped => {
             let settings = f.analysis_settings(if opts.skip_quasi_static { 0 } else { f.static_increments });
-            let bar = if opts.progress {
-                indicatif::ProgressBar::new(0)
-            } else {
-                indicatif::ProgressBar::hidden()
-            };
-            bar.set_style(
-                indicatif::ProgressStyle::with_template(
-                    "{spinner} [{elapsed_precise}] G_I0: quasi-static growth {pos}/{len} equilibria",
-                )
-                .expect("valid template"),
+            let bar = progress_bar(
+                opts.progress,
+                0,
+                "{spinner} [{elapsed_precise}] G_I0: quasi-static growth {pos}/{len} equilibria",
             );
             let r = analyse(start, &sim.world, &sim.rows, &settings, &|done, all| {
                 bar.set_length(all as u64);
@@ -316,6 +326,17 @@ impl Recorder for Checkpointer {
     }
 }
 
+/// A progress bar of `len` with `template`, drawn only when `shown`.
+fn progress_bar(shown: bool, len: u64, template: &str) -> indicatif::ProgressBar {
+    let bar = if shown {
+        indicatif::ProgressBar::new(len)
+    } else {
+        indicatif::ProgressBar::hidden()
+    };
+    bar.set_style(indicatif::ProgressStyle::with_template(template).expect("valid template"));
+    bar
+}
+
 /// The progress bar on the terminal (hidden when not asked for).
 struct ProgressRecorder {
     bar: indicatif::ProgressBar,
@@ -323,18 +344,13 @@ struct ProgressRecorder {
 
 impl ProgressRecorder {
     fn new(shown: bool, total: u64) -> Self {
-        let bar = if shown {
-            indicatif::ProgressBar::new(total)
-        } else {
-            indicatif::ProgressBar::hidden()
-        };
-        bar.set_style(
-            indicatif::ProgressStyle::with_template(
+        Self {
+            bar: progress_bar(
+                shown,
+                total,
                 "{spinner} [{elapsed_precise}] {bar:40} {pos}/{len} steps ({per_sec}, eta {eta})",
-            )
-            .expect("valid template"),
-        );
-        Self { bar }
+            ),
+        }
     }
 
     fn finish(&self) {
