@@ -143,7 +143,7 @@ fn read_report_curves(path: &Path) -> Result<Vec<CurvePoint>> {
 
 /// The points of the curve of thickness ratio `rt` (within 0.5 %), by speed; an error names
 /// the simulated thickness ratios when there is no such curve (two speeds or more).
-fn curve_of(curves: &[CurvePoint], rt: f64) -> Result<Vec<CurvePoint>> {
+pub fn curve_of(curves: &[CurvePoint], rt: f64) -> Result<Vec<CurvePoint>> {
     let mut pts: Vec<CurvePoint> = curves
         .iter()
         .filter(|p| (p.thickness_ratio - rt).abs() <= 5e-3 * rt)

@@ -204,9 +204,28 @@ enum Command {
 /// How the viewer starts out (all can be changed in the window).
 #[derive(clap::Args, Clone, Debug, Default)]
 struct Look {
-    /// colour by: displacement, velocity or stress (largest normal stress of the beams)
+    /// colour by: displacement, velocity, stress (largest normal stress of the beams) or axial
+    /// (axial beam stress, tension positive, on a diverging map)
     #[arg(long, default_value = "displacement")]
     colour: String,
+    /// a fixed colour range: LO:HI in SI units (m, m/s or Pa), e.g. 0:2e-5, or crack-start (the
+    /// range of the state at the crack start, held); default: each frame's own range
+    #[arg(long, value_name = "LO:HI|crack-start", allow_hyphen_values = true)]
+    range: Option<String>,
+    /// open a lesson (a RON file in scenes/lessons/): its scene, captions and steps
+    #[arg(long, value_name = "LESSON")]
+    lesson: Option<PathBuf>,
+    /// record a movie: a PNG frame every --movie-every steps into this folder, and movie.mp4
+    /// when ffmpeg is on the PATH
+    #[arg(long, value_name = "DIR")]
+    movie: Option<PathBuf>,
+    /// DEM steps between two movie frames
+    #[arg(long, default_value_t = 20, value_name = "N")]
+    movie_every: u64,
+    /// a `report fracture` folder whose ratio curve the ratio plot shows (default:
+    /// assets/fracture_sphere.csv when it is there)
+    #[arg(long, value_name = "DIR")]
+    curves: Option<PathBuf>,
     /// clipping plane: AXIS:FRACTION, e.g. y:0.5 hides what lies beyond half the box along y
     #[arg(long, value_name = "AXIS:FRACTION")]
     clip: Option<String>,
@@ -1007,15 +1026,20 @@ fn view(
     steps_per_frame: Option<u64>,
     look: Look,
 ) -> Result<(), Failure> {
-    let options = shellcrack::app::view::view_options(&look.colour, look.clip.as_deref(), look.beams)?;
-    Ok(shellcrack::app::view::run_viewer(
+    let options =
+        shellcrack::app::options::view_options(&look.colour, look.clip.as_deref(), look.beams, look.range.as_deref())?;
+    Ok(shellcrack::app::view::run_viewer(shellcrack::app::view::ViewerArgs {
         scene,
-        set,
+        overrides: set,
         screenshot,
         frames,
-        steps_per_frame,
+        steps_per_tick: steps_per_frame,
         options,
-    )?)
+        lesson: look.lesson,
+        movie: look.movie,
+        movie_every: look.movie_every,
+        curves: look.curves,
+    })?)
 }
 
 #[cfg(not(feature = "gui"))]

@@ -3,8 +3,10 @@
 //! built-in scene (a hollow sphere that is squeezed, then cracked) and writes a 1280×720
 //! screenshot that is not blank, shows several colours of the viridis map, and changes once the
 //! crack has opened; `--clip x:0.5` cuts away a large part of the sphere (the shader's
-//! clipping plane). Needs `xvfb-run` (installed by
-//! `.ci/run`); without it the test is skipped locally and fails under CI.
+//! clipping plane); `--colour axial` draws through the diverging cool–warm map; each shipped
+//! lesson renders its first step and shows its caption; `--movie` writes a PNG frame sequence
+//! (and an MP4 when ffmpeg is on the PATH). Needs `xvfb-run` (installed by `.ci/run`, with
+//! ffmpeg); without it the tests are skipped locally and fail under CI.
 #![cfg(feature = "gui")]
 
 use std::path::{Path, PathBuf};
@@ -79,14 +81,30 @@ fn near_viridis(img: &image::RgbImage, t: f64) -> usize {
         .count()
 }
 
-#[test]
-fn default_scene_renders_and_moves() {
+/// False (and the test skipped) without xvfb-run, which CI must have.
+fn can_render() -> bool {
     if !have_xvfb() {
         assert!(
             std::env::var_os("CI").is_none(),
             "xvfb-run is missing under CI: .ci/run must install xvfb"
         );
         eprintln!("skipped: xvfb-run not installed");
+        return false;
+    }
+    true
+}
+
+/// Pixels within a small distance of the cool–warm map at t.
+fn near_cool_warm(img: &image::RgbImage, t: f64) -> usize {
+    let c = shellcrack::output::colormap::cool_warm(t).map(|v| v * 255.0);
+    img.pixels()
+        .filter(|p| (0..3).map(|k| (p.0[k] as f32 - c[k]).abs()).sum::<f32>() < 60.0)
+        .count()
+}
+
+#[test]
+fn default_scene_renders_and_moves() {
+    if !can_render() {
         return;
     }
     // At most 60 steps (20 frames, at most three ticks of one step each): the platens are still
@@ -106,8 +124,8 @@ fn default_scene_renders_and_moves() {
             distinct.len()
         );
     }
-    // The sphere is coloured through the map: dark (purple) and bright (green-yellow) ends.
-    let low = near_viridis(&late, 0.05);
+    // The sphere is coloured through the map: blue, teal and green-yellow.
+    let low = near_viridis(&late, 0.3);
     let mid = near_viridis(&late, 0.5);
     let high = near_viridis(&late, 0.85);
     assert!(
@@ -134,10 +152,109 @@ fn default_scene_renders_and_moves() {
     );
 }
 
-/// Pixels right of the UI panel that differ from the background (the drawn specimen).
+/// Pixels between the two panels and above the lesson's caption that differ from the
+/// background (the drawn specimen).
 fn specimen_pixels(img: &image::RgbImage) -> usize {
-    let bg = img.get_pixel(img.width() - 2, img.height() - 2).0;
+    let bg = img.get_pixel(img.width() / 2, 2).0;
     img.enumerate_pixels()
-        .filter(|(x, _, p)| *x > 420 && (0..3).map(|k| (p.0[k] as i32 - bg[k] as i32).abs()).sum::<i32>() > 30)
+        .filter(|(x, y, p)| {
+            *x > 420 && *x < 930 && *y < 570 && (0..3).map(|k| (p.0[k] as i32 - bg[k] as i32).abs()).sum::<i32>() > 30
+        })
         .count()
+}
+
+#[test]
+fn signed_stress_takes_the_diverging_map() {
+    if !can_render() {
+        return;
+    }
+    // The crack has opened (as in `late` above); tension and compression in blue and red
+    // about a grey zero, no viridis.
+    let (png, _) = shoot_with(30, 100, "axial", &["--colour", "axial"]);
+    let img = pixels(&png);
+    let (blue, grey, red) = (
+        near_cool_warm(&img, 0.15) + near_cool_warm(&img, 0.3),
+        near_cool_warm(&img, 0.5),
+        near_cool_warm(&img, 0.7) + near_cool_warm(&img, 0.85),
+    );
+    assert!(
+        grey > 2000 && blue + red > 500,
+        "cool–warm not visible: blue {blue}, grey {grey}, red {red}"
+    );
+    assert!(
+        near_viridis(&img, 0.85) < 200,
+        "viridis' yellow-green on a signed quantity"
+    );
+}
+
+#[test]
+fn each_lesson_renders_its_first_step_with_its_caption() {
+    if !can_render() {
+        return;
+    }
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    for file in shellcrack::app::lesson::lesson_files(&root.join("scenes/lessons")) {
+        let (lesson, _) = shellcrack::app::lesson::read_lesson(&file).unwrap();
+        let name = file.file_stem().unwrap().to_string_lossy().into_owned();
+        // Paused frames are cheap; enough of them for the pipelines to compile on a busy
+        // machine (they compile in the background and the specimen is drawn once they are).
+        let (png, out) = shoot_with(30, 1, &name, &["--lesson", file.to_str().unwrap()]);
+        let said = format!(
+            "lesson \"{}\", step 1 of {}: {}",
+            lesson.title,
+            lesson.steps.len(),
+            lesson.steps[0].caption
+        );
+        assert!(out.contains(&said), "{name}: the caption was not shown: {out}");
+        let img = pixels(&png);
+        assert!(specimen_pixels(&img) > 20_000, "{name}: no specimen drawn");
+        // The caption window at the bottom centre: egui's window fill, not the background.
+        let bg = img.get_pixel(img.width() / 2, 2).0;
+        let window = (420..860)
+            .flat_map(|x| (640..700).map(move |y| (x, y)))
+            .filter(|&(x, y)| img.get_pixel(x, y).0 != bg)
+            .count();
+        assert!(window > 10_000, "{name}: no caption window ({window} pixels)");
+        // The first step holds the scene: nothing has run yet.
+        assert!(out.contains("crack: step 0,"), "{name}: {out}");
+    }
+}
+
+#[test]
+fn a_movie_is_a_frame_sequence_and_an_mp4_with_ffmpeg() {
+    if !can_render() {
+        return;
+    }
+    let dir = std::env::temp_dir().join(format!("shellcrack-movie-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let (_, out) = shoot_with(
+        24,
+        20,
+        "movie",
+        &["--movie", dir.to_str().unwrap(), "--movie-every", "100"],
+    );
+    let frames: Vec<PathBuf> = (1..=3).map(|k| dir.join(format!("frame_{k:05}.png"))).collect();
+    for f in &frames {
+        assert!(f.is_file(), "no {}: {out}", f.display());
+    }
+    let (a, b) = (pixels(&frames[0]), pixels(&frames[2]));
+    assert!(
+        a.pixels().zip(b.pixels()).filter(|(p, q)| p != q).count() > 1000,
+        "frames alike"
+    );
+    let have_ffmpeg = Command::new("sh")
+        .args(["-c", "command -v ffmpeg"])
+        .output()
+        .is_ok_and(|o| o.status.success());
+    assert!(
+        have_ffmpeg || std::env::var_os("CI").is_none(),
+        "ffmpeg is missing under CI: .ci/run must install it"
+    );
+    let mp4 = dir.join("movie.mp4");
+    if have_ffmpeg {
+        assert!(mp4.metadata().is_ok_and(|m| m.len() > 1000), "no MP4: {out}");
+    } else {
+        assert!(out.contains("no ffmpeg on the PATH"), "{out}");
+    }
+    let _ = std::fs::remove_dir_all(dir);
 }

@@ -1,53 +1,87 @@
-// Elements: every element shares one sphere mesh and one material, so they draw in one
-// call. Its colour value comes with the instance (MeshTag, 0..=65535 across the colour
-// range) and is looked up in the material's palette; fragments beyond the clipping plane are
-// discarded; Lambert shading with an ambient floor.
-#import bevy_pbr::{mesh_functions, view_transformations::position_world_to_clip}
+// Elements as sphere impostors: one static quad per element (corner u, v and radius in the
+// position, the element's index in UV 0), placed at the element's centre from the `elements`
+// storage buffer that the viewer rewrites each frame (centre in view units, colour value),
+// facing the camera. The fragment shader keeps the disc, shades it as a sphere (Lambert with
+// an ambient floor, light fixed to the camera) and writes the sphere's depth, so that
+// neighbours intersect as spheres do. An element whose centre lies beyond the clipping plane
+// is not drawn.
+#import bevy_pbr::mesh_view_bindings::view
 
 struct Settings {
-    // plane normal (xyz) and offset (w): a fragment at x is drawn when dot(n, x) <= w
+    // plane normal (xyz) and offset (w): an element at x is drawn when dot(n, x) <= w
     clip: vec4<f32>,
-    // direction towards the light (xyz) and the ambient share (w)
+    // direction towards the light in view space (xyz) and the ambient share (w)
     light: vec4<f32>,
-    // the colour map, linear RGB, evenly spaced over [0, 1]
+    // colour range: value at the palette's start (x) and end (y)
+    range: vec4<f32>,
+    // the colour map, linear RGB, evenly spaced over the range
     palette: array<vec4<f32>, 64>,
 };
 
 @group(#{MATERIAL_BIND_GROUP}) @binding(0) var<uniform> settings: Settings;
+@group(#{MATERIAL_BIND_GROUP}) @binding(1) var<storage, read> elements: array<vec4<f32>>;
 
 struct Vertex {
-    @builtin(instance_index) instance_index: u32,
     @location(0) position: vec3<f32>,
-    @location(1) normal: vec3<f32>,
+    @location(2) index: vec2<f32>,
 };
 
 struct VertexOutput {
     @builtin(position) clip_position: vec4<f32>,
-    @location(0) world_position: vec4<f32>,
-    @location(1) world_normal: vec3<f32>,
-    @location(2) colour: vec4<f32>,
+    @location(0) corner: vec2<f32>,
+    @location(1) centre: vec3<f32>,
+    @location(2) radius: f32,
+    @location(3) colour: vec3<f32>,
 };
+
+fn colour_of(value: f32) -> vec3<f32> {
+    let span = settings.range.y - settings.range.x;
+    var t = 0.0;
+    if span > 0.0 {
+        t = clamp((value - settings.range.x) / span, 0.0, 1.0);
+    }
+    let x = t * 63.0;
+    let k = min(u32(floor(x)), 62u);
+    return mix(settings.palette[k], settings.palette[k + 1u], x - f32(k)).rgb;
+}
 
 @vertex
 fn vertex(v: Vertex) -> VertexOutput {
     var out: VertexOutput;
-    let world_from_local = mesh_functions::get_world_from_local(v.instance_index);
-    out.world_position = mesh_functions::mesh_position_local_to_world(world_from_local, vec4(v.position, 1.0));
-    out.clip_position = position_world_to_clip(out.world_position.xyz);
-    out.world_normal = mesh_functions::mesh_normal_local_to_world(v.normal, v.instance_index);
-    // Linear interpolation between the palette's 64 entries.
-    let t = f32(mesh_functions::get_tag(v.instance_index)) / 65535.0 * 63.0;
-    let k = min(u32(floor(t)), 62u);
-    out.colour = mix(settings.palette[k], settings.palette[k + 1u], clamp(t - f32(k), 0.0, 1.0));
+    let e = elements[u32(v.index.x)];
+    if dot(settings.clip.xyz, e.xyz) > settings.clip.w {
+        // outside the clip volume: the quad is dropped
+        out.clip_position = vec4(2.0, 2.0, 2.0, 1.0);
+        return out;
+    }
+    let r = v.position.z;
+    let c = (view.view_from_world * vec4(e.xyz, 1.0)).xyz;
+    out.clip_position = view.clip_from_view * vec4(c + vec3(v.position.xy * r, 0.0), 1.0);
+    out.corner = v.position.xy;
+    out.centre = c;
+    out.radius = r;
+    out.colour = colour_of(e.w);
     return out;
 }
 
+struct FragmentOutput {
+    @location(0) colour: vec4<f32>,
+    @builtin(frag_depth) depth: f32,
+};
+
 @fragment
-fn fragment(in: VertexOutput) -> @location(0) vec4<f32> {
-    if dot(settings.clip.xyz, in.world_position.xyz) > settings.clip.w {
+fn fragment(in: VertexOutput) -> FragmentOutput {
+    let d2 = dot(in.corner, in.corner);
+    if d2 > 1.0 {
         discard;
     }
-    let diffuse = max(dot(normalize(in.world_normal), normalize(settings.light.xyz)), 0.0);
+    // The visible hemisphere faces the camera (+z in view space).
+    let n = vec3(in.corner, sqrt(1.0 - d2));
+    let surface = view.clip_from_view * vec4(in.centre + in.radius * n, 1.0);
+    let diffuse = max(dot(n, normalize(settings.light.xyz)), 0.0);
     let shade = settings.light.w + (1.0 - settings.light.w) * diffuse;
-    return vec4(in.colour.rgb * shade, 1.0);
+    var out: FragmentOutput;
+    out.colour = vec4(in.colour * shade, 1.0);
+    out.depth = surface.z / surface.w;
+    return out;
 }

@@ -1,8 +1,13 @@
 //! The headless ECS app: `SimPlugin` and a [`Simulation`] without window or renderer, each
-//! `update()` running `FixedUpdate` once — the visualiser's stepping, for the app's own tests.
-//! Batch runs do not go through it ([`crate::runner::batch`]).
+//! `update()` running `FixedUpdate` once — the visualiser's stepping, for the app's own tests;
+//! and the viewer's command layer on top of it ([`headless_viewer`]), to test each command
+//! and lesson step without a renderer. Batch runs do not go through it
+//! ([`crate::runner::batch`]).
 
+use super::command::{CameraState, CommandPlugin, ViewerScene, new_simulation};
+use super::lesson::LessonState;
 use super::sim::{SimPlugin, Simulation};
+use crate::scene::Built;
 use bevy::prelude::*;
 use bevy::time::TimeUpdateStrategy;
 
@@ -13,5 +18,26 @@ pub fn headless_app(sim: Simulation) -> App {
         .insert_resource(TimeUpdateStrategy::FixedTimesteps(1))
         .add_plugins(SimPlugin)
         .insert_resource(sim);
+    app
+}
+
+/// The viewer without its renderer: `SimPlugin`, the commands and their resources, on the
+/// scene `built` (the crack held for the user), with `lesson` open if given. Send
+/// [`crate::app::ViewerCommand`]s with `app.world_mut().write_message(..)`. With a lesson it
+/// starts paused, as the viewer does, with the first step's actions sent.
+pub fn headless_viewer(built: Built, lesson: Option<LessonState>) -> App {
+    let mut sim = new_simulation(&built, true, None);
+    sim.playback.paused = lesson.is_some();
+    let camera = CameraState::of(&sim.world);
+    let mut app = headless_app(sim);
+    app.add_plugins(CommandPlugin)
+        .insert_resource(camera)
+        .insert_resource(ViewerScene::new(built, "test".into(), Vec::new(), true, None));
+    if let Some(l) = lesson {
+        for c in l.first_commands() {
+            app.world_mut().write_message(c);
+        }
+        app.insert_resource(l);
+    }
     app
 }

@@ -1,57 +1,77 @@
-//! The viewer's two materials (feature `gui`): elements, one shared sphere mesh whose colour
-//! comes per instance (`MeshTag`) so that all of them draw in one call, and beams, one
-//! line-list mesh with vertex colours. Both discard what lies beyond a clipping plane.
-//! Shaders: `assets/shaders/elements.wgsl` and `beams.wgsl`, embedded in the binary.
+//! The viewer's two materials (feature `gui`), both drawn from storage buffers that the
+//! world's state fills once per frame, one entity and one draw call each — no entity per
+//! element:
+//! - elements: a static mesh of one quad per element (its corner, radius and index as vertex
+//!   data), drawn as shaded sphere impostors at the centres and colour values of the
+//!   `elements` buffer (`vec4`: centre in view units, colour value);
+//! - beams: a static line list (each vertex names its end element and its beam), placed from
+//!   the same `elements` buffer and coloured from the `beams` buffer (`vec2`: value, release
+//!   factor).
+//!
+//! The colour range and the map (viridis, or cool–warm for signed quantities) are uniforms;
+//! what lies beyond the clipping plane is not drawn. Shaders: `assets/shaders/elements.wgsl`
+//! and `beams.wgsl`, embedded in the binary.
 
-use crate::output::colormap::viridis;
-use bevy::asset::{load_internal_asset, uuid_handle};
-use bevy::pbr::{Material, MaterialPlugin};
+use crate::output::colormap::{cool_warm, viridis};
+use bevy::asset::{RenderAssetUsages, load_internal_asset, uuid_handle};
+use bevy::mesh::{Indices, MeshVertexBufferLayoutRef, PrimitiveTopology};
+use bevy::pbr::{Material, MaterialPipeline, MaterialPipelineKey, MaterialPlugin};
 use bevy::prelude::*;
-use bevy::render::render_resource::{AsBindGroup, ShaderType};
+use bevy::render::render_resource::{AsBindGroup, RenderPipelineDescriptor, ShaderType, SpecializedMeshPipelineError};
+use bevy::render::storage::ShaderBuffer;
 use bevy::shader::{Shader, ShaderRef};
 
 const ELEMENT_SHADER: Handle<Shader> = uuid_handle!("5f0c3f2e-7f43-4f5e-9a51-3c8e2b6d1a01");
 const BEAM_SHADER: Handle<Shader> = uuid_handle!("5f0c3f2e-7f43-4f5e-9a51-3c8e2b6d1a02");
 
-/// Entries of the element palette (the shader interpolates between them).
+/// Entries of the palette (the shaders interpolate between them).
 pub const PALETTE: usize = 64;
 /// A plane that clips nothing.
 pub const NO_CLIP: Vec4 = Vec4::new(0.0, 0.0, 1.0, f32::MAX);
 
-/// What the element shader reads: the clipping plane, the light and the colour map.
+/// The colour map's 64 entries in linear RGB: viridis, or cool–warm for a signed quantity.
+pub fn palette(signed: bool) -> [Vec4; PALETTE] {
+    std::array::from_fn(|k| {
+        let t = k as f64 / (PALETTE - 1) as f64;
+        let c = if signed { cool_warm(t) } else { viridis(t) };
+        let l = Color::srgb(c[0], c[1], c[2]).to_linear();
+        Vec4::new(l.red, l.green, l.blue, 1.0)
+    })
+}
+
+/// What the element shader reads.
 #[derive(Clone, Copy, Debug, ShaderType)]
 pub struct ElementSettings {
-    /// plane normal (xyz) and offset (w), view units: drawn where n·x ≤ w
+    /// plane normal (xyz) and offset (w), view units: drawn where n·x ≤ w (element centres)
     pub clip: Vec4,
-    /// direction towards the light (xyz) and the ambient share (w)
+    /// direction towards the light in view space (xyz) and the ambient share (w)
     pub light: Vec4,
-    /// viridis in linear RGB
+    /// colour range: value at the palette's start (x) and end (y) [SI]
+    pub range: Vec4,
+    /// the colour map in linear RGB
     pub palette: [Vec4; PALETTE],
 }
 
-/// The material every element shares.
+impl Default for ElementSettings {
+    fn default() -> Self {
+        Self {
+            clip: NO_CLIP,
+            light: Vec4::new(-0.35, 0.55, 0.75, 0.4),
+            range: Vec4::new(0.0, 1.0, 0.0, 0.0),
+            palette: palette(false),
+        }
+    }
+}
+
+/// The material of the elements' impostor quads.
 #[derive(Asset, TypePath, AsBindGroup, Debug, Clone)]
 pub struct ElementMaterial {
     /// shader settings
     #[uniform(0)]
     pub settings: ElementSettings,
-}
-
-impl Default for ElementMaterial {
-    fn default() -> Self {
-        let palette = std::array::from_fn(|k| {
-            let c = viridis(k as f64 / (PALETTE - 1) as f64);
-            let l = Color::srgb(c[0], c[1], c[2]).to_linear();
-            Vec4::new(l.red, l.green, l.blue, 1.0)
-        });
-        Self {
-            settings: ElementSettings {
-                clip: NO_CLIP,
-                light: Vec4::new(1.0, -2.0, 3.0, 0.45),
-                palette,
-            },
-        }
-    }
+    /// per element: centre in view units (xyz), colour value [SI] (w)
+    #[storage(1, read_only)]
+    pub elements: Handle<ShaderBuffer>,
 }
 
 impl Material for ElementMaterial {
@@ -67,29 +87,52 @@ impl Material for ElementMaterial {
     fn enable_shadows() -> bool {
         false
     }
+    fn specialize(
+        _: &MaterialPipeline,
+        descriptor: &mut RenderPipelineDescriptor,
+        _: &MeshVertexBufferLayoutRef,
+        _: MaterialPipelineKey<Self>,
+    ) -> Result<(), SpecializedMeshPipelineError> {
+        // The quads face the camera by construction.
+        descriptor.primitive.cull_mode = None;
+        Ok(())
+    }
 }
 
-/// What the beam shader reads: the clipping plane.
+/// What the beam shader reads.
 #[derive(Clone, Copy, Debug, ShaderType)]
 pub struct BeamSettings {
     /// plane normal (xyz) and offset (w), view units: drawn where n·x ≤ w
     pub clip: Vec4,
+    /// colour range start (x) and end (y) [SI]; z = 1: each beam's own value (else its end
+    /// elements'); w = 1: fully released beams drawn dark red (else hidden)
+    pub range: Vec4,
+    /// the colour map in linear RGB
+    pub palette: [Vec4; PALETTE],
 }
 
-/// The material of the beams' line-list mesh.
+impl Default for BeamSettings {
+    fn default() -> Self {
+        Self {
+            clip: NO_CLIP,
+            range: Vec4::new(0.0, 1.0, 0.0, 0.0),
+            palette: palette(false),
+        }
+    }
+}
+
+/// The material of the beams' line list.
 #[derive(Asset, TypePath, AsBindGroup, Debug, Clone)]
 pub struct BeamLineMaterial {
     /// shader settings
     #[uniform(0)]
     pub settings: BeamSettings,
-}
-
-impl Default for BeamLineMaterial {
-    fn default() -> Self {
-        Self {
-            settings: BeamSettings { clip: NO_CLIP },
-        }
-    }
+    /// the elements' buffer (shared with [`ElementMaterial`])
+    #[storage(1, read_only)]
+    pub elements: Handle<ShaderBuffer>,
+    /// per beam: colour value [SI], release factor
+    #[storage(2, read_only)]
+    pub beams: Handle<ShaderBuffer>,
 }
 
 impl Material for BeamLineMaterial {
@@ -126,8 +169,64 @@ impl Plugin for ViewMaterialsPlugin {
     }
 }
 
-/// sRGB colour components → linear RGBA for a vertex colour.
-pub fn linear(c: [f32; 4]) -> [f32; 4] {
-    let l = Color::srgba(c[0], c[1], c[2], c[3]).to_linear();
-    [l.red, l.green, l.blue, l.alpha]
+/// The static mesh of the element impostors: per element four corners (position: corner u, v
+/// in ±1 and the radius `radii[k]` in view units; UV 0: the element's index).
+pub fn element_quads(radii: &[f32]) -> Mesh {
+    let n = radii.len();
+    let mut pos = Vec::with_capacity(4 * n);
+    let mut index = Vec::with_capacity(4 * n);
+    let mut tri = Vec::with_capacity(6 * n);
+    for (k, &r) in radii.iter().enumerate() {
+        for (u, v) in [(-1.0, -1.0), (1.0, -1.0), (-1.0, 1.0), (1.0, 1.0)] {
+            pos.push([u, v, r]);
+            index.push([k as f32, 0.0]);
+        }
+        let b = 4 * k as u32;
+        tri.extend([b, b + 1, b + 2, b + 2, b + 1, b + 3]);
+    }
+    Mesh::new(PrimitiveTopology::TriangleList, RenderAssetUsages::default())
+        .with_inserted_attribute(Mesh::ATTRIBUTE_POSITION, pos)
+        .with_inserted_attribute(Mesh::ATTRIBUTE_UV_0, index)
+        .with_inserted_indices(Indices::U32(tri))
+}
+
+/// The static line list of the beams: per beam two vertices whose position holds (end
+/// element, beam, 0) as exact f32 integers (below 2²⁴).
+pub fn beam_lines(ends: impl Iterator<Item = (u32, u32)>) -> Mesh {
+    let mut pos = Vec::new();
+    for (k, (i, j)) in ends.enumerate() {
+        pos.push([i as f32, k as f32, 0.0]);
+        pos.push([j as f32, k as f32, 0.0]);
+    }
+    Mesh::new(PrimitiveTopology::LineList, RenderAssetUsages::default())
+        .with_inserted_attribute(Mesh::ATTRIBUTE_POSITION, pos)
+}
+
+/// A storage buffer of `bytes` that the viewer rewrites each frame.
+pub fn frame_buffer(bytes: Vec<u8>) -> ShaderBuffer {
+    let mut b = ShaderBuffer::new(&[], RenderAssetUsages::default());
+    b.data = Some(bytes);
+    b
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn quads_name_their_element_and_lines_their_ends() {
+        let m = element_quads(&[1.0, 2.0]);
+        assert_eq!(m.count_vertices(), 8);
+        assert_eq!(m.indices().map(|i| i.len()), Some(12));
+        let lines = beam_lines([(0u32, 1u32), (1, 2)].into_iter());
+        let Some(bevy::mesh::VertexAttributeValues::Float32x3(p)) = lines.attribute(Mesh::ATTRIBUTE_POSITION) else {
+            panic!("positions")
+        };
+        assert_eq!(p[2], [1.0, 1.0, 0.0]);
+        assert_eq!(p[3], [2.0, 1.0, 0.0]);
+        // The palettes' ends: viridis' dark purple, cool–warm's blue and red.
+        assert!(palette(false)[0].z > palette(false)[0].y);
+        let cw = palette(true);
+        assert!(cw[0].z > cw[0].x && cw[PALETTE - 1].x > cw[PALETTE - 1].z);
+    }
 }

@@ -16,6 +16,8 @@ pub struct Playback {
     pub steps_per_tick: u64,
     /// single steps requested while paused
     pub pending_steps: u64,
+    /// pause once the crack has run to this length per front [m] (a lesson's step)
+    pub pause_at_length: Option<f64>,
 }
 
 impl Default for Playback {
@@ -24,13 +26,14 @@ impl Default for Playback {
             paused: false,
             steps_per_tick: 10,
             pending_steps: 0,
+            pause_at_length: None,
         }
     }
 }
 
 /// The simulation as a bevy resource: the runner and the playback controls. It reads as its
 /// runner (`sim.world`, `sim.rows`, `sim.advance(n)`).
-#[derive(Resource, Debug)]
+#[derive(Resource, Clone, Debug)]
 pub struct Simulation {
     /// the world, its programme and its rows
     pub runner: Runner,
@@ -96,5 +99,11 @@ pub fn step_simulation(sim: Option<ResMut<Simulation>>) {
     };
     if n > 0 {
         sim.advance(n);
+    }
+    if let (Some(at), Some(c)) = (sim.playback.pause_at_length, &sim.world.crack)
+        && c.length >= at
+    {
+        sim.playback.paused = true;
+        sim.playback.pause_at_length = None;
     }
 }

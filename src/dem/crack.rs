@@ -201,6 +201,19 @@ impl Crack {
         self.thickness * self.front_count() * (length.min(end) - self.initial_length)
     }
 
+    /// The recent energy release rate `ΔD/ΔA` over the last fifth of the crack's history
+    /// [J/m²], the live G_ID a viewer shows while the crack runs (None: fewer than 11 steps of
+    /// history, or no area grown over them).
+    pub fn recent_release_rate(&self) -> Option<f64> {
+        let h = &self.history;
+        if h.len() <= 10 {
+            return None;
+        }
+        let (p, q) = (h[h.len() - 1 - h.len() / 5], h[h.len() - 1]);
+        let da = self.area(q.1) - self.area(p.1);
+        (da > 0.0).then(|| (q.2 - p.2) / da)
+    }
+
     /// Path beams fully released (factor 0) in `beams`.
     pub fn released(&self, beams: &BeamSet) -> usize {
         self.beams.iter().filter(|&&b| beams.factor[b as usize] == 0.0).count()
@@ -292,5 +305,35 @@ mod tests {
         assert!((both.area(1.2) - 0.1 * 2.0 * 1.2).abs() < 1e-15);
         // The area stops growing past the end of the path (2.5 + Δ/2).
         assert!((c.area(10.0) - 0.1 * 3.0).abs() < 1e-15);
+    }
+
+    #[test]
+    fn recent_release_rate_is_the_energy_over_the_area_of_the_last_fifth() {
+        let mut e = ElementSet::default();
+        e.push(DVec3::new(0.0, -0.5, 0.0), 0.5, 1.0);
+        e.push(DVec3::new(0.0, 0.5, 0.0), 0.5, 1.0);
+        let m = BeamMaterial {
+            young: 1.0,
+            poisson: 0.3,
+            radius_ratio: 0.5,
+        };
+        let b = BeamSet::from_pairs(&e, &[(0, 1)], &m);
+        let path = CrackPath::Plane {
+            start: DVec3::new(-1.0, 0.0, 0.0),
+            normal: DVec3::Y,
+            direction: DVec3::X,
+        };
+        // One front, e = 0.1, a_0 = 0; path end 1 + 0.5 = 1.5 beyond the length reached.
+        let mut c = Crack::new(path, Fronts::One, &b, &e.position, 1.0, 1.0, 0.1);
+        assert_eq!(c.recent_release_rate(), None);
+        // 20 steps: a = 0.05 k, D = 3 a² (so G = dD/dA = 6a / 0.1 = 60 a).
+        for k in 0..20 {
+            let a = 0.05 * k as f64;
+            c.history.push((k as f64, a, 3.0 * a * a));
+        }
+        // The last fifth: from entry 15 (a = 0.75) to 19 (a = 0.95): ΔD = 3 (0.95² − 0.75²) =
+        // 1.02, ΔA = 0.1 × 0.2 = 0.02, G = 51 J/m².
+        let g = c.recent_release_rate().unwrap();
+        assert!((g - 51.0).abs() < 1e-9, "{g}");
     }
 }

@@ -15,7 +15,7 @@ pub mod statics;
 pub mod timestep;
 pub mod world;
 
-pub use beam_law::{BeamLoad, BeamStiffness, StrainEnergy, beam_load, max_normal_stress};
+pub use beam_law::{BeamLoad, BeamStiffness, StrainEnergy, axial_stress, beam_load, max_normal_stress};
 pub use beams::{BeamId, BeamMaterial, BeamSet};
 pub use crack::{Crack, CrackPath, Fronts, release_factor};
 pub use elements::{ElementId, ElementSet, Motion, sphere_volume};

@@ -6,7 +6,7 @@
 //! number of threads, so the state after N steps is bit-identical for any thread count.
 //! Energy sums use fixed-size chunks for the same reason.
 
-use super::beam_law::{BeamLoad, StrainEnergy, beam_load, max_normal_stress};
+use super::beam_law::{BeamLoad, StrainEnergy, axial_stress, beam_load, max_normal_stress};
 use super::beams::{Adjacency, BeamSet};
 use super::crack::Crack;
 use super::elements::{ElementSet, Motion};
@@ -556,6 +556,19 @@ impl World {
             .map(|k| {
                 let axis = (e.position[b.j[k] as usize] - e.position[b.i[k] as usize]).normalize_or_zero();
                 max_normal_stress(&beam_load_at(e, b, k), axis, &b.stiffness[k])
+            })
+            .collect()
+    }
+
+    /// Signed axial stress of each beam, tension positive [Pa] (`beam_law::axial_stress`; a
+    /// partly released beam carries its share).
+    pub fn beam_axial_stresses(&self) -> Vec<f64> {
+        let (e, b) = (&self.elements, &self.beams);
+        (0..b.len())
+            .into_par_iter()
+            .map(|k| {
+                let axis = (e.position[b.j[k] as usize] - e.position[b.i[k] as usize]).normalize_or_zero();
+                axial_stress(&beam_load_at(e, b, k), axis, &b.stiffness[k])
             })
             .collect()
     }

@@ -1,6 +1,6 @@
-//! Perceptual colour map (viridis, matplotlib's values at 11 stops, linear in between) for
-//! displacement, velocity and stress colouring, and the colour tag the element shader reads.
-//! Pure, in f32 sRGB.
+//! Colour maps, pure, in f32 sRGB: viridis (perceptual and sequential, matplotlib's values at
+//! 11 stops, linear in between) for magnitudes, and Moreland's cool–warm (diverging, blue
+//! through grey to red) for signed quantities such as the axial beam stress.
 
 /// Viridis at t = 0, 0.1, …, 1 (sRGB, 0–1).
 const VIRIDIS: [[f32; 3]; 11] = [
@@ -24,6 +24,31 @@ pub fn viridis(t: f64) -> [f32; 3] {
     let k = (x.floor() as usize).min(9);
     let f = x - k as f32;
     let (a, b) = (VIRIDIS[k], VIRIDIS[k + 1]);
+    [
+        a[0] + f * (b[0] - a[0]),
+        a[1] + f * (b[1] - a[1]),
+        a[2] + f * (b[2] - a[2]),
+    ]
+}
+
+/// Moreland's cool–warm map at t = 0, 0.25, …, 1 (sRGB, 0–1): blue, light blue, grey, salmon,
+/// red.
+const COOL_WARM: [[f32; 3]; 5] = [
+    [0.230, 0.299, 0.754],
+    [0.552, 0.690, 0.996],
+    [0.865, 0.865, 0.865],
+    [0.958, 0.604, 0.482],
+    [0.706, 0.016, 0.150],
+];
+
+/// The diverging cool–warm colour at `t` in [0, 1] (0.5 is the neutral grey; clamped; NaN maps
+/// to 0.5), sRGB components in [0, 1].
+pub fn cool_warm(t: f64) -> [f32; 3] {
+    let t = if t.is_nan() { 0.5 } else { t.clamp(0.0, 1.0) } as f32;
+    let x = t * 4.0;
+    let k = (x.floor() as usize).min(3);
+    let f = x - k as f32;
+    let (a, b) = (COOL_WARM[k], COOL_WARM[k + 1]);
     [
         a[0] + f * (b[0] - a[0]),
         a[1] + f * (b[1] - a[1]),
@@ -64,6 +89,23 @@ mod tests {
         for c in 0..3 {
             assert!((m[c] - 0.5 * (VIRIDIS[5][c] + VIRIDIS[6][c])).abs() < 1e-6);
         }
+    }
+
+    #[test]
+    fn cool_warm_is_blue_grey_red_and_symmetric_in_lightness() {
+        assert_eq!(cool_warm(0.0), COOL_WARM[0]);
+        assert_eq!(cool_warm(0.5), COOL_WARM[2]);
+        assert_eq!(cool_warm(f64::NAN), COOL_WARM[2]);
+        assert_eq!(cool_warm(-3.0), COOL_WARM[0]);
+        let (blue, red) = (cool_warm(0.0), cool_warm(1.0));
+        assert!(blue[2] > blue[0] && red[0] > red[2]);
+        // Lightness peaks at the middle and falls off to both ends.
+        let luma = |c: [f32; 3]| 0.2126 * c[0] + 0.7152 * c[1] + 0.0722 * c[2];
+        for k in 0..50 {
+            let (t0, t1) = (k as f64 / 100.0, (k + 1) as f64 / 100.0);
+            assert!(luma(cool_warm(t0)) <= luma(cool_warm(t1)) + 1e-6, "{t0}");
+        }
+        assert!(luma(cool_warm(0.5)) > luma(cool_warm(0.0)) && luma(cool_warm(0.5)) > luma(cool_warm(1.0)));
     }
 
     #[test]

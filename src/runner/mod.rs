@@ -41,7 +41,7 @@ pub trait Recorder {
 }
 
 /// A scene's world and loading programme, the rows recorded so far and the ledger tracker.
-#[derive(Debug)]
+#[derive(Clone, Debug)]
 pub struct Runner {
     /// the DEM world
     pub world: World,
