@@ -4,6 +4,7 @@
 // colour map (their own value, or their end elements'), partly released ones red, fully
 // released ones dark red or nothing. Fragments beyond the clipping plane are discarded.
 #import bevy_pbr::view_transformations::position_world_to_clip
+#import shellcrack::colour::colour_of
 
 struct Settings {
     // plane normal (xyz) and offset (w): a fragment at x is drawn when dot(n, x) <= w
@@ -28,16 +29,6 @@ struct VertexOutput {
     @location(1) colour: vec4<f32>,
 };
 
-fn colour_of(value: f32) -> vec4<f32> {
-    let span = settings.range.y - settings.range.x;
-    var t = 0.0;
-    if span > 0.0 {
-        t = clamp((value - settings.range.x) / span, 0.0, 1.0);
-    }
-    let x = t * 63.0;
-    let k = min(u32(floor(x)), 62u);
-    return mix(settings.palette[k], settings.palette[k + 1u], x - f32(k));
-}
 
 @vertex
 fn vertex(v: Vertex) -> VertexOutput {
@@ -55,9 +46,9 @@ fn vertex(v: Vertex) -> VertexOutput {
     } else if b.y < 1.0 {
         out.colour = vec4(1.0, 0.05, 0.03, 1.0);
     } else if settings.range.z > 0.5 {
-        out.colour = colour_of(b.x);
+        out.colour = colour_of(b.x, settings.range.x, settings.range.y, settings.palette);
     } else {
-        out.colour = colour_of(e.w);
+        out.colour = colour_of(e.w, settings.range.x, settings.range.y, settings.palette);
     }
     return out;
 }

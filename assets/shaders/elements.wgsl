@@ -6,6 +6,7 @@
 // neighbours intersect as spheres do. An element whose centre lies beyond the clipping plane
 // is not drawn.
 #import bevy_pbr::mesh_view_bindings::view
+#import shellcrack::colour::colour_of
 
 struct Settings {
     // plane normal (xyz) and offset (w): an element at x is drawn when dot(n, x) <= w
@@ -34,16 +35,6 @@ struct VertexOutput {
     @location(3) colour: vec3<f32>,
 };
 
-fn colour_of(value: f32) -> vec3<f32> {
-    let span = settings.range.y - settings.range.x;
-    var t = 0.0;
-    if span > 0.0 {
-        t = clamp((value - settings.range.x) / span, 0.0, 1.0);
-    }
-    let x = t * 63.0;
-    let k = min(u32(floor(x)), 62u);
-    return mix(settings.palette[k], settings.palette[k + 1u], x - f32(k)).rgb;
-}
 
 @vertex
 fn vertex(v: Vertex) -> VertexOutput {
@@ -60,7 +51,7 @@ fn vertex(v: Vertex) -> VertexOutput {
     out.corner = v.position.xy;
     out.centre = c;
     out.radius = r;
-    out.colour = colour_of(e.w);
+    out.colour = colour_of(e.w, settings.range.x, settings.range.y, settings.palette).rgb;
     return out;
 }
 

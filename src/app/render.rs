@@ -10,7 +10,8 @@
 //!
 //! The colour range and the map (viridis, or cool–warm for signed quantities) are uniforms;
 //! what lies beyond the clipping plane is not drawn. Shaders: `assets/shaders/elements.wgsl`
-//! and `beams.wgsl`, embedded in the binary.
+//! and `beams.wgsl`, with the colour lookup they share in `colour.wgsl`, embedded in the
+//! binary.
 
 use crate::output::colormap::{cool_warm, viridis};
 use bevy::asset::{RenderAssetUsages, load_internal_asset, uuid_handle};
@@ -23,6 +24,7 @@ use bevy::shader::{Shader, ShaderRef};
 
 const ELEMENT_SHADER: Handle<Shader> = uuid_handle!("5f0c3f2e-7f43-4f5e-9a51-3c8e2b6d1a01");
 const BEAM_SHADER: Handle<Shader> = uuid_handle!("5f0c3f2e-7f43-4f5e-9a51-3c8e2b6d1a02");
+const COLOUR_SHADER: Handle<Shader> = uuid_handle!("5f0c3f2e-7f43-4f5e-9a51-3c8e2b6d1a03");
 
 /// Entries of the palette (the shaders interpolate between them).
 pub const PALETTE: usize = 64;
@@ -162,6 +164,12 @@ impl Plugin for ViewMaterialsPlugin {
             Shader::from_wgsl
         );
         load_internal_asset!(app, BEAM_SHADER, "../../assets/shaders/beams.wgsl", Shader::from_wgsl);
+        load_internal_asset!(
+            app,
+            COLOUR_SHADER,
+            "../../assets/shaders/colour.wgsl",
+            Shader::from_wgsl
+        );
         app.add_plugins((
             MaterialPlugin::<ElementMaterial>::default(),
             MaterialPlugin::<BeamLineMaterial>::default(),

@@ -550,12 +550,17 @@ impl World {
 
     /// The largest normal stress in each beam now, release factors applied [Pa].
     pub fn beam_stresses(&self) -> Vec<f64> {
+        self.per_beam_stress(max_normal_stress)
+    }
+
+    /// `stress(load, unit chord i → j, stiffness)` of each beam under its present load [Pa].
+    fn per_beam_stress(&self, stress: fn(&BeamLoad, DVec3, &super::BeamStiffness) -> f64) -> Vec<f64> {
         let (e, b) = (&self.elements, &self.beams);
         (0..b.len())
             .into_par_iter()
             .map(|k| {
                 let axis = (e.position[b.j[k] as usize] - e.position[b.i[k] as usize]).normalize_or_zero();
-                max_normal_stress(&beam_load_at(e, b, k), axis, &b.stiffness[k])
+                stress(&beam_load_at(e, b, k), axis, &b.stiffness[k])
             })
             .collect()
     }
@@ -563,14 +568,7 @@ impl World {
     /// Signed axial stress of each beam, tension positive [Pa] (`beam_law::axial_stress`; a
     /// partly released beam carries its share).
     pub fn beam_axial_stresses(&self) -> Vec<f64> {
-        let (e, b) = (&self.elements, &self.beams);
-        (0..b.len())
-            .into_par_iter()
-            .map(|k| {
-                let axis = (e.position[b.j[k] as usize] - e.position[b.i[k] as usize]).normalize_or_zero();
-                axial_stress(&beam_load_at(e, b, k), axis, &b.stiffness[k])
-            })
-            .collect()
+        self.per_beam_stress(axial_stress)
     }
 
     /// Energy held by the face contacts of the released path beams, `Σ (1 − λ) U_c` [J]

@@ -19,11 +19,16 @@ const VIRIDIS: [[f32; 3]; 11] = [
 
 /// The viridis colour at `t` in [0, 1] (clamped; NaN maps to 0), sRGB components in [0, 1].
 pub fn viridis(t: f64) -> [f32; 3] {
-    let t = if t.is_nan() { 0.0 } else { t.clamp(0.0, 1.0) } as f32;
-    let x = t * 10.0;
-    let k = (x.floor() as usize).min(9);
+    along(&VIRIDIS, if t.is_nan() { 0.0 } else { t })
+}
+
+/// Linear interpolation at `t` in [0, 1] (clamped) between evenly spaced `stops`.
+fn along(stops: &[[f32; 3]], t: f64) -> [f32; 3] {
+    let n = stops.len() - 1;
+    let x = t.clamp(0.0, 1.0) as f32 * n as f32;
+    let k = (x.floor() as usize).min(n - 1);
     let f = x - k as f32;
-    let (a, b) = (VIRIDIS[k], VIRIDIS[k + 1]);
+    let (a, b) = (stops[k], stops[k + 1]);
     [
         a[0] + f * (b[0] - a[0]),
         a[1] + f * (b[1] - a[1]),
@@ -44,16 +49,7 @@ const COOL_WARM: [[f32; 3]; 5] = [
 /// The diverging cool–warm colour at `t` in [0, 1] (0.5 is the neutral grey; clamped; NaN maps
 /// to 0.5), sRGB components in [0, 1].
 pub fn cool_warm(t: f64) -> [f32; 3] {
-    let t = if t.is_nan() { 0.5 } else { t.clamp(0.0, 1.0) } as f32;
-    let x = t * 4.0;
-    let k = (x.floor() as usize).min(3);
-    let f = x - k as f32;
-    let (a, b) = (COOL_WARM[k], COOL_WARM[k + 1]);
-    [
-        a[0] + f * (b[0] - a[0]),
-        a[1] + f * (b[1] - a[1]),
-        a[2] + f * (b[2] - a[2]),
-    ]
+    along(&COOL_WARM, if t.is_nan() { 0.5 } else { t })
 }
 
 /// The colour tag of `value` in `[0, max]`: 0..=65535 across the range (clamped; 0 for NaN or
