@@ -4,6 +4,7 @@
 
 use crate::dem::World;
 use bevy::prelude::Resource;
+use rayon::prelude::*;
 
 /// What the colour shows.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
@@ -168,11 +169,14 @@ pub fn colour_field(w: &World, by: ColourBy) -> ColourField {
     };
     match by {
         ColourBy::Displacement => ColourField {
-            element: (0..e.len()).map(|k| e.displacement(k).length()).collect(),
+            element: (0..e.len())
+                .into_par_iter()
+                .map(|k| e.displacement(k).length())
+                .collect(),
             beam: None,
         },
         ColourBy::Velocity => ColourField {
-            element: e.velocity.iter().map(|v| v.length()).collect(),
+            element: e.velocity.par_iter().map(|v| v.length()).collect(),
             beam: None,
         },
         ColourBy::BeamStress => per_element(w.beam_stresses(), |s, old| s > old),

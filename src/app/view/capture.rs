@@ -3,7 +3,7 @@
 //! a PNG frame every N DEM steps into a folder, encoded to `movie.mp4` when `ffmpeg` is on the
 //! PATH once the movie stops (the viewer closing stops it).
 
-use super::timing::{FrameClock, RenderClock, SyncTimer, WARM_UP_FRAMES};
+use super::timing::{FrameClock, PHASES, PhaseClock, RenderClock, SyncTimer, WARM_UP_FRAMES};
 use crate::app::command::Requests;
 use crate::app::sim::Simulation;
 use bevy::prelude::*;
@@ -49,6 +49,7 @@ pub fn screenshot_plan(
     timer: Res<SyncTimer>,
     clock: Res<FrameClock>,
     render: Res<RenderClock>,
+    phases: Res<PhaseClock>,
     sim: Res<Simulation>,
     mut exit: MessageWriter<AppExit>,
 ) {
@@ -67,9 +68,11 @@ pub fn screenshot_plan(
     }
     if plan.taken && !plan.done && captured.is_some_and(|c| c.0) && path.exists() {
         plan.done = true;
-        let (n, ms) = (timer.frames.max(1), 1e3 * timer.seconds / timer.frames.max(1) as f64);
+        let n = timer.frames.max(1);
+        let (ms, panel) = (1e3 * timer.seconds / n as f64, 1e3 * timer.panel / n as f64);
         println!(
-            "CPU time per frame outside the DEM step (buffer fill and UI; main world only): {ms:.2} ms, mean over {n} frames"
+            "CPU time per frame outside the DEM step (buffer fill {:.2} ms and the panel's layout {panel:.2} ms; main world only): {ms:.2} ms, mean over {n} frames",
+            ms - panel
         );
         let f = clock.frames.max(1) as f64;
         println!(
@@ -80,6 +83,13 @@ pub fn screenshot_plan(
             1e3 * clock.dem / f,
             clock.frames
         );
+        let n = phases.frames.max(1) as f64;
+        let parts: Vec<String> = PHASES
+            .iter()
+            .zip(phases.seconds)
+            .map(|(name, t)| format!("{name} {:.2}", 1e3 * t / n))
+            .collect();
+        println!("main schedule by phase, ms per frame: {}", parts.join(", "));
         let r = render.0.lock().expect("not poisoned");
         println!(
             "render schedule (render thread, ExtractCommands to PostCleanup, pipelined): {:.2} ms, mean over {} frames after {WARM_UP_FRAMES} warm-up frames",

@@ -93,7 +93,9 @@ pub fn panel(mut contexts: EguiContexts, mut p: PanelParams, mut shown_step: Loc
         }
     }
     p.out.write_batch(sent);
-    p.timer.seconds += start.elapsed().as_secs_f64();
+    let t = start.elapsed().as_secs_f64();
+    p.timer.seconds += t;
+    p.timer.panel += t;
     Ok(())
 }
 

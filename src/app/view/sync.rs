@@ -51,29 +51,31 @@ pub struct Shown {
 /// The elements' buffer: per element the amplified centre in view units and the colour
 /// value, as `vec4<f32>` bytes.
 fn element_bytes(sim: &Simulation, amplification: f64, values: &[f64]) -> Vec<u8> {
+    use rayon::prelude::*;
     let e = &sim.world.elements;
-    let mut bytes = Vec::with_capacity(16 * e.len());
-    for k in 0..e.len() {
+    let mut bytes = vec![0u8; 16 * e.len()];
+    bytes.par_chunks_mut(16).enumerate().for_each(|(k, out)| {
         let p = (e.reference[k] + e.displacement(k) * amplification).as_vec3() * VIEW_SCALE;
         let v = values.get(k).copied().unwrap_or(0.0) as f32;
-        for x in [p.x, p.y, p.z, v] {
-            bytes.extend_from_slice(&x.to_ne_bytes());
+        for (slot, x) in out.chunks_exact_mut(4).zip([p.x, p.y, p.z, v]) {
+            slot.copy_from_slice(&x.to_ne_bytes());
         }
-    }
+    });
     bytes
 }
 
 /// The beams' buffer: per beam its colour value (0 without one) and release factor, as
 /// `vec2<f32>` bytes.
 fn beam_bytes(sim: &Simulation, values: Option<&[f64]>) -> Vec<u8> {
+    use rayon::prelude::*;
     let b = &sim.world.beams;
-    let mut bytes = Vec::with_capacity(8 * b.len());
-    for k in 0..b.len() {
+    let mut bytes = vec![0u8; 8 * b.len()];
+    bytes.par_chunks_mut(8).enumerate().for_each(|(k, out)| {
         let v = values.and_then(|v| v.get(k)).copied().unwrap_or(0.0) as f32;
-        for x in [v, b.factor[k] as f32] {
-            bytes.extend_from_slice(&x.to_ne_bytes());
+        for (slot, x) in out.chunks_exact_mut(4).zip([v, b.factor[k] as f32]) {
+            slot.copy_from_slice(&x.to_ne_bytes());
         }
-    }
+    });
     bytes
 }
 

@@ -11,6 +11,8 @@ use bevy::prelude::*;
 pub struct SyncTimer {
     /// total [s]
     pub seconds: f64,
+    /// of which the panel's layout [s]
+    pub panel: f64,
     /// frames counted
     pub frames: u32,
 }
@@ -69,13 +71,70 @@ pub struct RenderTotals {
     seen: u32,
 }
 
+/// Marker schedules run between the main schedules, each noting the time: how the main
+/// schedule's time divides among First, PreUpdate, the fixed loop, Update, PostUpdate and
+/// Last.
+#[derive(bevy::ecs::schedule::ScheduleLabel, Debug, Clone, PartialEq, Eq, Hash)]
+struct Mark(usize);
+
+/// The main schedules between the marks.
+pub const PHASES: [&str; 6] = ["First", "PreUpdate", "fixed loop (DEM)", "Update", "PostUpdate", "Last"];
+
+/// Time per phase of the main schedule, summed over the counted frames [s].
+#[derive(Resource, Default, Debug)]
+pub struct PhaseClock {
+    /// when the last mark ran
+    last: Option<std::time::Instant>,
+    /// total per phase [s]
+    pub seconds: [f64; 6],
+    /// frames counted
+    pub frames: u32,
+    /// frames seen
+    seen: u32,
+}
+
+/// Mark `k` runs before phase `k` (and mark 6 after the last): it adds the time since the
+/// previous mark to phase `k − 1`.
+fn mark(k: usize) -> impl FnMut(ResMut<PhaseClock>) {
+    move |mut c: ResMut<PhaseClock>| {
+        let now = std::time::Instant::now();
+        if k == 0 {
+            c.seen += 1;
+            if c.seen > WARM_UP_FRAMES {
+                c.frames += 1;
+            }
+        } else if let Some(t) = c.last
+            && c.seen > WARM_UP_FRAMES
+        {
+            c.seconds[k - 1] += now.duration_since(t).as_secs_f64();
+        }
+        c.last = Some(now);
+    }
+}
+
 /// Measures `FrameClock`: timestamps at the start (`First`) and end (`Last`) of the main
 /// schedule and around the fixed-timestep loop, and the render world's extraction, wrapped.
 pub struct FrameClockPlugin;
 
 impl Plugin for FrameClockPlugin {
     fn build(&self, app: &mut App) {
-        use bevy::app::RunFixedMainLoopSystems;
+        use bevy::app::{MainScheduleOrder, RunFixedMainLoopSystems};
+        // Marks before First and after each main schedule.
+        app.init_resource::<PhaseClock>();
+        for k in 0..=6 {
+            app.add_schedule(Schedule::new(Mark(k)));
+            app.add_systems(Mark(k), mark(k));
+        }
+        {
+            let mut order = app.world_mut().resource_mut::<MainScheduleOrder>();
+            order.insert_before(First, Mark(0));
+            order.insert_after(First, Mark(1));
+            order.insert_after(PreUpdate, Mark(2));
+            order.insert_after(RunFixedMainLoop, Mark(3));
+            order.insert_after(Update, Mark(4));
+            order.insert_after(PostUpdate, Mark(5));
+            order.insert_after(Last, Mark(6));
+        }
         app.insert_resource(FrameClock::default())
             .add_systems(First, frame_begin)
             .add_systems(Last, frame_end)
