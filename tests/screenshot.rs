@@ -73,11 +73,22 @@ fn pixels(p: &Path) -> image::RgbImage {
     image::open(p).unwrap().to_rgb8()
 }
 
-/// Pixels within a small distance of viridis at t.
+/// Pixels of the specimen's part of the window within a small distance of viridis at t.
 fn near_viridis(img: &image::RgbImage, t: f64) -> usize {
-    let c = shellcrack::output::colormap::viridis(t).map(|v| v * 255.0);
-    img.pixels()
-        .filter(|p| (0..3).map(|k| (p.0[k] as f32 - c[k]).abs()).sum::<f32>() < 60.0)
+    near(img, shellcrack::output::colormap::viridis(t))
+}
+
+/// Whether a pixel lies between the two panels and above the lesson's caption, where the
+/// specimen is drawn (the panels have a colour bar and plot lines of their own).
+fn in_specimen(x: u32, y: u32) -> bool {
+    x > 420 && x < 930 && y < 570
+}
+
+/// Pixels of the specimen's part of the window within a small distance of the sRGB colour `c`.
+fn near(img: &image::RgbImage, c: [f32; 3]) -> usize {
+    let c = c.map(|v| v * 255.0);
+    img.enumerate_pixels()
+        .filter(|(x, y, p)| in_specimen(*x, *y) && (0..3).map(|k| (p.0[k] as f32 - c[k]).abs()).sum::<f32>() < 60.0)
         .count()
 }
 
@@ -94,12 +105,9 @@ fn can_render() -> bool {
     true
 }
 
-/// Pixels within a small distance of the cool–warm map at t.
+/// Pixels of the specimen's part of the window near the cool–warm map at t.
 fn near_cool_warm(img: &image::RgbImage, t: f64) -> usize {
-    let c = shellcrack::output::colormap::cool_warm(t).map(|v| v * 255.0);
-    img.pixels()
-        .filter(|p| (0..3).map(|k| (p.0[k] as f32 - c[k]).abs()).sum::<f32>() < 60.0)
-        .count()
+    near(img, shellcrack::output::colormap::cool_warm(t))
 }
 
 #[test]
@@ -152,13 +160,12 @@ fn default_scene_renders_and_moves() {
     );
 }
 
-/// Pixels between the two panels and above the lesson's caption that differ from the
-/// background (the drawn specimen).
+/// Pixels of the specimen's part of the window that differ from the background.
 fn specimen_pixels(img: &image::RgbImage) -> usize {
     let bg = img.get_pixel(img.width() / 2, 2).0;
     img.enumerate_pixels()
         .filter(|(x, y, p)| {
-            *x > 420 && *x < 930 && *y < 570 && (0..3).map(|k| (p.0[k] as i32 - bg[k] as i32).abs()).sum::<i32>() > 30
+            in_specimen(*x, *y) && (0..3).map(|k| (p.0[k] as i32 - bg[k] as i32).abs()).sum::<i32>() > 30
         })
         .count()
 }

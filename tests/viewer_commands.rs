@@ -53,6 +53,8 @@ fn playback_commands() {
     assert!(!sim(&app).playback.paused);
     send(&mut app, C::TogglePause);
     assert!(sim(&app).playback.paused);
+    send(&mut app, C::Pause);
+    assert!(sim(&app).playback.paused, "Pause keeps it paused");
     let at = sim(&app).world.step;
     app.update();
     assert_eq!(sim(&app).world.step, at, "paused: no steps");

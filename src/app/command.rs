@@ -41,6 +41,8 @@ pub enum ViewerCommand {
     TogglePause,
     /// run
     Run,
+    /// pause
+    Pause,
     /// one DEM step (pauses)
     Step,
     /// back to the start of the scene
@@ -438,6 +440,7 @@ pub fn apply(c: &ViewerCommand, t: &mut Targets) {
     match c {
         C::TogglePause => sim.playback.paused = !sim.playback.paused,
         C::Run => sim.playback.paused = false,
+        C::Pause => sim.playback.paused = true,
         C::Step => {
             sim.playback.paused = true;
             sim.playback.pending_steps += 1;

@@ -118,7 +118,7 @@ impl LessonAction {
                 C::PauseAtFront(*pause_at),
                 C::StartCrack,
             ],
-            LessonAction::Pause => vec![C::TogglePause],
+            LessonAction::Pause => vec![C::Pause],
             LessonAction::ShowEnergy(line) => vec![C::FocusEnergy(line.clone())],
             LessonAction::Colour(by) => vec![C::SetColour(*by)],
             LessonAction::Beams(show) => vec![C::ShowBeams(*show)],
