@@ -40,19 +40,31 @@ impl ScreenshotPlan {
 #[derive(Resource, Default)]
 pub struct Captured(bool);
 
+/// The timings screenshot mode prints.
+#[derive(bevy::ecs::system::SystemParam)]
+pub struct Timings<'w> {
+    timer: Res<'w, SyncTimer>,
+    clock: Res<'w, FrameClock>,
+    render: Res<'w, RenderClock>,
+    phases: Res<'w, PhaseClock>,
+}
+
 /// Screenshot mode's system: after the frames, the screenshot; once it is on disk, the
 /// timings and the crack's state on stdout, and exit.
 pub fn screenshot_plan(
     mut commands: Commands,
     mut plan: ResMut<ScreenshotPlan>,
     captured: Option<Res<Captured>>,
-    timer: Res<SyncTimer>,
-    clock: Res<FrameClock>,
-    render: Res<RenderClock>,
-    phases: Res<PhaseClock>,
+    t: Timings,
     sim: Res<Simulation>,
     mut exit: MessageWriter<AppExit>,
 ) {
+    let Timings {
+        timer,
+        clock,
+        render,
+        phases,
+    } = t;
     let Some(path) = plan.path.clone() else { return };
     plan.frame += 1;
     if plan.frame.is_multiple_of(10) {
