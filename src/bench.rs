@@ -1,7 +1,9 @@
 //! Throughput benchmark: a random beam lattice (jittered simple cubic, radius dispersion
 //! ±20 %, each element bonded to its grid neighbours: about 3 beams per element) stepped with
 //! 1 thread and with all threads, timing the force stage, the integration stage and the
-//! whole step, beside a trivially parallel loop that shows what speed-up the machine gives.
+//! whole step, beside a trivially parallel loop that shows what speed-up the machine gives;
+//! and a profile of the step of any scene's world (`bench --profile`): the time of each stage
+//! of `World::step_once` and of one energy record.
 
 use crate::dem::{BeamMaterial, BeamSet, ElementSet, World};
 use crate::geometry::jittered_cubic;
@@ -185,9 +187,182 @@ pub fn format_bench(results: &[BenchResult]) -> String {
     s
 }
 
+/// What the machine gives, for a roofline: the read bandwidth from main memory with 1 and
+/// with all threads, and the clock estimated from a chain of dependent f64 additions.
+#[derive(Clone, Debug, Serialize)]
+pub struct MachineFigures {
+    /// threads of the second bandwidth figure
+    pub threads: usize,
+    /// summing a 512 MiB array of f64, 1 thread [bytes/s]
+    pub read_bandwidth_1: f64,
+    /// the same with all threads [bytes/s]
+    pub read_bandwidth_all: f64,
+    /// cycles per second, taking a dependent f64 addition as 3 cycles (its latency on the
+    /// x86-64 cores of this project's machines) [Hz]
+    pub clock_estimate: f64,
+}
+
+/// Measures [`MachineFigures`] (about a second).
+pub fn machine_figures() -> MachineFigures {
+    use rayon::prelude::*;
+    let data: Vec<f64> = vec![1.0; 64 << 20];
+    let bytes = (data.len() * 8) as f64;
+    let read = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .expect("pool");
+        pool.install(|| {
+            bytes
+                / best_of(3, || {
+                    std::hint::black_box(data.par_chunks(1 << 16).map(|c| c.iter().sum::<f64>()).sum::<f64>());
+                })
+        })
+    };
+    let all = std::thread::available_parallelism().map_or(1, |p| p.get());
+    let n = 200_000_000u64;
+    let t = best_of(3, || {
+        let (mut x, y) = (std::hint::black_box(0.0f64), std::hint::black_box(1e-9f64));
+        for _ in 0..n {
+            x += y;
+        }
+        std::hint::black_box(x);
+    });
+    MachineFigures {
+        threads: all,
+        read_bandwidth_1: read(1),
+        read_bandwidth_all: read(all),
+        clock_estimate: 3.0 * n as f64 / t,
+    }
+}
+
+/// A profile of the step of one world with one thread count.
+#[derive(Clone, Debug, Serialize)]
+pub struct StageProfile {
+    /// worker threads
+    pub threads: usize,
+    /// elements
+    pub elements: usize,
+    /// beams
+    pub beams: usize,
+    /// steps profiled
+    pub steps: u64,
+    /// each stage of the step and its wall time per step [s]
+    pub stages: Vec<(String, f64)>,
+    /// the whole step per step [s] (the stages' sum)
+    pub step_s: f64,
+    /// one energy record: kinetic and strain energy of the whole world [s] (best of 3)
+    pub record_s: f64,
+}
+
+/// Profiles `steps` steps of `world` in a pool of `threads` threads (after 10 warm-up steps).
+pub fn profile_threads(world: &World, threads: usize, steps: u64) -> StageProfile {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .expect("thread pool");
+    pool.install(|| {
+        let mut w = world.clone();
+        w.run(10);
+        w.stage_times = crate::dem::StageTimes::default();
+        w.run(steps);
+        let st = w.stage_times;
+        let n = st.steps.max(1) as f64;
+        let record_s = best_of(3, || {
+            std::hint::black_box(w.energies());
+        });
+        StageProfile {
+            threads,
+            elements: w.elements.len(),
+            beams: w.beams.len(),
+            steps: st.steps,
+            stages: st.stages().iter().map(|(name, t)| (name.to_string(), t / n)).collect(),
+            step_s: st.total() / n,
+            record_s,
+        }
+    })
+}
+
+/// Profiles `world` with 1 thread and with all available threads.
+pub fn run_profile(world: &World, steps: u64) -> Vec<StageProfile> {
+    let all = std::thread::available_parallelism().map_or(1, |p| p.get());
+    let mut counts = vec![1];
+    if all > 1 {
+        counts.push(all);
+    }
+    counts.into_iter().map(|t| profile_threads(world, t, steps)).collect()
+}
+
+/// A plain-text table of profiles: per stage the time per step, its share of the step and the
+/// time per beam-step, one column group per thread count; then one energy record, and what
+/// recording every `record_every` steps adds per step.
+pub fn format_profile(profiles: &[StageProfile], record_every: u64) -> String {
+    let Some(first) = profiles.first() else {
+        return String::new();
+    };
+    let mut s = format!(
+        "{} elements, {} beams, {} steps profiled\n{:<30}",
+        first.elements, first.beams, first.steps, "stage"
+    );
+    for p in profiles {
+        s += &format!("  {:>2} thread(s): ms/step  share  ns/beam-step", p.threads);
+    }
+    s += "\n";
+    let nb = first.beams.max(1) as f64;
+    let row = |s: &mut String, name: &str, t: &dyn Fn(&StageProfile) -> f64| {
+        *s += &format!("{name:<30}");
+        for p in profiles {
+            let v = t(p);
+            *s += &format!(
+                "  {:>22.4}  {:>4.1} %  {:>12.2}",
+                1e3 * v,
+                100.0 * v / p.step_s.max(f64::MIN_POSITIVE),
+                1e9 * v / nb
+            );
+        }
+        *s += "\n";
+    };
+    for (k, (name, _)) in first.stages.iter().enumerate() {
+        row(&mut s, name, &|p: &StageProfile| p.stages[k].1);
+    }
+    row(&mut s, "whole step", &|p: &StageProfile| p.step_s);
+    let every = record_every.max(1) as f64;
+    row(
+        &mut s,
+        &format!("energy record / {record_every} steps"),
+        &|p: &StageProfile| p.record_s / every,
+    );
+    for p in profiles {
+        s += &format!(
+            "{} thread(s): one energy record {:.3} ms; the whole step {:.3e} beam-steps/s\n",
+            p.threads,
+            1e3 * p.record_s,
+            nb / p.step_s.max(f64::MIN_POSITIVE)
+        );
+    }
+    s
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_profile_accounts_for_every_step_and_stage() {
+        let w = bench_world(1000);
+        let p = profile_threads(&w, 1, 20);
+        assert_eq!((p.steps, p.stages.len()), (20, 6));
+        let sum: f64 = p.stages.iter().map(|s| s.1).sum();
+        assert!((sum - p.step_s).abs() <= 1e-12 * p.step_s.max(1.0));
+        // The beam law is timed, and costs something.
+        assert!(p.stages[2].0 == "beam law" && p.stages[2].1 > 0.0);
+        assert!(p.record_s > 0.0);
+        let table = format_profile(&[p], 10);
+        assert!(
+            table.contains("beam law") && table.contains("energy record / 10 steps"),
+            "{table}"
+        );
+    }
 
     #[test]
     fn bench_lattice_has_about_three_beams_per_element() {

@@ -198,6 +198,10 @@ enum Command {
         /// crack growth of the increment per front [m]
         #[arg(long, default_value_t = 1e-3)]
         growth: f64,
+        /// profile the step of a scene's world (the first --scene): the time of each stage
+        /// over --steps steps with 1 and with all threads, and of one energy record
+        #[arg(long)]
+        profile: bool,
     },
 }
 
@@ -488,6 +492,14 @@ fn dispatch(cli: Cli) -> Result<(), Failure> {
             growth,
             ..
         } => bench_static(json, scene, set, solver, growth),
+        Command::Bench {
+            json,
+            profile: true,
+            scene,
+            set,
+            steps,
+            ..
+        } => bench_profile(json, scene, set, steps),
         Command::Bench {
             elements, steps, json, ..
         } => bench(elements, steps, json),
@@ -933,6 +945,34 @@ fn bench(elements: usize, steps: u64, json: bool) -> Result<(), Failure> {
         println!("{}", serde_json::to_string_pretty(&results).expect("serialises"));
     } else {
         print!("{}", shellcrack::bench::format_bench(&results));
+    }
+    Ok(())
+}
+
+fn bench_profile(json: bool, scenes: Vec<PathBuf>, set: Vec<String>, steps: u64) -> Result<(), Failure> {
+    let [scene] = scenes.as_slice() else {
+        return bad("bench --profile takes one --scene SCENE");
+    };
+    if steps == 0 {
+        return bad("--steps must be at least 1");
+    }
+    let loaded = load_scene(scene, &set)?;
+    warn(&loaded);
+    let built = shellcrack::scene::build_scene(&loaded)?;
+    let profiles = shellcrack::bench::run_profile(&built.world, steps);
+    let machine = shellcrack::bench::machine_figures();
+    if json {
+        let v = serde_json::json!({ "profiles": profiles, "machine": machine });
+        println!("{}", serde_json::to_string_pretty(&v).expect("serialises"));
+    } else {
+        print!("{}", shellcrack::bench::format_profile(&profiles, built.record_every));
+        println!(
+            "machine: read bandwidth {:.1} GB/s (1 thread), {:.1} GB/s ({} threads); clock about {:.2} GHz (a dependent f64 addition taken as 3 cycles)",
+            machine.read_bandwidth_1 * 1e-9,
+            machine.read_bandwidth_all * 1e-9,
+            machine.threads,
+            machine.clock_estimate * 1e-9
+        );
     }
     Ok(())
 }

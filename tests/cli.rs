@@ -236,6 +236,30 @@ fn bench_json_has_one_object_per_thread_count() {
 }
 
 #[test]
+fn bench_profile_times_each_stage_of_a_scenes_step() {
+    let o = bin()
+        .args(["bench", "--profile", "--steps", "20", "--scene"])
+        .arg(scene("bar_bending.ron"))
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", text(&o));
+    let out = text(&o);
+    for stage in [
+        "kick and drift",
+        "beam law",
+        "load gather",
+        "whole step",
+        "energy record",
+        "read bandwidth",
+    ] {
+        assert!(out.contains(stage), "no {stage}: {out}");
+    }
+    let o = bin().args(["bench", "--profile"]).output().unwrap();
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+    assert!(text(&o).contains("one --scene"), "{}", text(&o));
+}
+
+#[test]
 fn check_reports_counts() {
     let o = bin().arg("check").arg(scene("bar_bending.ron")).output().unwrap();
     assert!(o.status.success(), "{}", text(&o));

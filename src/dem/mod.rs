@@ -23,4 +23,4 @@ pub use energy::{BalanceTracker, Energies, Flows};
 pub use platens::Platen;
 pub use program::{Action, Program};
 pub use statics::{StaticSettings, StaticSolve, StaticSolver};
-pub use world::{Blowup, Relaxation, Status, ViscousDamping, World};
+pub use world::{Blowup, Relaxation, StageTimes, Status, ViscousDamping, World};

@@ -20,6 +20,7 @@ use super::timestep::critical_dt;
 use glam::{DQuat, DVec3};
 use rayon::prelude::*;
 use std::sync::Arc;
+use std::time::Instant;
 
 /// Work items per rayon task: small systems run on one thread without overhead.
 const MIN_LEN: usize = 2048;
@@ -103,6 +104,45 @@ struct Snapshot {
     crack: Option<(f64, Vec<f64>)>,
 }
 
+/// Wall time spent in each stage of `World::step_once` since the counters were last reset
+/// [s] (a profile of the step: `shellcrack bench --profile`).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct StageTimes {
+    /// first half kick (with the damping decay) and drift
+    pub kick_drift: f64,
+    /// crack front advance and release of the path beams
+    pub crack: f64,
+    /// the beam law: every beam's load from its ends' positions and orientations
+    pub beam_law: f64,
+    /// the load gather per element, the second half kick and the finiteness check
+    pub gather_kick: f64,
+    /// external work of driven elements and platens, damping and the step count
+    pub bookkeeping: f64,
+    /// the rolling snapshot for blow-up recovery (every `SNAPSHOT_EVERY` steps)
+    pub snapshot: f64,
+    /// steps counted
+    pub steps: u64,
+}
+
+impl StageTimes {
+    /// The stages' names and times, in the order of the step.
+    pub fn stages(&self) -> [(&'static str, f64); 6] {
+        [
+            ("kick and drift", self.kick_drift),
+            ("crack advance", self.crack),
+            ("beam law", self.beam_law),
+            ("load gather, kick, check", self.gather_kick),
+            ("bookkeeping (work, damping)", self.bookkeeping),
+            ("snapshot", self.snapshot),
+        ]
+    }
+
+    /// The whole step's time [s].
+    pub fn total(&self) -> f64 {
+        self.stages().iter().map(|s| s.1).sum()
+    }
+}
+
 /// The simulated system and its time stepping.
 #[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
 pub struct World {
@@ -150,6 +190,9 @@ pub struct World {
     /// saved; see [`World::forget_factorisation`])
     #[serde(skip)]
     pub(crate) static_numeric: Option<Arc<Numeric>>,
+    /// time per stage of the step (not saved)
+    #[serde(skip)]
+    pub stage_times: StageTimes,
 }
 
 impl World {
@@ -179,6 +222,7 @@ impl World {
             statics: StaticSettings::default(),
             static_symbolic: None,
             static_numeric: None,
+            stage_times: StageTimes::default(),
         };
         w.refresh_motions();
         w.compute_forces();
@@ -276,12 +320,18 @@ impl World {
         }
         let dt = self.dt;
         let decay = self.damping.map(|d| (-0.5 * d.rate * dt).exp());
+        let t0 = Instant::now();
         let mut damped = self.kick_drift(dt, decay);
+        let t1 = Instant::now();
         self.advance_crack(dt);
+        let t2 = Instant::now();
         let old_driven: Vec<DVec3> = self.driven.iter().map(|&k| self.elements.force[k as usize]).collect();
         let old_platen = self.platen_force.clone();
+        let t3 = Instant::now();
         self.compute_beam_loads();
+        let t4 = Instant::now();
         let (d2, bad) = self.gather_kick_check(Some((dt, decay)));
+        let t5 = Instant::now();
         // External work of prescribed motions: the agent supplies the force that cancels the
         // internal one along the prescribed directions (trapezoid rule).
         for (n, &k) in self.driven.iter().enumerate() {
@@ -300,6 +350,14 @@ impl World {
         }
         self.step += 1;
         self.time += dt;
+        let t6 = Instant::now();
+        let st = &mut self.stage_times;
+        st.kick_drift += (t1 - t0).as_secs_f64();
+        st.crack += (t2 - t1).as_secs_f64();
+        st.beam_law += (t4 - t3).as_secs_f64();
+        st.gather_kick += (t5 - t4).as_secs_f64();
+        st.bookkeeping += (t3 - t2).as_secs_f64() + (t6 - t5).as_secs_f64();
+        st.steps += 1;
         if let Some((element, quantity, value)) = bad {
             let snap = self.snapshot.clone().expect("snapshot taken at creation");
             let blow = Blowup {
@@ -315,7 +373,9 @@ impl World {
             return false;
         }
         if self.step.is_multiple_of(SNAPSHOT_EVERY) {
+            let t = Instant::now();
             self.take_snapshot();
+            self.stage_times.snapshot += t.elapsed().as_secs_f64();
         }
         true
     }
