@@ -177,6 +177,8 @@ fn display_commands() {
     assert!(opts(&app).help);
     send(&mut app, C::Screenshot);
     assert!(app.world().resource::<Requests>().screenshot);
+    send(&mut app, C::ToggleMovie);
+    assert!(app.world().resource::<Requests>().movie);
 }
 
 #[test]

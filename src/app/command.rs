@@ -83,6 +83,8 @@ pub enum ViewerCommand {
     ToggleHelp,
     /// save a screenshot of the window
     Screenshot,
+    /// start a movie (a PNG frame every so many steps), or stop the one recording
+    ToggleMovie,
     /// start or stop recording the energies (stopping saves them)
     ToggleRecord,
     /// fracture analysis of the crack run so far (G_I0 by quasi-static growth, the ratio)
@@ -286,6 +288,8 @@ pub fn bounds(w: &crate::dem::World) -> (Vec3, f32) {
 pub struct Requests {
     /// save a screenshot of the window
     pub screenshot: bool,
+    /// start or stop a movie
+    pub movie: bool,
 }
 
 /// The G_ID/G_I0 points of the crack runs done in the viewer, and the analyses running.
@@ -510,6 +514,7 @@ pub fn apply(c: &ViewerCommand, t: &mut Targets) {
         C::Camera(p) => t.camera.go(*p),
         C::ToggleHelp => t.opts.help = !t.opts.help,
         C::Screenshot => t.requests.screenshot = true,
+        C::ToggleMovie => t.requests.movie = true,
         C::ToggleRecord => {
             if let Some(from) = t.scene.recording_from.take() {
                 t.scene.last_saved =

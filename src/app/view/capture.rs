@@ -122,6 +122,41 @@ pub fn screenshot_plan(
     }
 }
 
+/// DEM steps between movie frames for a movie started in the window (`--movie-every`).
+#[derive(Resource, Clone, Copy, Debug)]
+pub struct MovieEvery(pub u64);
+
+/// Starts or stops a movie when a command asked: a new one goes to
+/// `<save_dir>/movies/<scene>-<time>/`.
+pub fn toggle_movie(
+    mut commands: Commands,
+    mut requests: ResMut<Requests>,
+    movie: Option<ResMut<Movie>>,
+    every: Res<MovieEvery>,
+    scene: Res<crate::app::command::ViewerScene>,
+) {
+    if !std::mem::take(&mut requests.movie) {
+        return;
+    }
+    match movie {
+        Some(mut m) if m.recording => {
+            m.stop();
+        }
+        _ => {
+            let stamp = std::time::SystemTime::now()
+                .duration_since(std::time::UNIX_EPOCH)
+                .map_or(0, |d| d.as_secs());
+            let name = if scene.built.name.is_empty() {
+                "scene"
+            } else {
+                &scene.built.name
+            };
+            let dir = scene.save_dir.join("movies").join(format!("{name}-{stamp}"));
+            commands.insert_resource(Movie::new(dir, every.0));
+        }
+    }
+}
+
 /// Saves the window to `screenshots/shellcrack-<time>.png` when a command asked; says where.
 pub fn take_requested(
     mut commands: Commands,
@@ -218,10 +253,11 @@ pub fn encode(dir: &std::path::Path, frames: u32) -> String {
 /// when the viewer exits, stops the movie.
 pub fn movie_frames(
     mut commands: Commands,
-    mut movie: ResMut<Movie>,
+    movie: Option<ResMut<Movie>>,
     sim: Res<Simulation>,
     mut exits: MessageReader<AppExit>,
 ) {
+    let Some(mut movie) = movie else { return };
     if exits.read().next().is_some() {
         if movie.recording {
             // The last frames are on disk by now: screenshot mode exits once its own

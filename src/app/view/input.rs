@@ -6,7 +6,7 @@ use bevy::prelude::*;
 use bevy_egui::input::EguiWantsInput;
 
 /// The keys and what they do, for the help window.
-pub const KEYS: [(&str, &str); 16] = [
+pub const KEYS: [(&str, &str); 17] = [
     ("Space", "run / pause"),
     ("S", "single step (pauses)"),
     ("R", "reset to the start of the scene"),
@@ -19,6 +19,7 @@ pub const KEYS: [(&str, &str); 16] = [
     ("1 / 2 / 3", "front / side / top view"),
     ("← / →", "lesson: back / next"),
     ("P", "screenshot"),
+    ("M", "start / stop a movie"),
     ("H or F1", "this help"),
     ("left drag", "orbit"),
     ("right or middle drag", "pan"),
@@ -45,6 +46,7 @@ pub fn command_of(key: KeyCode) -> Option<ViewerCommand> {
         KeyCode::ArrowLeft => C::LessonBack,
         KeyCode::ArrowRight => C::LessonNext,
         KeyCode::KeyP => C::Screenshot,
+        KeyCode::KeyM => C::ToggleMovie,
         KeyCode::KeyH | KeyCode::F1 => C::ToggleHelp,
         _ => return None,
     })

@@ -149,12 +149,15 @@ pub fn run_viewer(args: ViewerArgs) -> crate::error::Result<()> {
             timing::frame_stats,
             capture::screenshot_plan,
             capture::take_requested,
+            capture::toggle_movie,
         ),
     )
+    // In Last, so that it sees the exit of this frame (screenshot mode's or the window's).
+    .add_systems(Last, capture::movie_frames)
+    .insert_resource(capture::MovieEvery(args.movie_every.max(1)))
     .add_systems(EguiPrimaryContextPass, panel::panel);
     if let Some(m) = movie {
-        // In Last, so that it sees the exit of this frame (screenshot mode's or the window's).
-        app.insert_resource(m).add_systems(Last, capture::movie_frames);
+        app.insert_resource(m);
     }
     if let Some((lesson, _)) = lesson {
         let file = args.lesson.clone().unwrap_or_default();

@@ -29,7 +29,7 @@ pub struct PanelParams<'w> {
     curves: Res<'w, ReportCurves>,
     plan: Res<'w, ScreenshotPlan>,
     lesson: Option<Res<'w, LessonState>>,
-    movie: Option<ResMut<'w, Movie>>,
+    movie: Option<Res<'w, Movie>>,
     out: MessageWriter<'w, C>,
     timer: ResMut<'w, SyncTimer>,
 }
@@ -50,7 +50,7 @@ pub fn panel(mut contexts: EguiContexts, mut p: PanelParams, mut shown_step: Loc
             ui.separator();
             display_section(ui, &mut p, &mut sent);
             ui.separator();
-            saving_section(ui, &mut p, &mut sent);
+            saving_section(ui, &p, &mut sent);
             crack_section(ui, &p, &mut sent);
         });
     egui::Window::new("energies and ratios")
@@ -304,7 +304,7 @@ fn energy_plot(ui: &mut egui::Ui, sim: &Simulation, focus: Option<&str>) {
     ));
 }
 
-fn saving_section(ui: &mut egui::Ui, p: &mut PanelParams, sent: &mut Vec<C>) {
+fn saving_section(ui: &mut egui::Ui, p: &PanelParams, sent: &mut Vec<C>) {
     ui.horizontal(|ui| {
         let recording = p.scene.recording_from.is_some();
         if ui.selectable_label(recording, "⏺ Record energies").clicked() {
@@ -313,14 +313,13 @@ fn saving_section(ui: &mut egui::Ui, p: &mut PanelParams, sent: &mut Vec<C>) {
         if ui.button("📷 Screenshot").clicked() {
             sent.push(C::Screenshot);
         }
-        if let Some(m) = p.movie.as_deref_mut() {
-            if m.recording {
-                if ui.button(format!("⏹ Stop movie ({} frames)", m.frames)).clicked() {
-                    m.stop();
-                }
-            } else {
-                ui.label("movie stopped");
-            }
+        let recording = p.movie.as_deref().is_some_and(|m| m.recording);
+        let label = match p.movie.as_deref() {
+            Some(m) if m.recording => format!("⏹ Stop movie ({} frames)", m.frames),
+            _ => "🎬 Movie".to_string(),
+        };
+        if ui.selectable_label(recording, label).clicked() {
+            sent.push(C::ToggleMovie);
         }
         if ui.button("? Help").clicked() {
             sent.push(C::ToggleHelp);
