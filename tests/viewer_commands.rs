@@ -280,7 +280,7 @@ fn a_lesson_takes_its_steps_and_back_restores_the_state() {
     assert!(sim(&app).program.holding());
     assert_eq!(opts(&app).energy_focus.as_deref(), Some("strain"));
     let at_crack_start = sim(&app).world.step;
-    // Step 3: the crack at 0.1 c_R, to pause at the equator.
+    // Step 3: the crack at 0.1 c_R, to pause half way to the equator.
     send(&mut app, C::LessonNext);
     let c_r = app.world().resource::<ViewerScene>().c_r().unwrap();
     let s = sim(&app);
@@ -297,4 +297,47 @@ fn a_lesson_takes_its_steps_and_back_restores_the_state() {
     assert!(s.playback.paused && s.program.holding());
     assert_eq!(s.world.step, at_crack_start);
     assert_eq!(opts(&app).energy_focus.as_deref(), Some("strain"));
+}
+
+#[test]
+fn the_fast_crack_lesson_ends_with_the_slow_run_above_the_fast_one_on_the_ratio_plot() {
+    // The lesson's point: the slower crack passes the larger share of the released energy to
+    // its tip. Stepped through as a teacher would, each step run until it pauses or waits.
+    let file = root().join("scenes/lessons/fast_crack.ron");
+    let (lesson, scene) = read_lesson(&file).unwrap();
+    let (built, _) = load(Some(&scene), &lesson.set).unwrap();
+    let mut app = headless_viewer(built, Some(LessonState::new(lesson, file)));
+    app.update();
+    send(&mut app, C::SetStepsPerTick(400));
+    let run_until = |app: &mut App, done: &dyn Fn(&Simulation) -> bool| {
+        for _ in 0..200 {
+            app.update();
+            if done(sim(app)) {
+                return;
+            }
+        }
+        panic!("the step never ended");
+    };
+    send(&mut app, C::LessonNext); // squeeze: the crack waits
+    run_until(&mut app, &|s| s.program.holding());
+    for _ in 0..2 {
+        send(&mut app, C::LessonNext); // the slow crack, paused half way to the equator; then the rerun
+        send(&mut app, C::SetStepsPerTick(400));
+        run_until(&mut app, &|s| s.playback.paused);
+        if app.world().resource::<LessonState>().current == 2 {
+            send(&mut app, C::LessonNext); // colour by velocity
+        }
+    }
+    send(&mut app, C::LessonNext); // analyse the fast run
+    assert_eq!(app.world().resource::<LessonState>().current, 5);
+    let mut runs = app.world_mut().resource_mut::<RatioRuns>();
+    runs.wait();
+    let mut points: Vec<(f64, f64)> = runs.points.iter().map(|(v, f)| (*v, f.ratio)).collect();
+    points.sort_by(|a, b| a.0.total_cmp(&b.0));
+    assert_eq!(points.len(), 2, "{points:?} ({} too short)", runs.too_short);
+    assert!(
+        (points[0].0 - 0.1).abs() < 1e-9 && (points[1].0 - 0.6).abs() < 1e-9,
+        "{points:?}"
+    );
+    assert!(points[0].1 > points[1].1 && points[1].1 > 0.0, "{points:?}");
 }

@@ -16,7 +16,8 @@ pub struct Playback {
     pub steps_per_tick: u64,
     /// single steps requested while paused
     pub pending_steps: u64,
-    /// pause once the crack has run to this length per front [m] (a lesson's step)
+    /// pause once the crack has run to this length per front [m], or once the crack stage has
+    /// ended short of it (a lesson's step)
     pub pause_at_length: Option<f64>,
 }
 
@@ -100,8 +101,11 @@ pub fn step_simulation(sim: Option<ResMut<Simulation>>) {
     if n > 0 {
         sim.advance(n);
     }
+    // Pause where a lesson asked: at that crack length, or where the crack stage ends if the
+    // front stops short of it.
+    let crack_done = sim.program.crack_stage().is_some_and(|k| sim.program.current > k);
     if let (Some(at), Some(c)) = (sim.playback.pause_at_length, &sim.world.crack)
-        && c.length >= at
+        && (c.length >= at || crack_done)
     {
         sim.playback.paused = true;
         sim.playback.pause_at_length = None;
