@@ -52,28 +52,9 @@ pub fn cool_warm(t: f64) -> [f32; 3] {
     along(&COOL_WARM, if t.is_nan() { 0.5 } else { t })
 }
 
-/// The colour tag of `value` in `[0, max]`: 0..=65535 across the range (clamped; 0 for NaN or
-/// an empty range), which the element shader maps through the palette.
-pub fn tag(value: f64, max: f64) -> u32 {
-    if max.is_nan() || max <= 0.0 || !value.is_finite() {
-        return 0;
-    }
-    ((value / max).clamp(0.0, 1.0) * 65535.0).round() as u32
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn tags_span_the_range() {
-        assert_eq!(tag(0.0, 2.0), 0);
-        assert_eq!(tag(1.0, 2.0), 32768);
-        assert_eq!(tag(2.0, 2.0), 65535);
-        assert_eq!(tag(5.0, 2.0), 65535);
-        assert_eq!(tag(f64::NAN, 2.0), 0);
-        assert_eq!(tag(1.0, 0.0), 0);
-    }
 
     #[test]
     fn ends_and_midpoint() {
