@@ -92,13 +92,24 @@ fn best_of(reps: usize, mut f: impl FnMut()) -> f64 {
         .fold(f64::INFINITY, f64::min)
 }
 
-/// Times each stage for `steps` steps in a pool of `threads` threads (best of 3).
-pub fn bench_threads(world: &World, threads: usize, steps: u64) -> BenchResult {
-    let pool = rayon::ThreadPoolBuilder::new()
+/// Runs `f` in a pool of `threads` threads.
+fn in_pool<R: Send>(threads: usize, f: impl FnOnce() -> R + Send) -> R {
+    rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
-        .expect("thread pool");
-    pool.install(|| {
+        .expect("thread pool")
+        .install(f)
+}
+
+/// The thread counts a benchmark compares: 1, and all available when more than one.
+fn thread_counts() -> Vec<usize> {
+    let all = std::thread::available_parallelism().map_or(1, |p| p.get());
+    if all > 1 { vec![1, all] } else { vec![1] }
+}
+
+/// Times each stage for `steps` steps in a pool of `threads` threads (best of 3).
+pub fn bench_threads(world: &World, threads: usize, steps: u64) -> BenchResult {
+    in_pool(threads, || {
         let mut w = world.clone();
         let (nb, ne) = (w.beams.len() as f64, w.elements.len() as f64);
         let dt = w.dt;
@@ -143,12 +154,10 @@ pub fn bench_threads(world: &World, threads: usize, steps: u64) -> BenchResult {
 /// Runs the benchmark with 1 thread and with all available threads.
 pub fn run_bench(n: usize, steps: u64) -> Vec<BenchResult> {
     let world = bench_world(n);
-    let all = std::thread::available_parallelism().map_or(1, |p| p.get());
-    let mut counts = vec![1];
-    if all > 1 {
-        counts.push(all);
-    }
-    counts.into_iter().map(|t| bench_threads(&world, t, steps)).collect()
+    thread_counts()
+        .into_iter()
+        .map(|t| bench_threads(&world, t, steps))
+        .collect()
 }
 
 /// A plain-text table of bench results, with the speed-ups relative to the first row.
@@ -208,11 +217,7 @@ pub fn machine_figures() -> MachineFigures {
     let data: Vec<f64> = vec![1.0; 64 << 20];
     let bytes = (data.len() * 8) as f64;
     let read = |threads: usize| {
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build()
-            .expect("pool");
-        pool.install(|| {
+        in_pool(threads, || {
             bytes
                 / best_of(3, || {
                     std::hint::black_box(data.par_chunks(1 << 16).map(|c| c.iter().sum::<f64>()).sum::<f64>());
@@ -257,11 +262,7 @@ pub struct StageProfile {
 
 /// Profiles `steps` steps of `world` in a pool of `threads` threads (after 10 warm-up steps).
 pub fn profile_threads(world: &World, threads: usize, steps: u64) -> StageProfile {
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
-        .expect("thread pool");
-    pool.install(|| {
+    in_pool(threads, || {
         let mut w = world.clone();
         w.run(10);
         w.stage_times = crate::dem::StageTimes::default();
@@ -285,12 +286,10 @@ pub fn profile_threads(world: &World, threads: usize, steps: u64) -> StageProfil
 
 /// Profiles `world` with 1 thread and with all available threads.
 pub fn run_profile(world: &World, steps: u64) -> Vec<StageProfile> {
-    let all = std::thread::available_parallelism().map_or(1, |p| p.get());
-    let mut counts = vec![1];
-    if all > 1 {
-        counts.push(all);
-    }
-    counts.into_iter().map(|t| profile_threads(world, t, steps)).collect()
+    thread_counts()
+        .into_iter()
+        .map(|t| profile_threads(world, t, steps))
+        .collect()
 }
 
 /// A plain-text table of profiles: per stage the time per step, its share of the step and the

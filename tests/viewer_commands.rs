@@ -118,7 +118,7 @@ fn a_finished_crack_run_adds_its_point_to_the_ratio_plot() {
     for _ in 0..60 {
         app.update();
         let s = sim(&app);
-        if s.program.current > s.program.crack_stage().unwrap() {
+        if s.program.crack_stage_done() {
             break;
         }
     }

@@ -148,6 +148,20 @@ impl ViewerScene {
         }
     }
 
+    /// A new folder's path for what the viewer saves of this scene:
+    /// `<save_dir>/<kind>/<scene>-<seconds since 1970>`.
+    pub fn output_dir(&self, kind: &str) -> PathBuf {
+        let stamp = std::time::SystemTime::now()
+            .duration_since(std::time::UNIX_EPOCH)
+            .map_or(0, |d| d.as_secs());
+        let name = if self.built.name.is_empty() {
+            "scene"
+        } else {
+            &self.built.name
+        };
+        self.save_dir.join(kind).join(format!("{name}-{stamp}"))
+    }
+
     /// The crack speed unit: c_R when the scene knows it [m/s].
     pub fn c_r(&self) -> Option<f64> {
         self.built.fracture.as_ref().and_then(|f| f.c_r)
@@ -612,8 +626,7 @@ pub fn watch_runs(
     if sim.world.crack.as_ref().is_some_and(|c| c.running) {
         runs.run_pending = true;
     }
-    let crack_done = sim.program.crack_stage().is_some_and(|k| sim.program.current > k);
-    if runs.run_pending && crack_done {
+    if runs.run_pending && sim.program.crack_stage_done() {
         runs.analyse(&sim, &scene);
     }
 }
@@ -623,15 +636,7 @@ pub fn watch_runs(
 pub fn save_recording(sim: &Simulation, scene: &ViewerScene, from: usize) -> crate::error::Result<String> {
     use crate::Error;
     use crate::output::{Summary, write_energies, write_summary};
-    let stamp = std::time::SystemTime::now()
-        .duration_since(std::time::UNIX_EPOCH)
-        .map_or(0, |d| d.as_secs());
-    let name = if scene.built.name.is_empty() {
-        "scene"
-    } else {
-        &scene.built.name
-    };
-    let dir = scene.save_dir.join("recordings").join(format!("{name}-{stamp}"));
+    let dir = scene.output_dir("recordings");
     std::fs::create_dir_all(&dir).map_err(Error::write(&dir))?;
     let rows = &sim.rows[from.min(sim.rows.len())..];
     let energies = dir.join("energies.csv");

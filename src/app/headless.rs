@@ -26,18 +26,14 @@ pub fn headless_app(sim: Simulation) -> App {
 /// [`crate::app::ViewerCommand`]s with `app.world_mut().write_message(..)`. With a lesson it
 /// starts paused, as the viewer does, with the first step's actions sent.
 pub fn headless_viewer(built: Built, lesson: Option<LessonState>) -> App {
-    let mut sim = new_simulation(&built, true, None);
-    sim.playback.paused = lesson.is_some();
+    let sim = new_simulation(&built, true, None);
     let camera = CameraState::of(&sim.world);
     let mut app = headless_app(sim);
     app.add_plugins(CommandPlugin)
         .insert_resource(camera)
         .insert_resource(ViewerScene::new(built, "test".into(), Vec::new(), true, None));
     if let Some(l) = lesson {
-        for c in l.first_commands() {
-            app.world_mut().write_message(c);
-        }
-        app.insert_resource(l);
+        l.open(&mut app);
     }
     app
 }

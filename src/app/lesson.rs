@@ -211,6 +211,16 @@ impl LessonState {
         }
     }
 
+    /// Opens the lesson in `app` (which has the viewer's `Simulation`): paused at its first
+    /// caption, the first step's actions sent as commands.
+    pub fn open(self, app: &mut bevy::prelude::App) {
+        app.world_mut().resource_mut::<Simulation>().playback.paused = true;
+        for c in self.first_commands() {
+            app.world_mut().write_message(c);
+        }
+        app.insert_resource(self);
+    }
+
     /// The caption shown.
     pub fn caption(&self) -> &str {
         &self.lesson.steps[self.current].caption

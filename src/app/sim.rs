@@ -103,7 +103,7 @@ pub fn step_simulation(sim: Option<ResMut<Simulation>>) {
     }
     // Pause where a lesson asked: at that crack length, or where the crack stage ends if the
     // front stops short of it.
-    let crack_done = sim.program.crack_stage().is_some_and(|k| sim.program.current > k);
+    let crack_done = sim.program.crack_stage_done();
     if let (Some(at), Some(c)) = (sim.playback.pause_at_length, &sim.world.crack)
         && (c.length >= at || crack_done)
     {

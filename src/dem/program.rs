@@ -167,6 +167,11 @@ impl Program {
         self.stage_end = None;
     }
 
+    /// True once the crack stage (if any) has ended.
+    pub fn crack_stage_done(&self) -> bool {
+        self.crack_stage().is_some_and(|k| self.current > k)
+    }
+
     /// Index of the crack stage, if any.
     pub fn crack_stage(&self) -> Option<usize> {
         self.actions.iter().position(|a| matches!(a, Action::Crack { .. }))

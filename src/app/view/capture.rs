@@ -142,18 +142,7 @@ pub fn toggle_movie(
         Some(mut m) if m.recording => {
             m.stop();
         }
-        _ => {
-            let stamp = std::time::SystemTime::now()
-                .duration_since(std::time::UNIX_EPOCH)
-                .map_or(0, |d| d.as_secs());
-            let name = if scene.built.name.is_empty() {
-                "scene"
-            } else {
-                &scene.built.name
-            };
-            let dir = scene.save_dir.join("movies").join(format!("{name}-{stamp}"));
-            commands.insert_resource(Movie::new(dir, every.0));
-        }
+        _ => commands.insert_resource(Movie::new(scene.output_dir("movies"), every.0)),
     }
 }
 

@@ -1,8 +1,8 @@
 //! The interactive visualiser (feature `gui`): a window on a [`crate::runner::Runner`]
 //! stepped by `SimPlugin`, its elements and beams drawn from storage buffers that the state
 //! fills once per frame (`render.rs`), an orbit camera, an egui panel, lessons, screenshots and
-//! movies. Keys, buttons and lesson steps all send [`ViewerCommand`]s, which one system applies
-//! (`app::command`).
+//! movies. Keys, buttons and lesson steps all send
+//! [`ViewerCommand`](crate::app::ViewerCommand)s, which one system applies (`app::command`).
 //!
 //! Rooms: `camera` (orbit and placement), `input` (keys → commands), `sync` (the buffers and
 //! the materials' settings), `panel` (the egui panel, one function per section), `capture`
@@ -15,7 +15,7 @@ mod panel;
 mod sync;
 mod timing;
 
-use super::command::{CameraState, CommandPlugin, ViewerCommand, ViewerScene, load};
+use super::command::{CameraState, CommandPlugin, ViewerScene, load};
 use super::lesson::{LessonState, read_lesson};
 use super::options::ViewOptions;
 use super::render::ViewMaterialsPlugin;
@@ -102,9 +102,7 @@ pub fn run_viewer(args: ViewerArgs) -> crate::error::Result<()> {
     let curves = report_curves(args.curves.as_deref())?;
     // A lesson's crack waits for its steps even in screenshot mode.
     let hold_crack = args.screenshot.is_none() || lesson.is_some();
-    let mut sim = super::command::new_simulation(&built, hold_crack, args.steps_per_tick);
-    // A lesson starts paused at its first caption; its steps run the simulation.
-    sim.playback.paused = lesson.is_some();
+    let sim = super::command::new_simulation(&built, hold_crack, args.steps_per_tick);
     let camera = CameraState::of(&sim.world);
     let state = ViewerScene::new(built, label, overrides, hold_crack, args.steps_per_tick);
     let movie = args.movie.clone().map(|dir| capture::Movie::new(dir, args.movie_every));
@@ -161,11 +159,7 @@ pub fn run_viewer(args: ViewerArgs) -> crate::error::Result<()> {
     }
     if let Some((lesson, _)) = lesson {
         let file = args.lesson.clone().unwrap_or_default();
-        let l = LessonState::new(lesson, file);
-        for c in l.first_commands() {
-            app.world_mut().write_message::<ViewerCommand>(c);
-        }
-        app.insert_resource(l);
+        LessonState::new(lesson, file).open(&mut app);
     }
     app.run();
     Ok(())
