@@ -18,28 +18,36 @@
 //! The forces are the gradient of the stored energy to first order in the local rotations,
 //! which is what makes the undamped integrator conserve energy (tests below and in `tests/`).
 //!
-//! Two forms of one law: [`beam_law`] over any [`Real`] (with `dem::real`'s dual numbers it
-//! gives the exact tangent stiffness of the static solver) and [`beam_load`], the same
-//! arithmetic on glam types for the time step. The step keeps the glam form because it ran
-//! the force stage 22 % faster in the world (1.23e7 against 9.8e6 beam-steps/s on one thread,
-//! `shellcrack bench --elements 60000`; in isolation the two take the same 57 ns); a test
-//! holds the two equal to rounding.
+//! One law, [`beam_law`], over any [`Real`]: `f64` for one beam ([`beam_load`] wraps it in glam
+//! types), `dem::lanes::F4` for four beams at once in the time step (bit for bit the `f64`
+//! law in each lane), and `dem::real`'s dual numbers for the exact tangent stiffness of the
+//! static solver.
 
 use super::real::{Q, Real, V3, mat_vec};
-use glam::{DMat3, DQuat, DVec3};
+use glam::{DQuat, DVec3};
+use std::ops::{Mul, Neg};
 
-/// Stiffness constants of one beam, fixed at creation.
+/// Stiffness constants of a beam, fixed at creation: `S = f64` for one beam, `F4` for a batch
+/// of four.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
-pub struct BeamStiffness {
+pub struct Stiffness<S> {
     /// axial stiffness `E A / L0` [N/m]
-    pub k_axial: f64,
+    pub k_axial: S,
     /// bending constant `2 E I / L0` [N·m]
-    pub k_bend: f64,
+    pub k_bend: S,
     /// torsional stiffness `G J / L0` [N·m]
-    pub k_torsion: f64,
+    pub k_torsion: S,
     /// rest length `L0` [m]
-    pub l0: f64,
+    pub l0: S,
 }
+
+/// The stiffness constants of one beam.
+pub type BeamStiffness = Stiffness<f64>;
+
+/// What the law's constants can be for the real type `T`: `f64` (for `f64` and dual
+/// numbers) or `T` itself (for lanes).
+pub trait Constant<T>: Copy + Neg<Output = Self> + Mul<f64, Output = Self> + Into<T> {}
+impl<T, S: Copy + Neg<Output = S> + Mul<f64, Output = S> + Into<T>> Constant<T> for S {}
 
 impl BeamStiffness {
     /// Constants of a beam of circular section of radius `r_b` [m], Young's modulus `e` [Pa],
@@ -142,11 +150,11 @@ pub fn relative_small_rotation(a: DQuat, b: DQuat) -> DVec3 {
     relative_small_rotation_of(Q::<f64>::cst(a), Q::cst(b)).value()
 }
 
-#[inline]
+#[inline(always)]
 fn relative_small_rotation_of<T: Real>(a: Q<T>, b: Q<T>) -> V3<T> {
     let w = a.w * b.w + a.v.dot(b.v);
     let v = b.v.scale(a.w) - a.v.scale(b.w) - a.v.cross(b.v);
-    v.scale(T::cst(if w.value() >= 0.0 { 2.0 } else { -2.0 }))
+    v.scale(w.sign() * 2.0)
 }
 
 /// The rotation of least angle taking unit vector `a` to unit vector `b`. Unlike glam's
@@ -158,16 +166,28 @@ pub fn shortest_arc(a: DVec3, b: DVec3) -> DQuat {
     shortest_arc_of(V3::<f64>::cst(a), V3::cst(b)).value()
 }
 
-#[inline]
+#[inline(always)]
 fn shortest_arc_of<T: Real>(a: V3<T>, b: V3<T>) -> Q<T> {
     let w = T::cst(1.0) + a.dot(b);
-    if w.value() < 1e-12 {
-        return Q::cst(DQuat::from_axis_angle(
-            a.value().any_orthonormal_vector(),
-            std::f64::consts::PI,
-        ));
+    let arc = Q { v: a.cross(b), w }.normalize();
+    if !w.any_below(1e-12) {
+        return arc;
     }
-    Q { v: a.cross(b), w }.normalize()
+    // `a` and `b` opposite: a half turn about an axis normal to `a`.
+    let half_turn = Q {
+        v: any_normal(a),
+        w: T::cst(0.0),
+    };
+    Q::where_below(w, 1e-12, half_turn, arc)
+}
+
+/// A unit vector normal to the unit vector `a` (the construction of Duff et al. 2017,
+/// "Building an orthonormal basis, revisited", as in glam).
+#[inline(always)]
+fn any_normal<T: Real>(a: V3<T>) -> V3<T> {
+    let sign = a.z.sign();
+    let k = T::cst(-1.0) / (sign + a.z);
+    V3::new(a.x * a.y * k, sign + a.y * a.y * k, -a.y)
 }
 
 /// Rest-frame rotation of a beam whose chord points along `dir` (unit): any rotation taking
@@ -189,72 +209,50 @@ pub struct LoadOf<T> {
     pub energy: [T; 3],
 }
 
-/// The co-rotational beam law in `f64`, for the time step.
+/// The co-rotational beam law on one beam in glam types.
 ///
 /// `xi`, `xj`: element centres [m]; `qi_end`, `qj_end`: the current end frames
 /// `q_i r_i`, `q_j r_j`; `k`: the beam's stiffness constants.
 #[inline]
 pub fn beam_load(xi: DVec3, xj: DVec3, qi_end: DQuat, qj_end: DQuat, k: &BeamStiffness) -> BeamLoad {
-    let d = xj - xi;
-    let len = d.length();
-    let e = d / len;
-    // Midpoint of the end frames (same hemisphere), then aligned to the chord.
-    let qj_h = if qi_end.dot(qj_end) < 0.0 { -qj_end } else { qj_end };
-    let qm = (qi_end + qj_h).normalize();
-    let qc = shortest_arc(qm * DVec3::X, e) * qm;
-    let ti = relative_small_rotation(qc, qi_end);
-    let tj = relative_small_rotation(qc, qj_h);
+    beam_law(V3::<f64>::cst(xi), V3::cst(xj), Q::cst(qi_end), Q::cst(qj_end), k).into()
+}
 
-    let stretch = len - k.l0;
-    let n = k.k_axial * stretch;
-    let twist = tj.x - ti.x;
-    let t = k.k_torsion * twist;
-    // τ = −∂U/∂θ for each bending plane.
-    let tau_yi = -k.k_bend * (2.0 * ti.y + tj.y);
-    let tau_yj = -k.k_bend * (ti.y + 2.0 * tj.y);
-    let tau_zi = -k.k_bend * (2.0 * ti.z + tj.z);
-    let tau_zj = -k.k_bend * (ti.z + 2.0 * tj.z);
-
-    let inv_len = 1.0 / len;
-    let f_local = DVec3::new(n, (tau_zi + tau_zj) * inv_len, -(tau_yi + tau_yj) * inv_len);
-    let ti_local = DVec3::new(t, tau_yi, tau_zi);
-    let tj_local = DVec3::new(-t, tau_yj, tau_zj);
-    let r = DMat3::from_quat(qc);
-
-    let energy = StrainEnergy {
-        axial: 0.5 * k.k_axial * stretch * stretch,
-        bending: k.k_bend * (ti.y * ti.y + ti.y * tj.y + tj.y * tj.y + ti.z * ti.z + ti.z * tj.z + tj.z * tj.z),
-        torsion: 0.5 * k.k_torsion * twist * twist,
-    };
-    BeamLoad {
-        force_i: r * f_local,
-        torque_i: r * ti_local,
-        torque_j: r * tj_local,
-        energy,
+impl From<LoadOf<f64>> for BeamLoad {
+    fn from(l: LoadOf<f64>) -> Self {
+        Self {
+            force_i: l.force_i.value(),
+            torque_i: l.torque_i.value(),
+            torque_j: l.torque_j.value(),
+            energy: StrainEnergy {
+                axial: l.energy[0],
+                bending: l.energy[1],
+                torsion: l.energy[2],
+            },
+        }
     }
 }
 
-/// The co-rotational beam law over any [`Real`]: [`beam_load`] in `f64`, and with dual numbers
-/// its exact derivatives (the tangent stiffness, `statics::tangent`).
-#[inline]
-pub fn beam_law<T: Real>(xi: V3<T>, xj: V3<T>, qi_end: Q<T>, qj_end: Q<T>, k: &BeamStiffness) -> LoadOf<T> {
+/// The co-rotational beam law over any [`Real`] `T`, with constants `S` (see [`Constant`]).
+#[inline(always)]
+pub fn beam_law<T, S>(xi: V3<T>, xj: V3<T>, qi_end: Q<T>, qj_end: Q<T>, k: &Stiffness<S>) -> LoadOf<T>
+where
+    T: Real + Mul<S, Output = T>,
+    S: Constant<T>,
+{
     let d = xj - xi;
     let len = d.length();
     let inv_len = T::cst(1.0) / len;
     let e = V3::new(d.x / len, d.y / len, d.z / len);
     // Midpoint of the end frames (same hemisphere), then aligned to the chord.
-    let qj_h = if qi_end.dot(qj_end).value() < 0.0 {
-        -qj_end
-    } else {
-        qj_end
-    };
+    let qj_h = qj_end.scale(qi_end.dot(qj_end).sign());
     let qm = (qi_end + qj_h).normalize();
     let x = V3::new(T::cst(1.0), T::cst(0.0), T::cst(0.0));
     let qc = shortest_arc_of(qm.rotate(x), e) * qm;
     let ti = relative_small_rotation_of(qc, qi_end);
     let tj = relative_small_rotation_of(qc, qj_h);
 
-    let stretch = len - T::cst(k.l0);
+    let stretch = len - k.l0.into();
     let n = stretch * k.k_axial;
     let twist = tj.x - ti.x;
     let t = twist * k.k_torsion;
@@ -270,9 +268,9 @@ pub fn beam_law<T: Real>(xi: V3<T>, xj: V3<T>, qi_end: Q<T>, qj_end: Q<T>, k: &B
     let r = qc.matrix();
 
     let energy = [
-        stretch * stretch * (0.5 * k.k_axial),
+        stretch * stretch * (k.k_axial * 0.5),
         (ti.y * ti.y + ti.y * tj.y + tj.y * tj.y + ti.z * ti.z + ti.z * tj.z + tj.z * tj.z) * k.k_bend,
-        twist * twist * (0.5 * k.k_torsion),
+        twist * twist * (k.k_torsion * 0.5),
     ];
     LoadOf {
         force_i: mat_vec(&r, f_local),
@@ -314,6 +312,7 @@ pub fn axial_stress(load: &BeamLoad, axis: DVec3, k: &BeamStiffness) -> f64 {
 #[allow(clippy::needless_range_loop)] // matrix code reads best with indices
 mod tests {
     use super::*;
+    use glam::DMat3;
     use rand::{Rng, SeedableRng};
     use rand_chacha::ChaCha8Rng;
 
@@ -645,27 +644,61 @@ mod tests {
     }
 
     #[test]
-    fn the_generic_law_is_the_step_law() {
-        // The law over `Real` (whose dual numbers give the tangent) and the glam law of the
-        // time step compute the same loads and energies to rounding, on deformed beams.
+    fn four_beams_in_lanes_are_each_beam_alone_bit_for_bit() {
+        use crate::dem::lanes::F4;
+        // Deformed beams in batches of four; in every batch one lane has the other end frame
+        // in the opposite hemisphere, and in the last one lane is the shortest arc's
+        // degenerate case (the mid frame's x axis against the chord).
         let mut rng = ChaCha8Rng::seed_from_u64(9);
-        for _ in 0..200 {
-            let s = Setup::new(&mut rng);
-            let xj = s.xj + 3e-5 * rand_unit(&mut rng);
-            let qi = DQuat::from_scaled_axis(0.05 * rand_unit(&mut rng)) * s.qi * s.ri;
-            let qj = DQuat::from_scaled_axis(0.05 * rand_unit(&mut rng)) * s.qj * s.rj;
-            let a = beam_load(s.xi, xj, qi, qj, &s.k);
-            let b = beam_law(V3::<f64>::cst(s.xi), V3::cst(xj), Q::cst(qi), Q::cst(qj), &s.k);
-            let scale = a.force_i.length() * s.k.l0 + a.torque_i.length() + a.torque_j.length();
-            let close = |x: DVec3, y: V3<f64>, unit: f64| (x - y.value()).length() * unit <= 1e-12 * scale;
-            assert!(
-                close(a.force_i, b.force_i, s.k.l0)
-                    && close(a.torque_i, b.torque_i, 1.0)
-                    && close(a.torque_j, b.torque_j, 1.0),
-                "{a:?} vs {b:?}"
+        for batch in 0..50 {
+            let beams: Vec<(DVec3, DVec3, DQuat, DQuat, BeamStiffness)> = (0..4)
+                .map(|lane| {
+                    let s = Setup::new(&mut rng);
+                    let xj = s.xj + 3e-5 * rand_unit(&mut rng);
+                    let qi = DQuat::from_scaled_axis(0.05 * rand_unit(&mut rng)) * s.qi * s.ri;
+                    let qj = DQuat::from_scaled_axis(0.05 * rand_unit(&mut rng)) * s.qj * s.rj;
+                    let qj = if lane == batch % 4 { -qj } else { qj };
+                    if batch == 49 && lane == 2 {
+                        let half = DQuat::from_rotation_z(std::f64::consts::PI);
+                        return (s.xi, s.xi + DVec3::new(s.k.l0, 0.0, 0.0), half, half, s.k);
+                    }
+                    (s.xi, xj, qi, qj, s.k)
+                })
+                .collect();
+            let v3 = |f: &dyn Fn(usize) -> DVec3| {
+                V3::new(
+                    F4::from_fn(|l| f(l).x),
+                    F4::from_fn(|l| f(l).y),
+                    F4::from_fn(|l| f(l).z),
+                )
+            };
+            let q4 = |f: &dyn Fn(usize) -> DQuat| Q {
+                v: v3(&|l| f(l).xyz()),
+                w: F4::from_fn(|l| f(l).w),
+            };
+            let k = Stiffness {
+                k_axial: F4::from_fn(|l| beams[l].4.k_axial),
+                k_bend: F4::from_fn(|l| beams[l].4.k_bend),
+                k_torsion: F4::from_fn(|l| beams[l].4.k_torsion),
+                l0: F4::from_fn(|l| beams[l].4.l0),
+            };
+            let all = beam_law(
+                v3(&|l| beams[l].0),
+                v3(&|l| beams[l].1),
+                q4(&|l| beams[l].2),
+                q4(&|l| beams[l].3),
+                &k,
             );
-            let (ea, eb) = (a.energy.total(), b.energy.iter().sum::<f64>());
-            assert!((ea - eb).abs() <= 1e-12 * ea, "energy {ea} vs {eb}");
+            for (l, &(xi, xj, qi, qj, k)) in beams.iter().enumerate() {
+                let one = beam_load(xi, xj, qi, qj, &k);
+                let lane = |v: V3<F4>| DVec3::new(v.x.lanes()[l], v.y.lanes()[l], v.z.lanes()[l]);
+                assert_eq!(one.force_i, lane(all.force_i), "batch {batch} lane {l}");
+                assert_eq!(one.torque_i, lane(all.torque_i), "batch {batch} lane {l}");
+                assert_eq!(one.torque_j, lane(all.torque_j), "batch {batch} lane {l}");
+                let e = one.energy;
+                assert_eq!([e.axial, e.bending, e.torsion], all.energy.map(|x| x.lanes()[l]));
+                assert!(one.force_i.is_finite() && one.torque_i.is_finite());
+            }
         }
     }
 

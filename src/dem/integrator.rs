@@ -23,8 +23,48 @@ pub fn rotate(q: DQuat, omega: DVec3, dt: f64) -> DQuat {
     if phi == DVec3::ZERO {
         q
     } else {
-        (DQuat::from_scaled_axis(phi) * q).normalize()
+        renormalise(exp_rotation(phi) * q)
     }
+}
+
+/// `q / |q|`. A product of unit quaternions is off unit length by rounding only, and there
+/// one Newton step for `1/√n`, `(3 − n)/2`, is exact to far below the last bit (its error is
+/// of order (n − 1)²), without a square root and a division; any other `q` is divided by
+/// its length.
+#[inline]
+pub fn renormalise(q: DQuat) -> DQuat {
+    let n = q.length_squared();
+    if (n - 1.0).abs() < 1e-6 {
+        q * (1.5 - 0.5 * n)
+    } else {
+        q.normalize()
+    }
+}
+
+/// The unit quaternion of the rotation vector `phi` [rad]: `(cos(φ/2), sin(φ/2) φ̂)`, φ = |phi|.
+/// Below φ/2 = 1e-2, as in every time step, by their Taylor series to the x⁶ term, whose
+/// remainders (x⁸/8! and x⁸/9!) are below 1e-20, under the last bit; above it, by `sin_cos`.
+#[inline]
+pub fn exp_rotation(phi: DVec3) -> DQuat {
+    let x2 = 0.25 * phi.length_squared();
+    let (cos, sinc) = if x2 < 1e-4 {
+        (
+            1.0 - x2 * (1.0 / 2.0 - x2 * (1.0 / 24.0 - x2 * (1.0 / 720.0))),
+            1.0 - x2 * (1.0 / 6.0 - x2 * (1.0 / 120.0 - x2 * (1.0 / 5040.0))),
+        )
+    } else {
+        large_angle(x2)
+    };
+    let v = (0.5 * sinc) * phi;
+    DQuat::from_xyzw(v.x, v.y, v.z, cos)
+}
+
+/// `(cos x, sin x / x)` from `x²`, by the library's `sin_cos`.
+#[cold]
+fn large_angle(x2: f64) -> (f64, f64) {
+    let x = x2.sqrt();
+    let (s, c) = x.sin_cos();
+    (c, s / x)
 }
 
 #[cfg(test)]
@@ -37,6 +77,28 @@ mod tests {
         let v = half_kick(DVec3::X, DVec3::new(2.0, 0.0, 0.0), 2.0, 0.1);
         assert!((v.x - 1.2).abs() < 1e-15);
         assert_eq!(drift(DVec3::ZERO, v, 0.5), DVec3::new(0.6, 0.0, 0.0));
+    }
+
+    #[test]
+    fn exp_rotation_matches_the_axis_angle_form_on_both_sides_of_the_series() {
+        // Both branches against glam's axis-angle quaternion, from tiny to large angles,
+        // either side of the switch at φ/2 = 1e-2.
+        for angle in [1e-12, 1e-6, 1e-3, 0.0199, 0.0201, 0.5, 3.0] {
+            let axis = DVec3::new(0.3, -0.5, 0.8).normalize();
+            let ours = exp_rotation(angle * axis);
+            let glam = DQuat::from_axis_angle(axis, angle);
+            assert!(ours.abs_diff_eq(glam, 4e-16), "angle {angle}: {ours:?} vs {glam:?}");
+            assert!((ours.length() - 1.0).abs() < 4e-16);
+        }
+    }
+
+    #[test]
+    fn renormalise_by_hand() {
+        // Off by rounding: one Newton step lands on unit length; far off: divided by |q|.
+        let q = DQuat::from_xyzw(0.6, 0.0, 0.0, 0.8) * (1.0 + 3e-16);
+        assert!((renormalise(q).length() - 1.0).abs() <= 2.0 * f64::EPSILON);
+        let r = renormalise(DQuat::from_xyzw(0.0, 3.0, 0.0, 4.0));
+        assert!(r.abs_diff_eq(DQuat::from_xyzw(0.0, 0.6, 0.0, 0.8), 4e-16));
     }
 
     #[test]

@@ -5,13 +5,14 @@
 //! One generic beam law serves both: `f64` compiles to the same arithmetic as hand-written
 //! glam code, and `Dual<12>` carries the derivative of every intermediate with respect to the
 //! twelve end displacements and rotations, so the tangent is exact to rounding (no finite
-//! difference step to choose). Branches (the hemisphere of a quaternion, the shortest arc's
-//! degenerate case) look at the value only.
+//! difference step to choose); `dem::lanes::F4` runs it on four beams at once. The law has
+//! no branch on a value: the hemisphere of a quaternion is a [`Real::sign`], the shortest
+//! arc's degenerate case a [`Real::where_below`], so that each lane takes its own side.
 
 use glam::{DQuat, DVec3};
 use std::ops::{Add, Div, Mul, Neg, Sub};
 
-/// A real number type: `f64` or a dual number.
+/// A real number type: `f64`, a dual number, or four `f64` lanes.
 pub trait Real:
     Copy
     + Add<Output = Self>
@@ -23,10 +24,20 @@ pub trait Real:
 {
     /// A constant (zero derivative).
     fn cst(v: f64) -> Self;
-    /// The value.
-    fn value(self) -> f64;
     /// The square root.
     fn sqrt(self) -> Self;
+    /// The constant −1 where the value is negative, +1 elsewhere (−0 and NaN give +1).
+    fn sign(self) -> Self;
+    /// Whether the value (any lane's) is below `limit`.
+    fn any_below(self, limit: f64) -> bool;
+    /// `below` where the value is below `limit`, `other` elsewhere (lane by lane).
+    fn where_below(self, limit: f64, below: Self, other: Self) -> Self;
+}
+
+/// A [`Real`] that is one number: its value can be read.
+pub trait Scalar: Real {
+    /// The value.
+    fn value(self) -> f64;
 }
 
 impl Real for f64 {
@@ -35,12 +46,27 @@ impl Real for f64 {
         v
     }
     #[inline(always)]
-    fn value(self) -> f64 {
-        self
-    }
-    #[inline(always)]
     fn sqrt(self) -> Self {
         f64::sqrt(self)
+    }
+    #[inline(always)]
+    fn sign(self) -> Self {
+        if self < 0.0 { -1.0 } else { 1.0 }
+    }
+    #[inline(always)]
+    fn any_below(self, limit: f64) -> bool {
+        self < limit
+    }
+    #[inline(always)]
+    fn where_below(self, limit: f64, below: Self, other: Self) -> Self {
+        if self < limit { below } else { other }
+    }
+}
+
+impl Scalar for f64 {
+    #[inline(always)]
+    fn value(self) -> f64 {
+        self
     }
 }
 
@@ -144,10 +170,6 @@ impl<const N: usize> Real for Dual<N> {
         Self { v, d: [0.0; N] }
     }
     #[inline(always)]
-    fn value(self) -> f64 {
-        self.v
-    }
-    #[inline(always)]
     fn sqrt(self) -> Self {
         let s = self.v.sqrt();
         let h = 0.5 / s;
@@ -155,6 +177,32 @@ impl<const N: usize> Real for Dual<N> {
             v: s,
             d: self.d.map(|x| x * h),
         }
+    }
+    #[inline(always)]
+    fn sign(self) -> Self {
+        Self::cst(self.v.sign())
+    }
+    #[inline(always)]
+    fn any_below(self, limit: f64) -> bool {
+        self.v < limit
+    }
+    #[inline(always)]
+    fn where_below(self, limit: f64, below: Self, other: Self) -> Self {
+        if self.v < limit { below } else { other }
+    }
+}
+
+impl<const N: usize> Scalar for Dual<N> {
+    #[inline(always)]
+    fn value(self) -> f64 {
+        self.v
+    }
+}
+
+impl<const N: usize> From<f64> for Dual<N> {
+    #[inline(always)]
+    fn from(v: f64) -> Self {
+        Self::cst(v)
     }
 }
 
@@ -180,11 +228,6 @@ impl<T: Real> V3<T> {
     pub fn cst(v: DVec3) -> Self {
         Self::new(T::cst(v.x), T::cst(v.y), T::cst(v.z))
     }
-    /// The values.
-    #[inline(always)]
-    pub fn value(self) -> DVec3 {
-        DVec3::new(self.x.value(), self.y.value(), self.z.value())
-    }
     /// Dot product.
     #[inline(always)]
     pub fn dot(self, o: Self) -> T {
@@ -208,6 +251,14 @@ impl<T: Real> V3<T> {
     #[inline(always)]
     pub fn scale(self, s: T) -> Self {
         Self::new(self.x * s, self.y * s, self.z * s)
+    }
+}
+
+impl<T: Scalar> V3<T> {
+    /// The values.
+    #[inline(always)]
+    pub fn value(self) -> DVec3 {
+        DVec3::new(self.x.value(), self.y.value(), self.z.value())
     }
 }
 
@@ -253,15 +304,31 @@ impl<T: Real> Q<T> {
             w: T::cst(q.w),
         }
     }
-    /// The values.
-    #[inline(always)]
-    pub fn value(self) -> DQuat {
-        DQuat::from_xyzw(self.v.x.value(), self.v.y.value(), self.v.z.value(), self.w.value())
-    }
     /// 4-dot product.
     #[inline(always)]
     pub fn dot(self, o: Self) -> T {
         self.v.dot(o.v) + self.w * o.w
+    }
+    /// Times a scalar.
+    #[inline(always)]
+    pub fn scale(self, s: T) -> Self {
+        Self {
+            v: self.v.scale(s),
+            w: self.w * s,
+        }
+    }
+    /// `below` where `key` is below `limit`, `other` elsewhere (lane by lane).
+    #[inline(always)]
+    pub fn where_below(key: T, limit: f64, below: Self, other: Self) -> Self {
+        let pick = |a: T, b: T| key.where_below(limit, a, b);
+        Self {
+            v: V3::new(
+                pick(below.v.x, other.v.x),
+                pick(below.v.y, other.v.y),
+                pick(below.v.z, other.v.z),
+            ),
+            w: pick(below.w, other.w),
+        }
     }
     /// Scaled to unit length.
     #[inline(always)]
@@ -292,6 +359,14 @@ impl<T: Real> Q<T> {
             V3::new(xy - wz, one - (xx + zz), yz + wx),
             V3::new(xz + wy, yz - wx, one - (xx + yy)),
         ]
+    }
+}
+
+impl<T: Scalar> Q<T> {
+    /// The values.
+    #[inline(always)]
+    pub fn value(self) -> DQuat {
+        DQuat::from_xyzw(self.v.x.value(), self.v.y.value(), self.v.z.value(), self.w.value())
     }
 }
 

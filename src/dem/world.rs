@@ -6,12 +6,13 @@
 //! number of threads, so the state after N steps is bit-identical for any thread count.
 //! Energy sums use fixed-size chunks for the same reason.
 
-use super::beam_law::{BeamLoad, StrainEnergy, axial_stress, beam_load, max_normal_stress};
+use super::beam_law::{BeamLoad, StrainEnergy, axial_stress, max_normal_stress};
 use super::beams::{Adjacency, BeamSet};
 use super::crack::Crack;
 use super::elements::{ElementSet, Motion};
 use super::energy::{Energies, Flows};
 use super::face_contact::face_contact;
+use super::forces::{Load3, beam_load_at, beam_loads, intact_load_with};
 use super::integrator::{drift, half_kick, rotate};
 use super::platens::Platen;
 use super::statics::StaticSettings;
@@ -22,10 +23,8 @@ use rayon::prelude::*;
 use std::sync::Arc;
 use std::time::Instant;
 
-/// Work items per rayon task: small systems run on one thread without overhead.
-const MIN_LEN: usize = 2048;
 /// Chunk size of the deterministic energy sums.
-const SUM_CHUNK: usize = 4096;
+const SUM_CHUNK: usize = 1024;
 /// A good state is kept every this many steps, for recovery after a blow-up.
 const SNAPSHOT_EVERY: u64 = 64;
 
@@ -80,13 +79,6 @@ pub enum Status {
     /// a stage could not be carried out (a static equilibrium refused, say why); the world
     /// holds the state before it and refuses to step
     Failed(String),
-}
-
-#[derive(Clone, Copy, Debug, Default)]
-struct Load3 {
-    f: DVec3,
-    ti: DVec3,
-    tj: DVec3,
 }
 
 #[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
@@ -434,20 +426,7 @@ impl World {
     /// Stage 2 of a step: every beam's load into its own slot.
     pub fn compute_beam_loads(&mut self) {
         self.loads.resize(self.beams.len(), Load3::default());
-        let e = &self.elements;
-        let b = &self.beams;
-        self.loads
-            .par_iter_mut()
-            .with_min_len(MIN_LEN)
-            .enumerate()
-            .for_each(|(k, out)| {
-                let l = beam_load_at(e, b, k);
-                *out = Load3 {
-                    f: l.force_i,
-                    ti: l.torque_i,
-                    tj: l.torque_j,
-                };
-            });
+        beam_loads(&self.elements, &self.beams, &mut self.loads);
     }
 
     /// Stage 3 of a step (public for benchmarks): each element sums its beams' loads in
@@ -484,14 +463,12 @@ impl World {
                         on_platens[n] += fc;
                     }
                     for inc in adj.of(g) {
+                        // Without a branch on the end (half the beams are either): −1·F is
+                        // −F exactly, so this is `f += F` or `f -= F` to the bit.
                         let l = &loads[inc.beam as usize];
-                        if inc.is_i {
-                            f += l.f;
-                            t += l.ti;
-                        } else {
-                            f -= l.f;
-                            t += l.tj;
-                        }
+                        let (sign, torque) = if inc.is_i { (1.0, l.ti) } else { (-1.0, l.tj) };
+                        f += sign * l.f;
+                        t += torque;
                     }
                     fs[k] = f;
                     ts[k] = t;
@@ -860,44 +837,6 @@ fn half_kick_element(
     lost
 }
 
-/// The load of beam `k` in the elements' current state: its law scaled by its release
-/// factor λ, plus `1 − λ` of its face contact where it keeps one.
-#[inline]
-fn beam_load_at(e: &ElementSet, b: &BeamSet, k: usize) -> BeamLoad {
-    let f = b.factor[k];
-    if f == 1.0 {
-        return intact_load_at(e, b, k);
-    }
-    let mut l = if f == 0.0 {
-        BeamLoad::default()
-    } else {
-        intact_load_at(e, b, k).scaled(f)
-    };
-    if b.contact[k] {
-        let c = face_contact(
-            e.position[b.i[k] as usize],
-            e.position[b.j[k] as usize],
-            &b.stiffness[k],
-        );
-        l.force_i += (1.0 - f) * c.force_i;
-        l.energy.axial += (1.0 - f) * c.energy.axial;
-    }
-    l
-}
-
-/// The load of beam `k` as if it were intact (release factor 1).
-#[inline]
-fn intact_load_at(e: &ElementSet, b: &BeamSet, k: usize) -> BeamLoad {
-    intact_load_with(b, k, |n| (e.position[n], e.orientation[n]))
-}
-
-/// The intact load of beam `k` with its end elements' (position, orientation) from `state`.
-#[inline]
-fn intact_load_with(b: &BeamSet, k: usize, state: impl Fn(usize) -> (DVec3, DQuat)) -> BeamLoad {
-    let ((xi, qi), (xj, qj)) = (state(b.i[k] as usize), state(b.j[k] as usize));
-    beam_load(xi, xj, qi * b.rest_i[k], qj * b.rest_j[k], &b.stiffness[k])
-}
-
 /// Applies the decay factor `c` to `v` and `ω`; returns the kinetic energy removed [J].
 #[inline]
 fn decay_energy(v: &mut DVec3, w: &mut DVec3, m: f64, i: f64, c: f64) -> f64 {
@@ -924,11 +863,12 @@ fn check(x: DVec3, v: DVec3, w: DVec3, f: DVec3, t: DVec3, r: f64, dt: f64) -> O
             return Some((rank as u8, name, bad));
         }
     }
-    let speed = v.length();
-    if speed * dt > r {
-        return Some((5, "velocity", speed));
+    // Squared, so that a healthy element costs no square root.
+    let dt2 = dt * dt;
+    if v.length_squared() * dt2 > r * r {
+        return Some((5, "velocity", v.length()));
     }
-    if w.length() * dt > 1.0 {
+    if w.length_squared() * dt2 > 1.0 {
         return Some((6, "angular velocity", w.length()));
     }
     None

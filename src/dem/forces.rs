@@ -1,0 +1,380 @@
+//! The force stage of a step: every beam's load from its end elements' state, four intact
+//! beams at a time through one SIMD path, into a slot per beam.
+//!
+//! A batch of four consecutive intact beams runs the beam law in `F4` lanes; a batch with a
+//! partly released beam, a released one or a face contact, and the last beams that do not
+//! fill a batch, run it one beam at a time. Both give the same bits (`dem::lanes`), so where
+//! a thread's share begins changes nothing. On x86-64 with AVX2 the whole stage is compiled
+//! a second time for AVX2 and chosen at run time ([`simd_width`] says which runs).
+
+use super::beam_law::{BeamLoad, LoadOf, Stiffness, beam_law};
+use super::beams::BeamSet;
+use super::elements::ElementSet;
+use super::face_contact::face_contact;
+use super::lanes::{F4, LANES, Lanes4};
+use super::real::Real;
+use super::real::{Q, V3};
+use glam::{DQuat, DVec3};
+use rayon::prelude::*;
+
+/// Beams per rayon task (a multiple of [`LANES`]).
+const BEAM_CHUNK: usize = 2048;
+
+/// The load of one beam on its two elements; the force on j is `−f`.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub(crate) struct Load3 {
+    /// force on element i [N]
+    pub f: DVec3,
+    /// torque on element i [N·m]
+    pub ti: DVec3,
+    /// torque on element j [N·m]
+    pub tj: DVec3,
+}
+
+impl From<BeamLoad> for Load3 {
+    fn from(l: BeamLoad) -> Self {
+        Self {
+            f: l.force_i,
+            ti: l.torque_i,
+            tj: l.torque_j,
+        }
+    }
+}
+
+/// The width in bits of the vector instructions the force stage runs on this machine: 256
+/// with AVX2, else 128 (SSE2, or the target's portable code).
+pub fn simd_width() -> u32 {
+    if avx2() { 256 } else { 128 }
+}
+
+#[inline]
+fn avx2() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        std::arch::is_x86_feature_detected!("avx2")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
+    }
+}
+
+/// Every beam's load into `out` (one slot per beam), in parallel.
+pub(crate) fn beam_loads(e: &ElementSet, b: &BeamSet, out: &mut [Load3]) {
+    let wide = avx2();
+    out.par_chunks_mut(BEAM_CHUNK).enumerate().for_each(|(c, chunk)| {
+        let first = c * BEAM_CHUNK;
+        #[cfg(target_arch = "x86_64")]
+        if wide {
+            // SAFETY: the CPU has AVX2, checked just above.
+            unsafe { avx::loads(e, b, first, chunk) };
+            return;
+        }
+        let _ = wide;
+        loads_into::<F4>(e, b, first, chunk);
+    });
+}
+
+/// The force stage in 256-bit AVX registers.
+#[cfg(target_arch = "x86_64")]
+mod avx {
+    use super::{BeamSet, ElementSet, LANES, Lanes4, Load3, Real};
+    use std::arch::x86_64::*;
+    use std::ops::{Add, Div, Mul, Neg, Sub};
+
+    /// Four `f64` in one AVX register. Private to this module, and made only inside
+    /// [`loads`], which runs once AVX2 was detected: that is what makes the intrinsics
+    /// below sound to call.
+    #[derive(Clone, Copy, Debug)]
+    struct A4(__m256d);
+
+    macro_rules! op {
+        ($tr:ident, $f:ident, $intr:ident) => {
+            impl $tr for A4 {
+                type Output = Self;
+                #[inline(always)]
+                fn $f(self, o: Self) -> Self {
+                    // SAFETY: see `A4`.
+                    Self(unsafe { $intr(self.0, o.0) })
+                }
+            }
+        };
+    }
+    op!(Add, add, _mm256_add_pd);
+    op!(Sub, sub, _mm256_sub_pd);
+    op!(Mul, mul, _mm256_mul_pd);
+    op!(Div, div, _mm256_div_pd);
+
+    impl Mul<f64> for A4 {
+        type Output = Self;
+        #[inline(always)]
+        fn mul(self, s: f64) -> Self {
+            self * Self::from(s)
+        }
+    }
+
+    impl Neg for A4 {
+        type Output = Self;
+        #[inline(always)]
+        fn neg(self) -> Self {
+            // SAFETY: see `A4`.
+            Self(unsafe { _mm256_xor_pd(self.0, _mm256_set1_pd(-0.0)) })
+        }
+    }
+
+    impl From<f64> for A4 {
+        #[inline(always)]
+        fn from(v: f64) -> Self {
+            // SAFETY: see `A4`.
+            Self(unsafe { _mm256_set1_pd(v) })
+        }
+    }
+
+    impl A4 {
+        #[inline(always)]
+        fn below(self, limit: f64) -> __m256d {
+            // SAFETY: see `A4`.
+            unsafe { _mm256_cmp_pd::<_CMP_LT_OQ>(self.0, _mm256_set1_pd(limit)) }
+        }
+    }
+
+    impl Real for A4 {
+        #[inline(always)]
+        fn cst(v: f64) -> Self {
+            Self::from(v)
+        }
+        #[inline(always)]
+        fn sqrt(self) -> Self {
+            // SAFETY: see `A4`.
+            Self(unsafe { _mm256_sqrt_pd(self.0) })
+        }
+        #[inline(always)]
+        fn sign(self) -> Self {
+            self.where_below(0.0, Self::from(-1.0), Self::from(1.0))
+        }
+        #[inline(always)]
+        fn any_below(self, limit: f64) -> bool {
+            // SAFETY: see `A4`.
+            unsafe { _mm256_movemask_pd(self.below(limit)) != 0 }
+        }
+        #[inline(always)]
+        fn where_below(self, limit: f64, below: Self, other: Self) -> Self {
+            // SAFETY: see `A4`.
+            Self(unsafe { _mm256_blendv_pd(other.0, below.0, self.below(limit)) })
+        }
+    }
+
+    impl Lanes4 for A4 {
+        #[inline(always)]
+        fn from_fn(f: impl FnMut(usize) -> f64) -> Self {
+            let v: [f64; LANES] = std::array::from_fn(f);
+            // SAFETY: see `A4`; the read is of four f64 in bounds.
+            Self(unsafe { _mm256_loadu_pd(v.as_ptr()) })
+        }
+        #[inline(always)]
+        fn lanes(self) -> [f64; LANES] {
+            let mut v = [0.0; LANES];
+            // SAFETY: see `A4`; the write is of four f64 in bounds.
+            unsafe { _mm256_storeu_pd(v.as_mut_ptr(), self.0) };
+            v
+        }
+    }
+
+    /// [`super::loads_into`] on AVX registers.
+    #[target_feature(enable = "avx2")]
+    pub(super) fn loads(e: &ElementSet, b: &BeamSet, first: usize, out: &mut [Load3]) {
+        super::loads_into::<A4>(e, b, first, out);
+    }
+}
+
+/// The loads of beams `first..first + out.len()` into `out`, intact batches in lanes `L`.
+#[inline(always)]
+fn loads_into<L: Lanes4>(e: &ElementSet, b: &BeamSet, first: usize, out: &mut [Load3]) {
+    let mut batches = out.chunks_exact_mut(LANES);
+    let mut k = first;
+    for batch in &mut batches {
+        if b.factor[k..k + LANES].iter().all(|&f| f == 1.0) {
+            let l = intact_x4::<L>(e, b, k);
+            let lanes = |v: V3<L>| (v.x.lanes(), v.y.lanes(), v.z.lanes());
+            let (f, ti, tj) = (lanes(l.force_i), lanes(l.torque_i), lanes(l.torque_j));
+            for (n, slot) in batch.iter_mut().enumerate() {
+                let at = |(x, y, z): ([f64; LANES], [f64; LANES], [f64; LANES])| DVec3::new(x[n], y[n], z[n]);
+                *slot = Load3 {
+                    f: at(f),
+                    ti: at(ti),
+                    tj: at(tj),
+                };
+            }
+        } else {
+            for (n, slot) in batch.iter_mut().enumerate() {
+                *slot = beam_load_at(e, b, k + n).into();
+            }
+        }
+        k += LANES;
+    }
+    for (n, slot) in batches.into_remainder().iter_mut().enumerate() {
+        *slot = beam_load_at(e, b, k + n).into();
+    }
+}
+
+/// The intact law of beams `k..k + 4` in lanes.
+#[inline(always)]
+fn intact_x4<L: Lanes4>(e: &ElementSet, b: &BeamSet, k: usize) -> LoadOf<L> {
+    let ends: [(usize, usize); LANES] = std::array::from_fn(|n| (b.i[k + n] as usize, b.j[k + n] as usize));
+    let v3 = |f: &dyn Fn(usize) -> DVec3| {
+        let v: [DVec3; LANES] = std::array::from_fn(f);
+        V3::new(L::from_fn(|n| v[n].x), L::from_fn(|n| v[n].y), L::from_fn(|n| v[n].z))
+    };
+    let q4 = |f: &dyn Fn(usize) -> DQuat| {
+        let q: [DQuat; LANES] = std::array::from_fn(f);
+        Q {
+            v: V3::new(L::from_fn(|n| q[n].x), L::from_fn(|n| q[n].y), L::from_fn(|n| q[n].z)),
+            w: L::from_fn(|n| q[n].w),
+        }
+    };
+    let s = &b.stiffness[k..k + LANES];
+    let stiffness = Stiffness {
+        k_axial: L::from_fn(|n| s[n].k_axial),
+        k_bend: L::from_fn(|n| s[n].k_bend),
+        k_torsion: L::from_fn(|n| s[n].k_torsion),
+        l0: L::from_fn(|n| s[n].l0),
+    };
+    let qi_end = q4(&|n| e.orientation[ends[n].0]) * q4(&|n| b.rest_i[k + n]);
+    let qj_end = q4(&|n| e.orientation[ends[n].1]) * q4(&|n| b.rest_j[k + n]);
+    beam_law(
+        v3(&|n| e.position[ends[n].0]),
+        v3(&|n| e.position[ends[n].1]),
+        qi_end,
+        qj_end,
+        &stiffness,
+    )
+}
+
+/// The load of beam `k` in the elements' current state: its law scaled by its release
+/// factor λ, plus `1 − λ` of its face contact where it keeps one.
+#[inline]
+pub(crate) fn beam_load_at(e: &ElementSet, b: &BeamSet, k: usize) -> BeamLoad {
+    let f = b.factor[k];
+    if f == 1.0 {
+        return intact_load_at(e, b, k);
+    }
+    let mut l = if f == 0.0 {
+        BeamLoad::default()
+    } else {
+        intact_load_at(e, b, k).scaled(f)
+    };
+    if b.contact[k] {
+        let c = face_contact(
+            e.position[b.i[k] as usize],
+            e.position[b.j[k] as usize],
+            &b.stiffness[k],
+        );
+        l.force_i += (1.0 - f) * c.force_i;
+        l.energy.axial += (1.0 - f) * c.energy.axial;
+    }
+    l
+}
+
+/// The load of beam `k` as if it were intact (release factor 1).
+#[inline]
+fn intact_load_at(e: &ElementSet, b: &BeamSet, k: usize) -> BeamLoad {
+    intact_load_with(b, k, |n| (e.position[n], e.orientation[n]))
+}
+
+/// The intact load of beam `k` with its end elements' (position, orientation) from `state`:
+/// the law on one beam, the same operations as a lane of [`intact_x4`].
+#[inline]
+pub(crate) fn intact_load_with(b: &BeamSet, k: usize, state: impl Fn(usize) -> (DVec3, DQuat)) -> BeamLoad {
+    let ((xi, qi), (xj, qj)) = (state(b.i[k] as usize), state(b.j[k] as usize));
+    let end = |q: DQuat, rest: DQuat| Q::<f64>::cst(q) * Q::cst(rest);
+    beam_law(
+        V3::cst(xi),
+        V3::cst(xj),
+        end(qi, b.rest_i[k]),
+        end(qj, b.rest_j[k]),
+        &b.stiffness[k],
+    )
+    .into()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::dem::beams::BeamMaterial;
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    /// A chain of 23 elements, each bonded to the next two, turned and moved at random.
+    fn chain(rng: &mut ChaCha8Rng) -> (ElementSet, BeamSet) {
+        let mut e = ElementSet::default();
+        for k in 0..23 {
+            e.push(DVec3::new(1e-3 * k as f64, 0.0, 0.0), 0.5e-3, 1e-6);
+        }
+        let m = BeamMaterial {
+            young: 5e9,
+            poisson: 0.25,
+            radius_ratio: 1.0,
+        };
+        let pairs: Vec<(usize, usize)> = (0..23)
+            .flat_map(|a| [(a, a + 1), (a, a + 2)])
+            .filter(|&(_, b)| b < 23)
+            .collect();
+        let b = BeamSet::from_pairs(&e, &pairs, &m);
+        let mut small = |s: f64| {
+            DVec3::new(
+                rng.random_range(-s..s),
+                rng.random_range(-s..s),
+                rng.random_range(-s..s),
+            )
+        };
+        for k in 0..e.len() {
+            e.position[k] += small(2e-5);
+            e.orientation[k] = DQuat::from_scaled_axis(small(0.03)) * e.orientation[k];
+        }
+        (e, b)
+    }
+
+    #[test]
+    fn batched_loads_are_each_beams_own_bit_for_bit() {
+        // 43 beams: ten batches and three left over. A released, a half-released and a
+        // face-contact beam send their batches one beam at a time.
+        let mut rng = ChaCha8Rng::seed_from_u64(4);
+        let (e, mut b) = chain(&mut rng);
+        b.factor[5] = 0.0;
+        b.factor[17] = 0.5;
+        b.factor[30] = 0.25;
+        b.contact[30] = true;
+        let mut out = vec![Load3::default(); b.len()];
+        beam_loads(&e, &b, &mut out);
+        for (k, got) in out.iter().enumerate() {
+            assert_eq!(*got, Load3::from(beam_load_at(&e, &b, k)), "beam {k}");
+        }
+        assert_eq!(out[5], Load3::default());
+        assert!(out[4].f.length() > 0.0 && out[42].tj.length() > 0.0);
+        // Both copies of the stage (portable and, where the CPU has it, AVX2) agree.
+        let mut portable = vec![Load3::default(); b.len()];
+        loads_into::<F4>(&e, &b, 0, &mut portable);
+        assert_eq!(out, portable);
+    }
+
+    #[test]
+    fn the_step_law_matches_the_glam_rotation_of_the_rest_frames() {
+        // The end frames are formed in `Q` arithmetic, not glam's: the two agree to rounding.
+        let mut rng = ChaCha8Rng::seed_from_u64(5);
+        let (e, b) = chain(&mut rng);
+        for k in 0..b.len() {
+            let (i, j) = (b.i[k] as usize, b.j[k] as usize);
+            let glam = super::super::beam_law::beam_load(
+                e.position[i],
+                e.position[j],
+                e.orientation[i] * b.rest_i[k],
+                e.orientation[j] * b.rest_j[k],
+                &b.stiffness[k],
+            );
+            let ours = beam_load_at(&e, &b, k);
+            let scale = glam.force_i.length() * b.stiffness[k].l0 + glam.torque_i.length();
+            assert!((glam.force_i - ours.force_i).length() * b.stiffness[k].l0 <= 1e-11 * scale);
+            assert!((glam.torque_j - ours.torque_j).length() <= 1e-11 * scale);
+        }
+    }
+}

@@ -1,0 +1,142 @@
+//! Four `f64` lanes, `F4`: the [`Real`] that runs the beam law on four beams at once.
+//!
+//! `F4` is `wide::f64x4`: explicit vector instructions, two 128-bit SSE2 ones per operation
+//! in portable x86-64 code, and the force stage is compiled a second time with AVX2 enabled
+//! and chosen at run time (`dem::forces`). Every lane does exactly the IEEE operations that
+//! the `f64` law does, in the same order: nothing here fuses a multiply and an add, negation
+//! flips the sign bit, and `+ − × ÷ √` are correctly rounded in every instruction set. So a
+//! beam computed in a lane is bit for bit the beam computed alone, whichever copy runs and
+//! wherever a thread's share of beams begins.
+
+use super::real::Real;
+use std::ops::{Add, Div, Mul, Neg, Sub};
+use wide::{CmpLt, f64x4};
+
+/// Number of lanes.
+pub const LANES: usize = 4;
+
+/// Four lanes of `f64` that the force stage can gather beams into and read loads out of.
+pub trait Lanes4: Real + Mul<f64, Output = Self> + From<f64> {
+    /// Lane `k` from `f(k)`.
+    fn from_fn(f: impl FnMut(usize) -> f64) -> Self;
+    /// The four lanes.
+    fn lanes(self) -> [f64; LANES];
+}
+
+impl Lanes4 for F4 {
+    #[inline(always)]
+    fn from_fn(f: impl FnMut(usize) -> f64) -> Self {
+        F4::from_fn(f)
+    }
+    #[inline(always)]
+    fn lanes(self) -> [f64; LANES] {
+        F4::lanes(self)
+    }
+}
+
+/// Four `f64`, one per beam of a batch.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct F4(pub f64x4);
+
+impl F4 {
+    /// Lane `k` from `f(k)`.
+    #[inline(always)]
+    pub fn from_fn(f: impl FnMut(usize) -> f64) -> Self {
+        Self(f64x4::new(std::array::from_fn(f)))
+    }
+
+    /// The four lanes.
+    #[inline(always)]
+    pub fn lanes(self) -> [f64; LANES] {
+        self.0.to_array()
+    }
+}
+
+macro_rules! lane_op {
+    ($tr:ident, $f:ident, $op:tt) => {
+        impl $tr for F4 {
+            type Output = Self;
+            #[inline(always)]
+            fn $f(self, o: Self) -> Self {
+                Self(self.0 $op o.0)
+            }
+        }
+    };
+}
+lane_op!(Add, add, +);
+lane_op!(Sub, sub, -);
+lane_op!(Mul, mul, *);
+lane_op!(Div, div, /);
+
+impl Mul<f64> for F4 {
+    type Output = Self;
+    #[inline(always)]
+    fn mul(self, s: f64) -> Self {
+        Self(self.0 * f64x4::splat(s))
+    }
+}
+
+impl Neg for F4 {
+    type Output = Self;
+    #[inline(always)]
+    fn neg(self) -> Self {
+        Self(self.0 ^ f64x4::splat(-0.0))
+    }
+}
+
+impl From<f64> for F4 {
+    #[inline(always)]
+    fn from(v: f64) -> Self {
+        Self(f64x4::splat(v))
+    }
+}
+
+impl Real for F4 {
+    #[inline(always)]
+    fn cst(v: f64) -> Self {
+        Self(f64x4::splat(v))
+    }
+    #[inline(always)]
+    fn sqrt(self) -> Self {
+        Self(self.0.sqrt())
+    }
+    #[inline(always)]
+    fn sign(self) -> Self {
+        let negative = self.0.cmp_lt(f64x4::ZERO);
+        Self(negative.blend(f64x4::splat(-1.0), f64x4::ONE))
+    }
+    #[inline(always)]
+    fn any_below(self, limit: f64) -> bool {
+        self.0.cmp_lt(f64x4::splat(limit)).any()
+    }
+    #[inline(always)]
+    fn where_below(self, limit: f64, below: Self, other: Self) -> Self {
+        Self(self.0.cmp_lt(f64x4::splat(limit)).blend(below.0, other.0))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn lanes_by_hand() {
+        let f4 = |v: [f64; 4]| F4(f64x4::new(v));
+        let bits = |x: F4| x.lanes().map(f64::to_bits);
+        let a = f4([1.0, -2.0, 4.0, -0.0]);
+        let b = f4([2.0, 2.0, 0.5, 1.0]);
+        assert_eq!((a + b).lanes(), [3.0, 0.0, 4.5, 1.0]);
+        assert_eq!((a - b).lanes(), [-1.0, -4.0, 3.5, -1.0]);
+        assert_eq!(bits(a * b), [2.0, -4.0, 2.0, -0.0].map(f64::to_bits));
+        assert_eq!((a / b).lanes(), [0.5, -1.0, 8.0, -0.0]);
+        assert_eq!((a * 3.0).lanes(), [3.0, -6.0, 12.0, -0.0]);
+        // Negation flips the sign bit, zeros included (as `-x` does on one f64).
+        assert_eq!(bits(-a), [-1.0, 2.0, -4.0, 0.0].map(f64::to_bits));
+        assert_eq!(f4([4.0, 9.0, 0.25, 2.0]).sqrt().lanes(), [2.0, 3.0, 0.5, 2f64.sqrt()]);
+        // −0 is not negative, as in the scalar law's `w >= 0` test.
+        assert_eq!(a.sign().lanes(), [1.0, -1.0, 1.0, 1.0]);
+        assert!(a.any_below(-1.0) && !a.any_below(-2.0));
+        assert_eq!(a.where_below(0.0, b, F4::cst(7.0)).lanes(), [7.0, 2.0, 7.0, 7.0]);
+        assert_eq!(F4::from_fn(|k| k as f64).lanes(), [0.0, 1.0, 2.0, 3.0]);
+    }
+}
