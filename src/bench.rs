@@ -209,6 +209,8 @@ pub struct MachineFigures {
     /// cycles per second, taking a dependent f64 addition as 3 cycles (its latency on the
     /// x86-64 cores of this project's machines) [Hz]
     pub clock_estimate: f64,
+    /// the width of the vector instructions the force stage runs on here [bits]
+    pub force_stage_simd_bits: u32,
 }
 
 /// Measures [`MachineFigures`] (about a second).
@@ -238,6 +240,7 @@ pub fn machine_figures() -> MachineFigures {
         read_bandwidth_1: read(1),
         read_bandwidth_all: read(all),
         clock_estimate: 3.0 * n as f64 / t,
+        force_stage_simd_bits: crate::dem::forces::simd_width(),
     }
 }
 

@@ -967,11 +967,12 @@ fn bench_profile(json: bool, scenes: Vec<PathBuf>, set: Vec<String>, steps: u64)
     } else {
         print!("{}", shellcrack::bench::format_profile(&profiles, built.record_every));
         println!(
-            "machine: read bandwidth {:.1} GB/s (1 thread), {:.1} GB/s ({} threads); clock about {:.2} GHz (a dependent f64 addition taken as 3 cycles)",
+            "machine: read bandwidth {:.1} GB/s (1 thread), {:.1} GB/s ({} threads); clock about {:.2} GHz (a dependent f64 addition taken as 3 cycles); the beam law in {}-bit vectors",
             machine.read_bandwidth_1 * 1e-9,
             machine.read_bandwidth_all * 1e-9,
             machine.threads,
-            machine.clock_estimate * 1e-9
+            machine.clock_estimate * 1e-9,
+            machine.force_stage_simd_bits
         );
     }
     Ok(())

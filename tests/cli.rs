@@ -251,6 +251,7 @@ fn bench_profile_times_each_stage_of_a_scenes_step() {
         "whole step",
         "energy record",
         "read bandwidth",
+        "-bit vectors",
     ] {
         assert!(out.contains(stage), "no {stage}: {out}");
     }
