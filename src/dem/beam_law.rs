@@ -645,7 +645,7 @@ mod tests {
 
     #[test]
     fn four_beams_in_lanes_are_each_beam_alone_bit_for_bit() {
-        use crate::dem::lanes::F4;
+        use crate::dem::lanes::{F4, Lanes4};
         // Deformed beams in batches of four; in every batch one lane has the other end frame
         // in the opposite hemisphere, and in the last one lane is the shortest arc's
         // degenerate case (the mid frame's x axis against the chord).

@@ -26,31 +26,17 @@ pub trait Lanes4: Real + Mul<f64, Output = Self> + From<f64> {
 impl Lanes4 for F4 {
     #[inline(always)]
     fn from_fn(f: impl FnMut(usize) -> f64) -> Self {
-        F4::from_fn(f)
+        Self(f64x4::new(std::array::from_fn(f)))
     }
     #[inline(always)]
     fn lanes(self) -> [f64; LANES] {
-        F4::lanes(self)
+        self.0.to_array()
     }
 }
 
 /// Four `f64`, one per beam of a batch.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct F4(pub f64x4);
-
-impl F4 {
-    /// Lane `k` from `f(k)`.
-    #[inline(always)]
-    pub fn from_fn(f: impl FnMut(usize) -> f64) -> Self {
-        Self(f64x4::new(std::array::from_fn(f)))
-    }
-
-    /// The four lanes.
-    #[inline(always)]
-    pub fn lanes(self) -> [f64; LANES] {
-        self.0.to_array()
-    }
-}
 
 macro_rules! lane_op {
     ($tr:ident, $f:ident, $op:tt) => {
