@@ -240,7 +240,7 @@ pub fn machine_figures() -> MachineFigures {
         read_bandwidth_1: read(1),
         read_bandwidth_all: read(all),
         clock_estimate: 3.0 * n as f64 / t,
-        force_stage_simd_bits: crate::dem::forces::simd_width(),
+        force_stage_simd_bits: crate::dem::lanes::simd_width(),
     }
 }
 

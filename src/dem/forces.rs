@@ -5,14 +5,14 @@
 //! partly released beam, a released one or a face contact, and the last beams that do not
 //! fill a batch, run it one beam at a time. Both give the same bits (`dem::lanes`), so where
 //! a thread's share begins changes nothing. On x86-64 with AVX2 the whole stage is compiled
-//! a second time for AVX2 and chosen at run time ([`simd_width`] says which runs).
+//! a second time for AVX2 and chosen at run time (`dem::avx`; [`simd_width`](super::lanes::simd_width)
+//! says which runs).
 
 use super::beam_law::{BeamLoad, LoadOf, Stiffness, beam_law};
 use super::beams::BeamSet;
 use super::elements::ElementSet;
 use super::face_contact::face_contact;
-use super::lanes::{F4, LANES, Lanes4};
-use super::real::Real;
+use super::lanes::{F4, LANES, Lanes4, avx2};
 use super::real::{Q, V3};
 use glam::{DQuat, DVec3};
 use rayon::prelude::*;
@@ -41,24 +41,6 @@ impl From<BeamLoad> for Load3 {
     }
 }
 
-/// The width in bits of the vector instructions the force stage runs on this machine: 256
-/// with AVX2, else 128 (SSE2, or the target's portable code).
-pub fn simd_width() -> u32 {
-    if avx2() { 256 } else { 128 }
-}
-
-#[inline]
-fn avx2() -> bool {
-    #[cfg(target_arch = "x86_64")]
-    {
-        std::arch::is_x86_feature_detected!("avx2")
-    }
-    #[cfg(not(target_arch = "x86_64"))]
-    {
-        false
-    }
-}
-
 /// Every beam's load into `out` (one slot per beam), in parallel.
 pub(crate) fn beam_loads(e: &ElementSet, b: &BeamSet, out: &mut [Load3]) {
     let wide = avx2();
@@ -67,7 +49,7 @@ pub(crate) fn beam_loads(e: &ElementSet, b: &BeamSet, out: &mut [Load3]) {
         #[cfg(target_arch = "x86_64")]
         if wide {
             // SAFETY: the CPU has AVX2, checked just above.
-            unsafe { avx::loads(e, b, first, chunk) };
+            unsafe { super::avx::loads(e, b, first, chunk) };
             return;
         }
         let _ = wide;
@@ -75,121 +57,9 @@ pub(crate) fn beam_loads(e: &ElementSet, b: &BeamSet, out: &mut [Load3]) {
     });
 }
 
-/// The force stage in 256-bit AVX registers.
-#[cfg(target_arch = "x86_64")]
-mod avx {
-    use super::{BeamSet, ElementSet, LANES, Lanes4, Load3, Real};
-    use std::arch::x86_64::*;
-    use std::ops::{Add, Div, Mul, Neg, Sub};
-
-    /// Four `f64` in one AVX register. Private to this module, and made only inside
-    /// [`loads`], which runs once AVX2 was detected: that is what makes the intrinsics
-    /// below sound to call.
-    #[derive(Clone, Copy, Debug)]
-    struct A4(__m256d);
-
-    macro_rules! op {
-        ($tr:ident, $f:ident, $intr:ident) => {
-            impl $tr for A4 {
-                type Output = Self;
-                #[inline(always)]
-                fn $f(self, o: Self) -> Self {
-                    // SAFETY: see `A4`.
-                    Self(unsafe { $intr(self.0, o.0) })
-                }
-            }
-        };
-    }
-    op!(Add, add, _mm256_add_pd);
-    op!(Sub, sub, _mm256_sub_pd);
-    op!(Mul, mul, _mm256_mul_pd);
-    op!(Div, div, _mm256_div_pd);
-
-    impl Mul<f64> for A4 {
-        type Output = Self;
-        #[inline(always)]
-        fn mul(self, s: f64) -> Self {
-            self * Self::from(s)
-        }
-    }
-
-    impl Neg for A4 {
-        type Output = Self;
-        #[inline(always)]
-        fn neg(self) -> Self {
-            // SAFETY: see `A4`.
-            Self(unsafe { _mm256_xor_pd(self.0, _mm256_set1_pd(-0.0)) })
-        }
-    }
-
-    impl From<f64> for A4 {
-        #[inline(always)]
-        fn from(v: f64) -> Self {
-            // SAFETY: see `A4`.
-            Self(unsafe { _mm256_set1_pd(v) })
-        }
-    }
-
-    impl A4 {
-        #[inline(always)]
-        fn below(self, limit: f64) -> __m256d {
-            // SAFETY: see `A4`.
-            unsafe { _mm256_cmp_pd::<_CMP_LT_OQ>(self.0, _mm256_set1_pd(limit)) }
-        }
-    }
-
-    impl Real for A4 {
-        #[inline(always)]
-        fn cst(v: f64) -> Self {
-            Self::from(v)
-        }
-        #[inline(always)]
-        fn sqrt(self) -> Self {
-            // SAFETY: see `A4`.
-            Self(unsafe { _mm256_sqrt_pd(self.0) })
-        }
-        #[inline(always)]
-        fn sign(self) -> Self {
-            self.where_below(0.0, Self::from(-1.0), Self::from(1.0))
-        }
-        #[inline(always)]
-        fn any_below(self, limit: f64) -> bool {
-            // SAFETY: see `A4`.
-            unsafe { _mm256_movemask_pd(self.below(limit)) != 0 }
-        }
-        #[inline(always)]
-        fn where_below(self, limit: f64, below: Self, other: Self) -> Self {
-            // SAFETY: see `A4`.
-            Self(unsafe { _mm256_blendv_pd(other.0, below.0, self.below(limit)) })
-        }
-    }
-
-    impl Lanes4 for A4 {
-        #[inline(always)]
-        fn from_fn(f: impl FnMut(usize) -> f64) -> Self {
-            let v: [f64; LANES] = std::array::from_fn(f);
-            // SAFETY: see `A4`; the read is of four f64 in bounds.
-            Self(unsafe { _mm256_loadu_pd(v.as_ptr()) })
-        }
-        #[inline(always)]
-        fn lanes(self) -> [f64; LANES] {
-            let mut v = [0.0; LANES];
-            // SAFETY: see `A4`; the write is of four f64 in bounds.
-            unsafe { _mm256_storeu_pd(v.as_mut_ptr(), self.0) };
-            v
-        }
-    }
-
-    /// [`super::loads_into`] on AVX registers.
-    #[target_feature(enable = "avx2")]
-    pub(super) fn loads(e: &ElementSet, b: &BeamSet, first: usize, out: &mut [Load3]) {
-        super::loads_into::<A4>(e, b, first, out);
-    }
-}
-
 /// The loads of beams `first..first + out.len()` into `out`, intact batches in lanes `L`.
 #[inline(always)]
-fn loads_into<L: Lanes4>(e: &ElementSet, b: &BeamSet, first: usize, out: &mut [Load3]) {
+pub(super) fn loads_into<L: Lanes4>(e: &ElementSet, b: &BeamSet, first: usize, out: &mut [Load3]) {
     let mut batches = out.chunks_exact_mut(LANES);
     let mut k = first;
     for batch in &mut batches {

@@ -8,19 +8,83 @@
 //! beam computed in a lane is bit for bit the beam computed alone, whichever copy runs and
 //! wherever a thread's share of beams begins.
 
-use super::real::Real;
+use super::real::{Q, Real, V3};
+use glam::{DQuat, DVec3};
 use std::ops::{Add, Div, Mul, Neg, Sub};
 use wide::{CmpLt, f64x4};
 
 /// Number of lanes.
 pub const LANES: usize = 4;
 
-/// Four lanes of `f64` that the force stage can gather beams into and read loads out of.
+/// The width in bits of the vector instructions the step's lanes run on this machine: 256
+/// with AVX2 (`dem::avx`), else 128 (SSE2, or the target's portable code).
+pub fn simd_width() -> u32 {
+    if avx2() { 256 } else { 128 }
+}
+
+/// Whether the CPU has AVX2 (the answer is cached by the standard library).
+#[inline]
+pub(crate) fn avx2() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        std::arch::is_x86_feature_detected!("avx2")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
+    }
+}
+
+/// Four lanes of `f64` that the force stage can gather beams into and read loads out of, and
+/// the element passes load four consecutive elements into.
 pub trait Lanes4: Real + Mul<f64, Output = Self> + From<f64> {
     /// Lane `k` from `f(k)`.
     fn from_fn(f: impl FnMut(usize) -> f64) -> Self;
     /// The four lanes.
     fn lanes(self) -> [f64; LANES];
+
+    /// `s[0..4]`, one per lane.
+    #[inline(always)]
+    fn load(s: &[f64]) -> Self {
+        Self::from_fn(|n| s[n])
+    }
+    /// `v[0..4]`, one vector per lane.
+    #[inline(always)]
+    fn load_v3(v: &[DVec3]) -> V3<Self> {
+        V3::new(
+            Self::from_fn(|n| v[n].x),
+            Self::from_fn(|n| v[n].y),
+            Self::from_fn(|n| v[n].z),
+        )
+    }
+    /// `q[0..4]`, one quaternion per lane.
+    #[inline(always)]
+    fn load_q(q: &[DQuat]) -> Q<Self> {
+        Q {
+            v: V3::new(
+                Self::from_fn(|n| q[n].x),
+                Self::from_fn(|n| q[n].y),
+                Self::from_fn(|n| q[n].z),
+            ),
+            w: Self::from_fn(|n| q[n].w),
+        }
+    }
+    /// Writes lane `n` of `x` to `out[n]`, n < 4.
+    #[inline(always)]
+    fn store_v3(x: V3<Self>, out: &mut [DVec3]) {
+        let (a, b, c) = (x.x.lanes(), x.y.lanes(), x.z.lanes());
+        for (n, o) in out[..LANES].iter_mut().enumerate() {
+            *o = DVec3::new(a[n], b[n], c[n]);
+        }
+    }
+    /// Writes lane `n` of `q` to `out[n]`, n < 4.
+    #[inline(always)]
+    fn store_q(q: Q<Self>, out: &mut [DQuat]) {
+        let (a, b, c, d) = (q.v.x.lanes(), q.v.y.lanes(), q.v.z.lanes(), q.w.lanes());
+        for (n, o) in out[..LANES].iter_mut().enumerate() {
+            *o = DQuat::from_xyzw(a[n], b[n], c[n], d[n]);
+        }
+    }
 }
 
 impl Lanes4 for F4 {
@@ -92,8 +156,16 @@ impl Real for F4 {
         Self(negative.blend(f64x4::splat(-1.0), f64x4::ONE))
     }
     #[inline(always)]
+    fn abs(self) -> Self {
+        Self(self.0.abs())
+    }
+    #[inline(always)]
     fn any_below(self, limit: f64) -> bool {
         self.0.cmp_lt(f64x4::splat(limit)).any()
+    }
+    #[inline(always)]
+    fn all_below(self, limit: f64) -> bool {
+        self.0.cmp_lt(f64x4::splat(limit)).all()
     }
     #[inline(always)]
     fn where_below(self, limit: f64, below: Self, other: Self) -> Self {
@@ -122,6 +194,8 @@ mod tests {
         // −0 is not negative, as in the scalar law's `w >= 0` test.
         assert_eq!(a.sign().lanes(), [1.0, -1.0, 1.0, 1.0]);
         assert!(a.any_below(-1.0) && !a.any_below(-2.0));
+        assert!(a.all_below(4.5) && !a.all_below(4.0) && !f4([0.0, 0.0, f64::NAN, 0.0]).all_below(1.0));
+        assert_eq!(bits(a.abs()), [1.0, 2.0, 4.0, 0.0].map(f64::to_bits));
         assert_eq!(a.where_below(0.0, b, F4::cst(7.0)).lanes(), [7.0, 2.0, 7.0, 7.0]);
         assert_eq!(F4::from_fn(|k| k as f64).lanes(), [0.0, 1.0, 2.0, 3.0]);
     }

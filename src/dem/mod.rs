@@ -1,6 +1,8 @@
 //! The solver core: elements, beams, the beam law, time integration and energies. No bevy, no
 //! file I/O.
 
+#[cfg(target_arch = "x86_64")]
+mod avx;
 pub mod beam_law;
 pub mod beams;
 pub mod crack;
@@ -10,6 +12,7 @@ pub mod face_contact;
 pub mod forces;
 pub mod integrator;
 pub mod lanes;
+mod passes;
 pub mod platens;
 pub mod program;
 pub mod real;

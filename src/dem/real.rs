@@ -28,8 +28,12 @@ pub trait Real:
     fn sqrt(self) -> Self;
     /// The constant −1 where the value is negative, +1 elsewhere (−0 and NaN give +1).
     fn sign(self) -> Self;
+    /// The absolute value.
+    fn abs(self) -> Self;
     /// Whether the value (any lane's) is below `limit`.
     fn any_below(self, limit: f64) -> bool;
+    /// Whether the value (every lane's) is below `limit` (false for NaN).
+    fn all_below(self, limit: f64) -> bool;
     /// `below` where the value is below `limit`, `other` elsewhere (lane by lane).
     fn where_below(self, limit: f64, below: Self, other: Self) -> Self;
 }
@@ -54,7 +58,15 @@ impl Real for f64 {
         if self < 0.0 { -1.0 } else { 1.0 }
     }
     #[inline(always)]
+    fn abs(self) -> Self {
+        f64::abs(self)
+    }
+    #[inline(always)]
     fn any_below(self, limit: f64) -> bool {
+        self < limit
+    }
+    #[inline(always)]
+    fn all_below(self, limit: f64) -> bool {
         self < limit
     }
     #[inline(always)]
@@ -183,7 +195,15 @@ impl<const N: usize> Real for Dual<N> {
         Self::cst(self.v.sign())
     }
     #[inline(always)]
+    fn abs(self) -> Self {
+        if self.v < 0.0 { -self } else { self }
+    }
+    #[inline(always)]
     fn any_below(self, limit: f64) -> bool {
+        self.v < limit
+    }
+    #[inline(always)]
+    fn all_below(self, limit: f64) -> bool {
         self.v < limit
     }
     #[inline(always)]

@@ -13,7 +13,8 @@ use super::elements::{ElementSet, Motion};
 use super::energy::{Energies, Flows};
 use super::face_contact::face_contact;
 use super::forces::{Load3, beam_load_at, beam_loads, intact_load_with};
-use super::integrator::{drift, half_kick, rotate};
+use super::integrator::rotate;
+use super::passes::{Bad, Body, Kick, first_half, second_half};
 use super::platens::Platen;
 use super::statics::StaticSettings;
 use super::statics::direct::{Numeric, Symbolic};
@@ -376,6 +377,7 @@ impl World {
     /// drift. Returns the damping dissipation [J].
     pub fn kick_drift(&mut self, dt: f64, decay: Option<f64>) -> f64 {
         let e = &mut self.elements;
+        let kick = Kick { dt, decay };
         let dissipated: Vec<f64> = e
             .position
             .par_chunks_mut(SUM_CHUNK)
@@ -384,34 +386,15 @@ impl World {
             .zip(e.angular_velocity.par_chunks_mut(SUM_CHUNK))
             .enumerate()
             .map(|(c, (((xs, vs), qs), ws))| {
-                let base = c * SUM_CHUNK;
-                let mut lost = 0.0;
-                for k in 0..xs.len() {
-                    let g = base + k;
-                    let (x, v, q, w) = (&mut xs[k], &mut vs[k], &mut qs[k], &mut ws[k]);
-                    let motion = e.motion[g];
-                    lost += half_kick_element(
-                        motion,
-                        v,
-                        w,
-                        e.force[g],
-                        e.torque[g],
-                        e.mass[g],
-                        e.inertia[g],
-                        dt,
-                        decay,
-                        true,
-                    );
-                    match motion {
-                        Motion::Free | Motion::Slide { .. } => {
-                            *x = drift(*x, *v, dt);
-                            *q = rotate(*q, *w, dt);
-                        }
-                        Motion::Fixed => {}
-                        Motion::Prescribed(vp) => *x = drift(*x, vp, dt),
-                    }
-                }
-                lost
+                let run = c * SUM_CHUNK..c * SUM_CHUNK + xs.len();
+                let body = Body {
+                    motion: &e.motion[run.clone()],
+                    mass: &e.mass[run.clone()],
+                    inertia: &e.inertia[run.clone()],
+                    force: &e.force[run.clone()],
+                    torque: &e.torque[run],
+                };
+                first_half(xs, vs, qs, ws, body, kick)
             })
             .collect();
         dissipated.iter().sum()
@@ -441,7 +424,6 @@ impl World {
         let at = self.time + kick.map_or(0.0, |(dt, _)| dt);
         let points: Vec<DVec3> = platens.iter().map(|p| p.point(at)).collect();
         let e = &mut self.elements;
-        type Bad = Option<(u8, usize, &'static str, f64)>;
         let results: Vec<(f64, Bad, Vec<DVec3>)> = e
             .force
             .par_chunks_mut(SUM_CHUNK)
@@ -451,8 +433,7 @@ impl World {
             .enumerate()
             .map(|(c, (((fs, ts), vs), ws))| {
                 let base = c * SUM_CHUNK;
-                let mut lost = 0.0;
-                let mut bad: Bad = None;
+                let run = base..base + fs.len();
                 let mut on_platens = vec![DVec3::ZERO; platens.len()];
                 for k in 0..fs.len() {
                     let g = base + k;
@@ -472,16 +453,20 @@ impl World {
                     }
                     fs[k] = f;
                     ts[k] = t;
-                    let Some((dt, decay)) = kick else { continue };
-                    let (v, w) = (&mut vs[k], &mut ws[k]);
-                    lost += half_kick_element(e.motion[g], v, w, f, t, e.mass[g], e.inertia[g], dt, decay, false);
-                    if let Some((rank, q, val)) = check(e.position[g], *v, *w, f, t, e.radius[g], dt)
-                        && bad.is_none_or(|(r, ..)| rank < r)
-                    {
-                        bad = Some((rank, g, q, val));
-                    }
                 }
-                (lost, bad, on_platens)
+                let Some((dt, decay)) = kick else {
+                    return (0.0, None, on_platens);
+                };
+                let body = Body {
+                    motion: &e.motion[run.clone()],
+                    mass: &e.mass[run.clone()],
+                    inertia: &e.inertia[run.clone()],
+                    force: fs,
+                    torque: ts,
+                };
+                let (x, r) = (&e.position[run.clone()], &e.radius[run]);
+                let (lost, bad) = second_half(vs, ws, x, r, body, Kick { dt, decay });
+                (lost, bad.map(|(rank, k, q, v)| (rank, base + k, q, v)), on_platens)
             })
             .collect();
         for (n, pf) in self.platen_force.iter_mut().enumerate() {
@@ -790,88 +775,6 @@ impl World {
             converged: residual < tol,
         }
     }
-}
-
-/// The half kick of one element as its motion allows (free elements fully, sliding ones but
-/// for their prescribed component, held and driven ones not at all), with the damping decay
-/// before the kick (`damp_before`, first half) or after it (second half). Returns the kinetic
-/// energy the decay removed [J].
-#[allow(clippy::too_many_arguments)]
-#[inline]
-fn half_kick_element(
-    motion: Motion,
-    v: &mut DVec3,
-    w: &mut DVec3,
-    f: DVec3,
-    t: DVec3,
-    m: f64,
-    i: f64,
-    dt: f64,
-    decay: Option<f64>,
-    damp_before: bool,
-) -> f64 {
-    let slide = match motion {
-        Motion::Free => None,
-        Motion::Slide { axis, velocity } => Some((axis as usize, velocity)),
-        Motion::Fixed | Motion::Prescribed(_) => return 0.0,
-    };
-    // The prescribed component neither damps nor kicks.
-    if let Some((a, _)) = slide {
-        v[a] = 0.0;
-    }
-    let mut lost = 0.0;
-    if damp_before && let Some(c) = decay {
-        lost += decay_energy(v, w, m, i, c);
-    }
-    *v = half_kick(*v, f, 1.0 / m, dt);
-    *w = half_kick(*w, t, 1.0 / i, dt);
-    if let Some((a, _)) = slide {
-        v[a] = 0.0;
-    }
-    if !damp_before && let Some(c) = decay {
-        lost += decay_energy(v, w, m, i, c);
-    }
-    if let Some((a, velocity)) = slide {
-        v[a] = velocity;
-    }
-    lost
-}
-
-/// Applies the decay factor `c` to `v` and `ω`; returns the kinetic energy removed [J].
-#[inline]
-fn decay_energy(v: &mut DVec3, w: &mut DVec3, m: f64, i: f64, c: f64) -> f64 {
-    let before = 0.5 * (m * v.length_squared() + i * w.length_squared());
-    *v *= c;
-    *w *= c;
-    before * (1.0 - c * c)
-}
-
-/// Health of one element: non-finite values, or a velocity that moves it more than its radius
-/// in one step (an explosion). Returns (rank, quantity, value); a lower rank is more basic.
-#[inline]
-fn check(x: DVec3, v: DVec3, w: DVec3, f: DVec3, t: DVec3, r: f64, dt: f64) -> Option<(u8, &'static str, f64)> {
-    let named = [
-        ("position", x),
-        ("velocity", v),
-        ("angular velocity", w),
-        ("force", f),
-        ("torque", t),
-    ];
-    for (rank, (name, q)) in named.into_iter().enumerate() {
-        if !q.is_finite() {
-            let bad = [q.x, q.y, q.z].into_iter().find(|c| !c.is_finite()).unwrap_or(f64::NAN);
-            return Some((rank as u8, name, bad));
-        }
-    }
-    // Squared, so that a healthy element costs no square root.
-    let dt2 = dt * dt;
-    if v.length_squared() * dt2 > r * r {
-        return Some((5, "velocity", v.length()));
-    }
-    if w.length_squared() * dt2 > 1.0 {
-        return Some((6, "angular velocity", w.length()));
-    }
-    None
 }
 
 #[cfg(test)]
