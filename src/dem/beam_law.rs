@@ -247,8 +247,7 @@ where
     // Midpoint of the end frames (same hemisphere), then aligned to the chord.
     let qj_h = qj_end.scale(qi_end.dot(qj_end).sign());
     let qm = (qi_end + qj_h).normalize();
-    let x = V3::new(T::cst(1.0), T::cst(0.0), T::cst(0.0));
-    let qc = shortest_arc_of(qm.rotate(x), e) * qm;
+    let qc = shortest_arc_of(qm.axis_x(), e) * qm;
     let ti = relative_small_rotation_of(qc, qi_end);
     let tj = relative_small_rotation_of(qc, qj_h);
 

@@ -8,7 +8,7 @@
 //! a second time for AVX2 and chosen at run time (`dem::avx`; [`simd_width`](super::lanes::simd_width)
 //! says which runs).
 
-use super::beam_law::{BeamLoad, LoadOf, Stiffness, beam_law};
+use super::beam_law::{BeamLoad, LoadOf, beam_law};
 use super::beams::BeamSet;
 use super::elements::ElementSet;
 use super::face_contact::face_contact;
@@ -90,33 +90,17 @@ pub(super) fn loads_into<L: Lanes4>(e: &ElementSet, b: &BeamSet, first: usize, o
 /// The intact law of beams `k..k + 4` in lanes.
 #[inline(always)]
 fn intact_x4<L: Lanes4>(e: &ElementSet, b: &BeamSet, k: usize) -> LoadOf<L> {
-    let ends: [(usize, usize); LANES] = std::array::from_fn(|n| (b.i[k + n] as usize, b.j[k + n] as usize));
-    let v3 = |f: &dyn Fn(usize) -> DVec3| {
-        let v: [DVec3; LANES] = std::array::from_fn(f);
-        V3::new(L::from_fn(|n| v[n].x), L::from_fn(|n| v[n].y), L::from_fn(|n| v[n].z))
-    };
-    let q4 = |f: &dyn Fn(usize) -> DQuat| {
-        let q: [DQuat; LANES] = std::array::from_fn(f);
-        Q {
-            v: V3::new(L::from_fn(|n| q[n].x), L::from_fn(|n| q[n].y), L::from_fn(|n| q[n].z)),
-            w: L::from_fn(|n| q[n].w),
-        }
-    };
-    let s = &b.stiffness[k..k + LANES];
-    let stiffness = Stiffness {
-        k_axial: L::from_fn(|n| s[n].k_axial),
-        k_bend: L::from_fn(|n| s[n].k_bend),
-        k_torsion: L::from_fn(|n| s[n].k_torsion),
-        l0: L::from_fn(|n| s[n].l0),
-    };
-    let qi_end = q4(&|n| e.orientation[ends[n].0]) * q4(&|n| b.rest_i[k + n]);
-    let qj_end = q4(&|n| e.orientation[ends[n].1]) * q4(&|n| b.rest_j[k + n]);
+    let ends_i = std::array::from_fn(|n| b.i[k + n] as usize);
+    let ends_j = std::array::from_fn(|n| b.j[k + n] as usize);
+    let (q, rest) = (&e.orientation, k..k + LANES);
+    let qi_end = L::gather_q(q, ends_i) * L::load_q(&b.rest_i[rest.clone()]);
+    let qj_end = L::gather_q(q, ends_j) * L::load_q(&b.rest_j[rest.clone()]);
     beam_law(
-        v3(&|n| e.position[ends[n].0]),
-        v3(&|n| e.position[ends[n].1]),
+        L::gather_v3(&e.position, ends_i),
+        L::gather_v3(&e.position, ends_j),
         qi_end,
         qj_end,
-        &stiffness,
+        &L::load_stiffness(&b.stiffness[rest]),
     )
 }
 

@@ -8,6 +8,7 @@
 //! beam computed in a lane is bit for bit the beam computed alone, whichever copy runs and
 //! wherever a thread's share of beams begins.
 
+use super::beam_law::{BeamStiffness, Stiffness};
 use super::real::{Q, Real, V3};
 use glam::{DQuat, DVec3};
 use std::ops::{Add, Div, Mul, Neg, Sub};
@@ -67,6 +68,37 @@ pub trait Lanes4: Real + Mul<f64, Output = Self> + From<f64> {
                 Self::from_fn(|n| q[n].z),
             ),
             w: Self::from_fn(|n| q[n].w),
+        }
+    }
+    /// `v[idx[n]]` in lane n.
+    #[inline(always)]
+    fn gather_v3(v: &[DVec3], idx: [usize; LANES]) -> V3<Self> {
+        V3::new(
+            Self::from_fn(|n| v[idx[n]].x),
+            Self::from_fn(|n| v[idx[n]].y),
+            Self::from_fn(|n| v[idx[n]].z),
+        )
+    }
+    /// `q[idx[n]]` in lane n.
+    #[inline(always)]
+    fn gather_q(q: &[DQuat], idx: [usize; LANES]) -> Q<Self> {
+        Q {
+            v: V3::new(
+                Self::from_fn(|n| q[idx[n]].x),
+                Self::from_fn(|n| q[idx[n]].y),
+                Self::from_fn(|n| q[idx[n]].z),
+            ),
+            w: Self::from_fn(|n| q[idx[n]].w),
+        }
+    }
+    /// The constants of beams `s[0..4]`, one beam per lane.
+    #[inline(always)]
+    fn load_stiffness(s: &[BeamStiffness]) -> Stiffness<Self> {
+        Stiffness {
+            k_axial: Self::from_fn(|n| s[n].k_axial),
+            k_bend: Self::from_fn(|n| s[n].k_bend),
+            k_torsion: Self::from_fn(|n| s[n].k_torsion),
+            l0: Self::from_fn(|n| s[n].l0),
         }
     }
     /// Writes lane `n` of `x` to `out[n]`, n < 4.

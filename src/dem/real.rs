@@ -365,6 +365,14 @@ impl<T: Real> Q<T> {
         let b2 = self.v.dot(self.v);
         x.scale(self.w * self.w - b2) + self.v.scale(x.dot(self.v) * 2.0) + self.v.cross(x).scale(self.w * 2.0)
     }
+    /// `self · x̂ · self⁻¹` for a unit quaternion: the first column of [`Q::matrix`], in a
+    /// third of the operations of [`Q::rotate`].
+    #[inline(always)]
+    pub fn axis_x(self) -> V3<T> {
+        let (x, y, z, w) = (self.v.x, self.v.y, self.v.z, self.w);
+        let (y2, z2) = (y + y, z + z);
+        V3::new(T::cst(1.0) - (y * y2 + z * z2), x * y2 + w * z2, x * z2 - w * y2)
+    }
     /// The columns of the rotation matrix of a unit quaternion.
     #[inline(always)]
     pub fn matrix(self) -> [V3<T>; 3] {
@@ -458,6 +466,7 @@ mod tests {
         let (qp, qq) = (Q::<f64>::cst(p), Q::<f64>::cst(q));
         assert!((qp * qq).value().abs_diff_eq(p * q, 1e-15));
         assert!((qp.rotate(va).value() - p * a).length() < 1e-14);
+        assert!((qp.axis_x().value() - p * DVec3::X).length() < 1e-15);
         let m = qp.matrix();
         assert!((mat_vec(&m, va).value() - glam::DMat3::from_quat(p) * a).length() < 1e-14);
         assert!(Q::<f64>::cst(p * 3.0).normalize().value().abs_diff_eq(p, 1e-15));
