@@ -12,7 +12,7 @@ use super::beams::BeamSet;
 use super::elements::ElementSet;
 use super::forces::{Load3, loads_into};
 use super::lanes::{LANES, Lanes4};
-use super::passes::{Bad, Body, Kick, first_half_in, second_half_in};
+use super::passes::{Bad, Body, Kick, Kicked, Moving, first_half_in, second_half_in};
 use super::real::{Q, Real, V3};
 use glam::{DQuat, DVec3};
 use std::arch::x86_64::*;
@@ -218,26 +218,12 @@ pub(super) fn loads(e: &ElementSet, b: &BeamSet, first: usize, out: &mut [Load3]
 
 /// [`super::passes::first_half`] on AVX registers.
 #[target_feature(enable = "avx2")]
-pub(super) fn first_half(
-    x: &mut [DVec3],
-    v: &mut [DVec3],
-    q: &mut [DQuat],
-    w: &mut [DVec3],
-    body: Body,
-    kick: Kick,
-) -> f64 {
-    first_half_in::<A4>(x, v, q, w, body, kick)
+pub(super) fn first_half(m: Moving, body: Body, kick: Kick) -> f64 {
+    first_half_in::<A4>(m, body, kick)
 }
 
 /// [`super::passes::second_half`] on AVX registers.
 #[target_feature(enable = "avx2")]
-pub(super) fn second_half(
-    v: &mut [DVec3],
-    w: &mut [DVec3],
-    x: &[DVec3],
-    r: &[f64],
-    body: Body,
-    kick: Kick,
-) -> (f64, Bad) {
-    second_half_in::<A4>(v, w, x, r, body, kick)
+pub(super) fn second_half(k: Kicked, body: Body, kick: Kick) -> (f64, Bad) {
+    second_half_in::<A4>(k, body, kick)
 }

@@ -38,57 +38,54 @@ pub(crate) struct Body<'a> {
     pub torque: &'a [DVec3],
 }
 
+/// What the first half moves, for a run of consecutive elements: positions [m], velocities
+/// [m/s], orientations and angular velocities [rad/s].
+pub(crate) struct Moving<'a> {
+    pub x: &'a mut [DVec3],
+    pub v: &'a mut [DVec3],
+    pub q: &'a mut [DQuat],
+    pub w: &'a mut [DVec3],
+}
+
+/// What the second half kicks (velocities [m/s] and angular velocities [rad/s]) and what its
+/// check reads besides (positions [m] and radii [m]), for a run of consecutive elements.
+pub(crate) struct Kicked<'a> {
+    pub v: &'a mut [DVec3],
+    pub w: &'a mut [DVec3],
+    pub x: &'a [DVec3],
+    pub r: &'a [f64],
+}
+
 /// A bad element: (rank, index in the run, quantity, value); a lower rank is more basic.
 pub(crate) type Bad = Option<(u8, usize, &'static str, f64)>;
 
-/// The first half kick (damping decay first) and the drift of the elements `x, v, q, w`
-/// (position [m], velocity [m/s], orientation, angular velocity [rad/s]) under the loads of
-/// `body`. Returns the kinetic energy the decay removed [J], summed in element order.
-pub(crate) fn first_half(
-    x: &mut [DVec3],
-    v: &mut [DVec3],
-    q: &mut [DQuat],
-    w: &mut [DVec3],
-    body: Body,
-    kick: Kick,
-) -> f64 {
+/// The first half kick (damping decay first) and the drift of the elements `m` under the
+/// loads of `body`. Returns the kinetic energy the decay removed [J], summed in element order.
+pub(crate) fn first_half(m: Moving, body: Body, kick: Kick) -> f64 {
     #[cfg(target_arch = "x86_64")]
     if super::lanes::avx2() {
         // SAFETY: the CPU has AVX2, checked just above.
-        return unsafe { super::avx::first_half(x, v, q, w, body, kick) };
+        return unsafe { super::avx::first_half(m, body, kick) };
     }
-    first_half_in::<F4>(x, v, q, w, body, kick)
+    first_half_in::<F4>(m, body, kick)
 }
 
-/// The second half kick (damping decay after it) of the elements `v, w` under the new loads
-/// of `body`, and the health check with their positions `x` [m] and radii `r` [m]. Returns
-/// the kinetic energy the decay removed [J] and the first bad element of the run.
-pub(crate) fn second_half(
-    v: &mut [DVec3],
-    w: &mut [DVec3],
-    x: &[DVec3],
-    r: &[f64],
-    body: Body,
-    kick: Kick,
-) -> (f64, Bad) {
+/// The second half kick (damping decay after it) of the elements `k` under the new loads of
+/// `body`, and their health check. Returns the kinetic energy the decay removed [J] and the
+/// first bad element of the run.
+pub(crate) fn second_half(k: Kicked, body: Body, kick: Kick) -> (f64, Bad) {
     #[cfg(target_arch = "x86_64")]
     if super::lanes::avx2() {
         // SAFETY: the CPU has AVX2, checked just above.
-        return unsafe { super::avx::second_half(v, w, x, r, body, kick) };
+        return unsafe { super::avx::second_half(k, body, kick) };
     }
-    second_half_in::<F4>(v, w, x, r, body, kick)
+    second_half_in::<F4>(k, body, kick)
 }
 
 /// [`first_half`] with batches in lanes `L`.
 #[inline(always)]
-pub(super) fn first_half_in<L: Lanes4>(
-    x: &mut [DVec3],
-    v: &mut [DVec3],
-    q: &mut [DQuat],
-    w: &mut [DVec3],
-    body: Body,
-    kick: Kick,
-) -> f64 {
+pub(super) fn first_half_in<L: Lanes4>(m: Moving, body: Body, kick: Kick) -> f64 {
+    let Moving { x, v, q, w } = m;
     let mut lost = 0.0;
     let mut s = 0;
     while s < x.len() {
@@ -100,19 +97,8 @@ pub(super) fn first_half_in<L: Lanes4>(
             s += LANES;
             continue;
         }
-        let motion = body.motion[s];
-        lost += half_kick_element(
-            motion,
-            &mut v[s],
-            &mut w[s],
-            body.force[s],
-            body.torque[s],
-            body.mass[s],
-            body.inertia[s],
-            kick,
-            true,
-        );
-        match motion {
+        lost += half_kick_element(&body, s, &mut v[s], &mut w[s], kick, true);
+        match body.motion[s] {
             Motion::Free | Motion::Slide { .. } => {
                 x[s] = drift(V3::<f64>::cst(x[s]), V3::cst(v[s]), kick.dt).value();
                 q[s] = rotate(q[s], w[s], kick.dt);
@@ -127,14 +113,8 @@ pub(super) fn first_half_in<L: Lanes4>(
 
 /// [`second_half`] with batches in lanes `L`.
 #[inline(always)]
-pub(super) fn second_half_in<L: Lanes4>(
-    v: &mut [DVec3],
-    w: &mut [DVec3],
-    x: &[DVec3],
-    r: &[f64],
-    body: Body,
-    kick: Kick,
-) -> (f64, Bad) {
+pub(super) fn second_half_in<L: Lanes4>(k: Kicked, body: Body, kick: Kick) -> (f64, Bad) {
+    let Kicked { v, w, x, r } = k;
     let (mut lost, mut bad): (f64, Bad) = (0.0, None);
     let mut worse = |s: usize, v: DVec3, w: DVec3| {
         if let Some((rank, q, val)) = check(x[s], v, w, body.force[s], body.torque[s], r[s], kick.dt)
@@ -156,17 +136,7 @@ pub(super) fn second_half_in<L: Lanes4>(
             s += LANES;
             continue;
         }
-        lost += half_kick_element(
-            body.motion[s],
-            &mut v[s],
-            &mut w[s],
-            body.force[s],
-            body.torque[s],
-            body.mass[s],
-            body.inertia[s],
-            kick,
-            false,
-        );
+        lost += half_kick_element(&body, s, &mut v[s], &mut w[s], kick, false);
         worse(s, v[s], w[s]);
         s += 1;
     }
@@ -282,23 +252,19 @@ fn kick_in<T: Real>(
     (v, w, lost)
 }
 
-/// The half kick of one element as its motion allows (free elements fully, sliding ones but
-/// for their prescribed component, held and driven ones not at all), with the damping decay
-/// before the kick (`damp_before`, first half) or after it (second half). Returns the kinetic
-/// energy the decay removed [J].
-#[allow(clippy::too_many_arguments)]
+/// The half kick of element `s` of `body`, `v` and `w` its velocity and angular velocity, as
+/// its motion allows (free elements fully, sliding ones but for their prescribed component,
+/// held and driven ones not at all), with the damping decay before the kick (`damp_before`,
+/// first half) or after it (second half). Returns the kinetic energy the decay removed [J].
 #[inline]
-pub(crate) fn half_kick_element(
-    motion: Motion,
-    v: &mut DVec3,
-    w: &mut DVec3,
-    f: DVec3,
-    t: DVec3,
-    m: f64,
-    i: f64,
-    kick: Kick,
-    damp_before: bool,
-) -> f64 {
+fn half_kick_element(body: &Body, s: usize, v: &mut DVec3, w: &mut DVec3, kick: Kick, damp_before: bool) -> f64 {
+    let (motion, f, t, m, i) = (
+        body.motion[s],
+        body.force[s],
+        body.torque[s],
+        body.mass[s],
+        body.inertia[s],
+    );
     let slide = match motion {
         Motion::Free => None,
         Motion::Slide { axis, velocity } => Some((axis as usize, velocity)),
@@ -441,6 +407,19 @@ mod tests {
         }
     }
 
+    fn moving<'a>(x: &'a mut [DVec3], v: &'a mut [DVec3], q: &'a mut [DQuat], w: &'a mut [DVec3]) -> Moving<'a> {
+        Moving { x, v, q, w }
+    }
+
+    fn kicked(e: &mut Elements, n: usize) -> Kicked<'_> {
+        Kicked {
+            v: &mut e.v,
+            w: &mut e.w,
+            x: &e.x,
+            r: &e.r[..n],
+        }
+    }
+
     fn bits<T: Copy + Into<[f64; 3]>>(v: &[T]) -> Vec<[u64; 3]> {
         v.iter().map(|&a| a.into().map(f64::to_bits)).collect()
     }
@@ -455,8 +434,14 @@ mod tests {
         for k in 0..alone.x.len() {
             let body = body(&alone, k..k + 1);
             let (mut x, mut v, mut q, mut w) = ([alone.x[k]], [alone.v[k]], [alone.q[k]], [alone.w[k]]);
-            l1 += first_half_in::<F4>(&mut x, &mut v, &mut q, &mut w, body, kick);
-            let (l, b) = second_half_in::<F4>(&mut v, &mut w, &x, &alone.r[k..k + 1], body, kick);
+            l1 += first_half_in::<F4>(moving(&mut x, &mut v, &mut q, &mut w), body, kick);
+            let kicked = Kicked {
+                v: &mut v,
+                w: &mut w,
+                x: &x,
+                r: &alone.r[k..k + 1],
+            };
+            let (l, b) = second_half_in::<F4>(kicked, body, kick);
             l2 += l;
             if let Some((rank, _, q, val)) = b
                 && worst.is_none_or(|(r, ..)| rank < r)
@@ -477,7 +462,9 @@ mod tests {
         assert!((batched.q[14].length() - 1.0).abs() < 1e-15);
     }
 
-    fn both_passes<L: Lanes4>(e: &mut Elements, kick: Kick) -> (f64, f64, Bad) {
+    /// Both passes over all of `e`: on the portable lanes, or on the copy the step runs (AVX2
+    /// where the CPU has it).
+    fn both_passes(e: &mut Elements, kick: Kick, portable: bool) -> (f64, f64, Bad) {
         let n = e.x.len();
         let (f, t) = (e.f.clone(), e.t.clone());
         let (motion, m, i) = (e.motion.clone(), e.m.clone(), e.i.clone());
@@ -488,30 +475,24 @@ mod tests {
             force: &f,
             torque: &t,
         };
-        let lost1 = first_half_in::<L>(&mut e.x, &mut e.v, &mut e.q, &mut e.w, body, kick);
-        let (lost2, bad) = second_half_in::<L>(&mut e.v, &mut e.w, &e.x, &e.r[..n], body, kick);
+        let moved = moving(&mut e.x, &mut e.v, &mut e.q, &mut e.w);
+        let lost1 = match portable {
+            true => first_half_in::<F4>(moved, body, kick),
+            false => first_half(moved, body, kick),
+        };
+        let (lost2, bad) = match portable {
+            true => second_half_in::<F4>(kicked(e, n), body, kick),
+            false => second_half(kicked(e, n), body, kick),
+        };
         (lost1, lost2, bad)
     }
 
     #[test]
     fn elements_in_lanes_are_each_element_alone_bit_for_bit() {
         for decay in [None, Some(0.999)] {
-            lanes_against_one_at_a_time(decay, both_passes::<F4>);
-            // The copy the step runs (AVX2 where the CPU has it).
-            lanes_against_one_at_a_time(decay, |e, kick| {
-                let n = e.x.len();
-                let (f, t, motion, m, i) = (e.f.clone(), e.t.clone(), e.motion.clone(), e.m.clone(), e.i.clone());
-                let body = Body {
-                    motion: &motion,
-                    mass: &m,
-                    inertia: &i,
-                    force: &f,
-                    torque: &t,
-                };
-                let lost1 = first_half(&mut e.x, &mut e.v, &mut e.q, &mut e.w, body, kick);
-                let (lost2, bad) = second_half(&mut e.v, &mut e.w, &e.x, &e.r[..n], body, kick);
-                (lost1, lost2, bad)
-            });
+            for portable in [true, false] {
+                lanes_against_one_at_a_time(decay, |e, kick| both_passes(e, kick, portable));
+            }
         }
     }
 
@@ -523,15 +504,15 @@ mod tests {
         let mut e = elements(8);
         e.t[17] = DVec3::new(0.0, f64::NAN, 0.0);
         e.v[6] = DVec3::new(900.0, 0.0, 0.0);
-        let (_, _, bad) = both_passes::<F4>(&mut e, kick);
+        let (_, _, bad) = both_passes(&mut e, kick, true);
         let (rank, k, quantity, _) = bad.expect("two bad elements");
         assert_eq!((rank, k, quantity), (2, 17, "angular velocity"));
         let mut e = elements(8);
         e.v[6] = DVec3::new(900.0, 0.0, 0.0);
-        let (_, _, bad) = both_passes::<F4>(&mut e, kick);
+        let (_, _, bad) = both_passes(&mut e, kick, true);
         assert_eq!(bad.map(|b| (b.0, b.1, b.2)), Some((5, 6, "velocity")));
         let mut e = elements(8);
-        assert_eq!(both_passes::<F4>(&mut e, kick).2, None);
+        assert_eq!(both_passes(&mut e, kick, true).2, None);
     }
 
     #[test]

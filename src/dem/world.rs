@@ -14,7 +14,7 @@ use super::energy::{Energies, Flows};
 use super::face_contact::face_contact;
 use super::forces::{Load3, beam_load_at, beam_loads, intact_load_with};
 use super::integrator::rotate;
-use super::passes::{Bad, Body, Kick, first_half, second_half};
+use super::passes::{Bad, Body, Kick, Kicked, Moving, first_half, second_half};
 use super::platens::Platen;
 use super::statics::StaticSettings;
 use super::statics::direct::{Numeric, Symbolic};
@@ -394,7 +394,16 @@ impl World {
                     force: &e.force[run.clone()],
                     torque: &e.torque[run],
                 };
-                first_half(xs, vs, qs, ws, body, kick)
+                first_half(
+                    Moving {
+                        x: xs,
+                        v: vs,
+                        q: qs,
+                        w: ws,
+                    },
+                    body,
+                    kick,
+                )
             })
             .collect();
         dissipated.iter().sum()
@@ -464,8 +473,13 @@ impl World {
                     force: fs,
                     torque: ts,
                 };
-                let (x, r) = (&e.position[run.clone()], &e.radius[run]);
-                let (lost, bad) = second_half(vs, ws, x, r, body, Kick { dt, decay });
+                let kicked = Kicked {
+                    v: vs,
+                    w: ws,
+                    x: &e.position[run.clone()],
+                    r: &e.radius[run],
+                };
+                let (lost, bad) = second_half(kicked, body, Kick { dt, decay });
                 (lost, bad.map(|(rank, k, q, v)| (rank, base + k, q, v)), on_platens)
             })
             .collect();
