@@ -52,23 +52,12 @@ pub trait Lanes4: Real + Mul<f64, Output = Self> + From<f64> {
     /// `v[0..4]`, one vector per lane.
     #[inline(always)]
     fn load_v3(v: &[DVec3]) -> V3<Self> {
-        V3::new(
-            Self::from_fn(|n| v[n].x),
-            Self::from_fn(|n| v[n].y),
-            Self::from_fn(|n| v[n].z),
-        )
+        Self::gather_v3(&v[..LANES], [0, 1, 2, 3])
     }
     /// `q[0..4]`, one quaternion per lane.
     #[inline(always)]
     fn load_q(q: &[DQuat]) -> Q<Self> {
-        Q {
-            v: V3::new(
-                Self::from_fn(|n| q[n].x),
-                Self::from_fn(|n| q[n].y),
-                Self::from_fn(|n| q[n].z),
-            ),
-            w: Self::from_fn(|n| q[n].w),
-        }
+        Self::gather_q(&q[..LANES], [0, 1, 2, 3])
     }
     /// `v[idx[n]]` in lane n.
     #[inline(always)]

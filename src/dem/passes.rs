@@ -84,19 +84,19 @@ pub(crate) fn second_half(k: Kicked, body: Body, kick: Kick) -> (f64, Bad) {
 
 /// [`first_half`] with batches in lanes `L`.
 #[inline(always)]
-pub(super) fn first_half_in<L: Lanes4>(m: Moving, body: Body, kick: Kick) -> f64 {
-    let Moving { x, v, q, w } = m;
+pub(super) fn first_half_in<L: Lanes4>(mut m: Moving, body: Body, kick: Kick) -> f64 {
     let mut lost = 0.0;
     let mut s = 0;
-    while s < x.len() {
-        if s + LANES <= x.len()
+    while s < m.x.len() {
+        if s + LANES <= m.x.len()
             && all_free(&body.motion[s..s + LANES])
-            && let Some(l) = free_first_half::<L>(x, v, q, w, &body, kick, s)
+            && let Some(l) = free_first_half::<L>(&mut m, &body, kick, s)
         {
             lost = l.into_iter().fold(lost, |a, b| a + b);
             s += LANES;
             continue;
         }
+        let Moving { x, v, q, w } = &mut m;
         lost += half_kick_element(&body, s, &mut v[s], &mut w[s], kick, true);
         match body.motion[s] {
             Motion::Free | Motion::Slide { .. } => {
@@ -113,8 +113,8 @@ pub(super) fn first_half_in<L: Lanes4>(m: Moving, body: Body, kick: Kick) -> f64
 
 /// [`second_half`] with batches in lanes `L`.
 #[inline(always)]
-pub(super) fn second_half_in<L: Lanes4>(k: Kicked, body: Body, kick: Kick) -> (f64, Bad) {
-    let Kicked { v, w, x, r } = k;
+pub(super) fn second_half_in<L: Lanes4>(mut k: Kicked, body: Body, kick: Kick) -> (f64, Bad) {
+    let (x, r) = (k.x, k.r);
     let (mut lost, mut bad): (f64, Bad) = (0.0, None);
     let mut worse = |s: usize, v: DVec3, w: DVec3| {
         if let Some((rank, q, val)) = check(x[s], v, w, body.force[s], body.torque[s], r[s], kick.dt)
@@ -124,20 +124,20 @@ pub(super) fn second_half_in<L: Lanes4>(k: Kicked, body: Body, kick: Kick) -> (f
         }
     };
     let mut s = 0;
-    while s < v.len() {
-        if s + LANES <= v.len() && all_free(&body.motion[s..s + LANES]) {
-            let (l, healthy) = free_second_half::<L>(v, w, x, r, &body, kick, s);
+    while s < k.v.len() {
+        if s + LANES <= k.v.len() && all_free(&body.motion[s..s + LANES]) {
+            let (l, healthy) = free_second_half::<L>(&mut k, &body, kick, s);
             lost = l.into_iter().fold(lost, |a, b| a + b);
             if !healthy {
                 for n in s..s + LANES {
-                    worse(n, v[n], w[n]);
+                    worse(n, k.v[n], k.w[n]);
                 }
             }
             s += LANES;
             continue;
         }
-        lost += half_kick_element(&body, s, &mut v[s], &mut w[s], kick, false);
-        worse(s, v[s], w[s]);
+        lost += half_kick_element(&body, s, &mut k.v[s], &mut k.w[s], kick, false);
+        worse(s, k.v[s], k.w[s]);
         s += 1;
     }
     (lost, bad)
@@ -151,15 +151,8 @@ fn all_free(m: &[Motion]) -> bool {
 /// [`first_half`] of the free elements `s..s + 4` in lanes; `None`, with nothing written,
 /// where a lane's rotation is off the common path.
 #[inline(always)]
-fn free_first_half<L: Lanes4>(
-    x: &mut [DVec3],
-    v: &mut [DVec3],
-    q: &mut [DQuat],
-    w: &mut [DVec3],
-    body: &Body,
-    kick: Kick,
-    s: usize,
-) -> Option<[f64; LANES]> {
+fn free_first_half<L: Lanes4>(m: &mut Moving, body: &Body, kick: Kick, s: usize) -> Option<[f64; LANES]> {
+    let Moving { x, v, q, w } = m;
     let e = s..s + LANES;
     let (v1, w1, lost) = kick_in(
         L::load_v3(&v[e.clone()]),
@@ -185,16 +178,8 @@ fn free_first_half<L: Lanes4>(
 /// moving less than its radius and turning less than a radian in a step. Where one is not,
 /// [`check`] decides.
 #[inline(always)]
-#[allow(clippy::too_many_arguments)]
-fn free_second_half<L: Lanes4>(
-    v: &mut [DVec3],
-    w: &mut [DVec3],
-    x: &[DVec3],
-    r: &[f64],
-    body: &Body,
-    kick: Kick,
-    s: usize,
-) -> ([f64; LANES], bool) {
+fn free_second_half<L: Lanes4>(k: &mut Kicked, body: &Body, kick: Kick, s: usize) -> ([f64; LANES], bool) {
+    let Kicked { v, w, x, r } = k;
     let e = s..s + LANES;
     let (f, t) = (L::load_v3(&body.force[e.clone()]), L::load_v3(&body.torque[e.clone()]));
     let (v1, w1, lost) = kick_in(
@@ -310,15 +295,7 @@ fn decay_energy<T: Real>(v: &mut V3<T>, w: &mut V3<T>, m: T, i: T, c: f64) -> T 
 /// Health of one element: non-finite values, or a velocity that moves it more than its radius
 /// in one step (an explosion). Returns (rank, quantity, value); a lower rank is more basic.
 #[inline]
-pub(crate) fn check(
-    x: DVec3,
-    v: DVec3,
-    w: DVec3,
-    f: DVec3,
-    t: DVec3,
-    r: f64,
-    dt: f64,
-) -> Option<(u8, &'static str, f64)> {
+fn check(x: DVec3, v: DVec3, w: DVec3, f: DVec3, t: DVec3, r: f64, dt: f64) -> Option<(u8, &'static str, f64)> {
     let named = [
         ("position", x),
         ("velocity", v),
