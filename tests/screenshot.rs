@@ -143,9 +143,9 @@ fn default_scene_renders_and_moves() {
     // The crack opening changes the picture.
     let changed = early.pixels().zip(late.pixels()).filter(|(a, b)| a != b).count();
     assert!(changed > 5000, "the picture did not change: {changed} pixels");
-    // The viewer reports its whole-frame CPU time.
+    // The viewer reports its whole frame's main-thread time.
     assert!(
-        late_out.contains("whole frame on the main thread outside the DEM step:"),
+        late_out.contains("whole frame on the main thread outside the DEM step (wall clock):"),
         "{late_out}"
     );
 

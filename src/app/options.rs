@@ -2,9 +2,9 @@
 //! testable headless): the colour quantity, the colour range and how it was chosen, the
 //! displacement amplification, and the per-element and per-beam colour values of a world.
 
-use crate::dem::World;
+use crate::dem::{ElementSet, World};
 use bevy::prelude::Resource;
-use rayon::prelude::*;
+use glam::DVec3;
 
 /// What the colour shows.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
@@ -34,6 +34,11 @@ impl ColourBy {
     pub fn next(self) -> Self {
         let k = Self::ALL.iter().position(|c| *c == self).unwrap_or(0);
         Self::ALL[(k + 1) % Self::ALL.len()]
+    }
+
+    /// Whether it is a quantity of each element's own (|u|, |v|), not of the beams.
+    pub fn of_elements(self) -> bool {
+        matches!(self, ColourBy::Displacement | ColourBy::Velocity)
     }
 
     /// Signed quantities take the diverging map over a range symmetric about zero.
@@ -116,14 +121,33 @@ impl ColourRange {
     }
 }
 
-/// The `p`-th percentile of `values` [0–100] by the nearest rank (NaNs ignored; 0 when empty).
+/// Values a percentile below the 100th is taken over at most: of more, every k-th one
+/// (k = ⌈n / 8192⌉), a sample whose nearest-rank percentile lies within about 0.1 percentile
+/// points of the whole's. The range of each frame is taken anew every frame; an exact selection
+/// over the 60 000 elements of the thin sphere took 0.45 ms of the main thread's frame.
+pub const PERCENTILE_SAMPLE: usize = 8192;
+
+/// The `p`-th percentile of `values` [0–100] by the nearest rank (NaNs ignored; 0 when empty):
+/// exact for the 100th (the largest) and for up to [`PERCENTILE_SAMPLE`] values, else that of
+/// an evenly strided sample.
 pub fn percentile(values: &[f64], p: f64) -> f64 {
-    let mut v: Vec<f64> = values.iter().copied().filter(|x| !x.is_nan()).collect();
+    percentile_of(values, p, |x| x)
+}
+
+/// The `p`-th percentile of `f(x)` over `values`, as [`percentile`] says.
+fn percentile_of(values: &[f64], p: f64, f: impl Fn(f64) -> f64) -> f64 {
+    let p = p.clamp(0.0, 100.0);
+    let finite = values.iter().map(|&x| f(x)).filter(|x| !x.is_nan());
+    if p >= 100.0 {
+        return finite.reduce(f64::max).unwrap_or(0.0);
+    }
+    let stride = values.len().div_ceil(PERCENTILE_SAMPLE).max(1);
+    let mut v: Vec<f64> = finite.step_by(stride).collect();
     if v.is_empty() {
         return 0.0;
     }
     let n = v.len();
-    let rank = ((p.clamp(0.0, 100.0) / 100.0) * n as f64).ceil().max(1.0) as usize - 1;
+    let rank = ((p / 100.0) * n as f64).ceil().max(1.0) as usize - 1;
     let (_, x, _) = v.select_nth_unstable_by(rank.min(n - 1), f64::total_cmp);
     *x
 }
@@ -132,8 +156,7 @@ pub fn percentile(values: &[f64], p: f64) -> f64 {
 /// quantity (top from the magnitudes), the top at the `p`-th percentile.
 pub fn range_of(values: &[f64], by: ColourBy, p: f64) -> [f64; 2] {
     if by.signed() {
-        let m: Vec<f64> = values.iter().map(|v| v.abs()).collect();
-        let top = percentile(&m, p);
+        let top = percentile_of(values, p, f64::abs);
         [-top, top]
     } else {
         [0.0, percentile(values, p)]
@@ -147,6 +170,18 @@ pub struct ColourField {
     pub element: Vec<f64>,
     /// one value per beam (the stresses), or None: beams show their end elements' values
     pub beam: Option<Vec<f64>>,
+}
+
+/// The colour value of element `k`, displaced by `d` [m], for a quantity of the element's own:
+/// |u| [m] or |v| [m/s]; None for the beam stresses, which come from the beams
+/// ([`colour_field`]).
+#[inline]
+pub fn element_value(e: &ElementSet, by: ColourBy, k: usize, d: DVec3) -> Option<f64> {
+    match by {
+        ColourBy::Displacement => Some(d.length()),
+        ColourBy::Velocity => Some(e.velocity[k].length()),
+        ColourBy::BeamStress | ColourBy::AxialStress => None,
+    }
 }
 
 /// The colour values of `w` for quantity `by`.
@@ -168,15 +203,10 @@ pub fn colour_field(w: &World, by: ColourBy) -> ColourField {
         }
     };
     match by {
-        ColourBy::Displacement => ColourField {
+        ColourBy::Displacement | ColourBy::Velocity => ColourField {
             element: (0..e.len())
-                .into_par_iter()
-                .map(|k| e.displacement(k).length())
+                .map(|k| element_value(e, by, k, e.displacement(k)).unwrap_or(0.0))
                 .collect(),
-            beam: None,
-        },
-        ColourBy::Velocity => ColourField {
-            element: e.velocity.par_iter().map(|v| v.length()).collect(),
             beam: None,
         },
         ColourBy::BeamStress => per_element(w.beam_stresses(), |s, old| s > old),
@@ -354,6 +384,32 @@ mod tests {
         assert_eq!(percentile(&v, 0.0), 1.0);
         assert_eq!(percentile(&[f64::NAN, 2.0], 100.0), 2.0);
         assert_eq!(percentile(&[], 50.0), 0.0);
+    }
+
+    #[test]
+    fn percentiles_of_many_values_come_from_a_sample_within_a_tenth_of_a_point() {
+        // 1 ..= 100 000 in a scrambled order (7919 is prime to 100 000) and sorted: the exact
+        // 99th percentile is 99 000, the 50th 50 000; the sample of every 13th value (7 693 of
+        // them) lands within 0.1 percentile points (100 values) of both, and the largest is
+        // exact.
+        let n = 100_000u64;
+        let scrambled: Vec<f64> = (0..n).map(|k| ((k * 7919) % n + 1) as f64).collect();
+        let sorted: Vec<f64> = (1..=n).map(|k| k as f64).collect();
+        for v in [&scrambled, &sorted] {
+            assert!(
+                (percentile(v, 99.0) - 99_000.0).abs() <= 100.0,
+                "{}",
+                percentile(v, 99.0)
+            );
+            assert!(
+                (percentile(v, 50.0) - 50_000.0).abs() <= 100.0,
+                "{}",
+                percentile(v, 50.0)
+            );
+            assert_eq!(percentile(v, 100.0), 100_000.0);
+        }
+        let signed: Vec<f64> = scrambled.iter().map(|x| -x).collect();
+        assert_eq!(range_of(&signed, ColourBy::AxialStress, 100.0), [-100_000.0, 100_000.0]);
     }
 
     #[test]

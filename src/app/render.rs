@@ -1,6 +1,9 @@
 //! The viewer's two materials (feature `gui`), both drawn from storage buffers that the
 //! world's state fills once per frame, one entity and one draw call each — no entity per
-//! element:
+//! element. The state's values are written in place into [`FrameData`] and copied into the
+//! GPU buffers during extraction (`RenderQueue::write_buffer`): the buffer assets themselves
+//! never change, so nothing is cloned, extracted again or prepared again each frame.
+//!
 //! - elements: a static mesh of one quad per element (its corner, radius and index as vertex
 //!   data), drawn as shaded sphere impostors at the centres and colour values of the
 //!   `elements` buffer (`vec4`: centre in view units, colour value);
@@ -18,8 +21,11 @@ use bevy::asset::{RenderAssetUsages, load_internal_asset, uuid_handle};
 use bevy::mesh::{Indices, MeshVertexBufferLayoutRef, PrimitiveTopology};
 use bevy::pbr::{Material, MaterialPipeline, MaterialPipelineKey, MaterialPlugin};
 use bevy::prelude::*;
+use bevy::render::render_asset::RenderAssets;
 use bevy::render::render_resource::{AsBindGroup, RenderPipelineDescriptor, ShaderType, SpecializedMeshPipelineError};
-use bevy::render::storage::ShaderBuffer;
+use bevy::render::renderer::RenderQueue;
+use bevy::render::storage::{GpuShaderBuffer, ShaderBuffer};
+use bevy::render::{Extract, ExtractSchedule, RenderApp};
 use bevy::shader::{Shader, ShaderRef};
 
 const ELEMENT_SHADER: Handle<Shader> = uuid_handle!("5f0c3f2e-7f43-4f5e-9a51-3c8e2b6d1a01");
@@ -174,6 +180,50 @@ impl Plugin for ViewMaterialsPlugin {
             MaterialPlugin::<ElementMaterial>::default(),
             MaterialPlugin::<BeamLineMaterial>::default(),
         ));
+        if let Some(render) = app.get_sub_app_mut(RenderApp) {
+            render.add_systems(ExtractSchedule, upload_frame);
+        }
+    }
+}
+
+/// This frame's contents of the two storage buffers, filled in place by the viewer (no
+/// allocation per frame), and the buffers they go to.
+#[derive(Resource, Default)]
+pub struct FrameData {
+    /// the elements' buffer
+    pub element_buffer: Handle<ShaderBuffer>,
+    /// the beams' buffer
+    pub beam_buffer: Handle<ShaderBuffer>,
+    /// per element: centre in view units (xyz), colour value [SI] (w)
+    pub elements: Vec<[f32; 4]>,
+    /// per beam: colour value [SI], release factor
+    pub beams: Vec<[f32; 2]>,
+    /// whether `beams` holds this frame's values (they are filled only while beams are shown)
+    pub beams_fresh: bool,
+}
+
+/// Extraction: copies a changed [`FrameData`] into its GPU buffers. A buffer whose GPU copy
+/// is not there yet, or has another size (a scene just loaded: the new asset brings its own
+/// data), is left to the asset's upload.
+fn upload_frame(
+    frame: Extract<Option<Res<FrameData>>>,
+    gpu: Res<RenderAssets<GpuShaderBuffer>>,
+    queue: Res<RenderQueue>,
+) {
+    let Some(frame) = frame.as_ref().filter(|f| f.is_changed()) else {
+        return;
+    };
+    let write = |handle: &Handle<ShaderBuffer>, bytes: &[u8]| {
+        if let Some(b) = gpu.get(handle)
+            && !bytes.is_empty()
+            && b.buffer.size() == bytes.len() as u64
+        {
+            queue.write_buffer(&b.buffer, 0, bytes);
+        }
+    };
+    write(&frame.element_buffer, bytemuck::cast_slice(&frame.elements));
+    if frame.beams_fresh {
+        write(&frame.beam_buffer, bytemuck::cast_slice(&frame.beams));
     }
 }
 
@@ -210,11 +260,10 @@ pub fn beam_lines(ends: impl Iterator<Item = (u32, u32)>) -> Mesh {
         .with_inserted_attribute(Mesh::ATTRIBUTE_POSITION, pos)
 }
 
-/// A storage buffer of `bytes` that the viewer rewrites each frame.
-pub fn frame_buffer(bytes: Vec<u8>) -> ShaderBuffer {
-    let mut b = ShaderBuffer::new(&[], RenderAssetUsages::default());
-    b.data = Some(bytes);
-    b
+/// A storage buffer holding `rows` at first, which [`FrameData`] then rewrites each frame.
+/// Only the render world keeps its data.
+pub fn frame_buffer<T: bytemuck::Pod>(rows: &[T]) -> ShaderBuffer {
+    ShaderBuffer::new(bytemuck::cast_slice(rows), RenderAssetUsages::RENDER_WORLD)
 }
 
 #[cfg(test)]

@@ -83,12 +83,12 @@ pub fn screenshot_plan(
         let n = timer.frames.max(1);
         let (ms, panel) = (1e3 * timer.seconds / n as f64, 1e3 * timer.panel / n as f64);
         println!(
-            "CPU time per frame outside the DEM step (buffer fill {:.2} ms and the panel's layout {panel:.2} ms; main world only): {ms:.2} ms, mean over {n} frames",
+            "the viewer's own systems, wall-clock time per frame (buffer fill {:.2} ms and the panel's layout {panel:.2} ms; main world only): {ms:.2} ms, mean over {n} frames",
             ms - panel
         );
         let f = clock.frames.max(1) as f64;
         println!(
-            "whole frame on the main thread outside the DEM step: {:.2} ms (main schedule {:.2} ms + render extraction {:.2} ms; DEM {:.2} ms), mean over {} frames after {WARM_UP_FRAMES} warm-up frames",
+            "whole frame on the main thread outside the DEM step (wall clock): {:.2} ms (main schedule {:.2} ms + render extraction {:.2} ms; DEM {:.2} ms), mean over {} frames after {WARM_UP_FRAMES} warm-up frames",
             1e3 * (clock.main + clock.extraction) / f,
             1e3 * clock.main / f,
             1e3 * clock.extraction / f,

@@ -88,6 +88,23 @@ fn report_curves(dir: Option<&std::path::Path>) -> crate::error::Result<ReportCu
     })
 }
 
+/// Runs the main world's schedules on the main thread, one system after another, all but the
+/// DEM's (`FixedUpdate`). Their systems are light, and handing each to bevy's task pool — which
+/// the pipelined render world's systems share, on cores that a software renderer keeps busy —
+/// cost more than it saved: PreUpdate and PostUpdate, mostly input and egui, took 0.7–0.8 ms more
+/// per frame under lavapipe on two cores. The DEM's tick keeps the multi-threaded executor: run
+/// from the main thread, the step (which hands its parallel stages to rayon and back several
+/// times a step) measured 1.8 times as long there (44 against 24 ms per frame).
+fn single_threaded_main_schedules(app: &mut App) {
+    use bevy::ecs::schedule::{ScheduleLabel, Schedules, SingleThreadedExecutor};
+    let dem = FixedUpdate.intern();
+    for (_, schedule) in app.world_mut().resource_mut::<Schedules>().iter_mut() {
+        if schedule.label() != dem {
+            schedule.set_executor(SingleThreadedExecutor::new());
+        }
+    }
+}
+
 /// Opens the visualiser as `args` say. In screenshot mode the crack starts without waiting
 /// for the user.
 pub fn run_viewer(args: ViewerArgs) -> crate::error::Result<()> {
@@ -161,6 +178,7 @@ pub fn run_viewer(args: ViewerArgs) -> crate::error::Result<()> {
         let file = args.lesson.clone().unwrap_or_default();
         LessonState::new(lesson, file).open(&mut app);
     }
+    single_threaded_main_schedules(&mut app);
     app.run();
     Ok(())
 }

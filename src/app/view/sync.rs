@@ -1,17 +1,19 @@
-//! What is drawn, brought up to the world each frame: the elements' buffer (amplified
-//! positions in view units and colour values), the beams' buffer (values and release
-//! factors), and the materials' settings (clipping plane, colour range and map) when they
-//! change. The meshes are static and built again only when another scene is loaded. One
+//! What is drawn, brought up to the world each frame: the elements' rows (amplified
+//! positions in view units and colour values), the beams' rows (values and release factors),
+//! written in place into [`FrameData`] in one pass each on the main thread (extraction copies
+//! them to the GPU), and the materials' settings (clipping plane, colour range and map) when
+//! they change. The meshes are static and built again only when another scene is loaded. One
 //! entity draws all elements, one all beams.
 
 use super::timing::SyncTimer;
 use crate::app::command::{VIEW_SCALE, ViewerScene};
-use crate::app::options::{ViewOptions, colour_field};
+use crate::app::options::{ColourBy, ViewOptions, colour_field, element_value};
 use crate::app::render::{
-    BeamLineMaterial, BeamSettings, ElementMaterial, ElementSettings, NO_CLIP, beam_lines, element_quads, frame_buffer,
-    palette,
+    BeamLineMaterial, BeamSettings, ElementMaterial, ElementSettings, FrameData, NO_CLIP, beam_lines, element_quads,
+    frame_buffer, palette,
 };
 use crate::app::sim::Simulation;
+use crate::dem::{BeamSet, ElementSet};
 use bevy::camera::visibility::NoFrustumCulling;
 use bevy::prelude::*;
 use bevy::render::storage::ShaderBuffer;
@@ -19,8 +21,6 @@ use bevy::render::storage::ShaderBuffer;
 /// The handles of what is drawn.
 #[derive(Resource)]
 pub struct Shapes {
-    element_buffer: Handle<ShaderBuffer>,
-    beam_buffer: Handle<ShaderBuffer>,
     element_material: Handle<ElementMaterial>,
     beam_material: Handle<BeamLineMaterial>,
     elements: Entity,
@@ -48,35 +48,56 @@ pub struct Shown {
     pub range: [f64; 2],
 }
 
-/// The elements' buffer: per element the amplified centre in view units and the colour
-/// value, as `vec4<f32>` bytes.
-fn element_bytes(sim: &Simulation, amplification: f64, values: &[f64]) -> Vec<u8> {
-    use rayon::prelude::*;
-    let e = &sim.world.elements;
-    let mut bytes = vec![0u8; 16 * e.len()];
-    bytes.par_chunks_mut(16).enumerate().for_each(|(k, out)| {
-        let p = (e.reference[k] + e.displacement(k) * amplification).as_vec3() * VIEW_SCALE;
-        let v = values.get(k).copied().unwrap_or(0.0) as f32;
-        for (slot, x) in out.chunks_exact_mut(4).zip([p.x, p.y, p.z, v]) {
-            slot.copy_from_slice(&x.to_ne_bytes());
-        }
-    });
-    bytes
+/// Fills `rows` with each element's amplified centre [view units] and colour value, and
+/// `values` with the colour values [SI]: `given`'s (the beam stresses), else the element's own
+/// (|u|, |v|). One pass on the calling thread, written in place: 16 bytes an element cost less
+/// than handing the work to the rayon pool while the DEM and the software renderer share the
+/// cores.
+fn element_rows(
+    e: &ElementSet,
+    amplification: f64,
+    by: ColourBy,
+    given: Option<&[f64]>,
+    rows: &mut Vec<[f32; 4]>,
+    values: &mut Vec<f64>,
+) {
+    rows.resize(e.len(), [0.0; 4]);
+    values.resize(e.len(), 0.0);
+    let points = e.position.iter().zip(&e.reference);
+    for (k, ((row, value), (x, x0))) in rows.iter_mut().zip(values.iter_mut()).zip(points).enumerate() {
+        let d = *x - *x0;
+        let v = match given {
+            Some(g) => g.get(k).copied().unwrap_or(0.0),
+            None => element_value(e, by, k, d).unwrap_or(0.0),
+        };
+        let p = (*x0 + d * amplification).as_vec3() * VIEW_SCALE;
+        *row = [p.x, p.y, p.z, v as f32];
+        *value = v;
+    }
 }
 
-/// The beams' buffer: per beam its colour value (0 without one) and release factor, as
-/// `vec2<f32>` bytes.
-fn beam_bytes(sim: &Simulation, values: Option<&[f64]>) -> Vec<u8> {
-    use rayon::prelude::*;
-    let b = &sim.world.beams;
-    let mut bytes = vec![0u8; 8 * b.len()];
-    bytes.par_chunks_mut(8).enumerate().for_each(|(k, out)| {
-        let v = values.and_then(|v| v.get(k)).copied().unwrap_or(0.0) as f32;
-        for (slot, x) in out.chunks_exact_mut(4).zip([v, b.factor[k] as f32]) {
-            slot.copy_from_slice(&x.to_ne_bytes());
-        }
-    });
-    bytes
+/// Fills `rows` with each beam's colour value [SI] (0 without one) and release factor.
+fn beam_rows(b: &BeamSet, values: Option<&[f64]>, rows: &mut Vec<[f32; 2]>) {
+    rows.clear();
+    rows.extend((0..b.len()).map(|k| {
+        let v = values.and_then(|v| v.get(k)).copied().unwrap_or(0.0);
+        [v as f32, b.factor[k] as f32]
+    }));
+}
+
+/// The first rows of a world: its reference positions, every value 0.
+fn initial_rows(sim: &Simulation) -> (Vec<[f32; 4]>, Vec<[f32; 2]>) {
+    let (mut elements, mut beams, mut values) = (Vec::new(), Vec::new(), Vec::new());
+    element_rows(
+        &sim.world.elements,
+        0.0,
+        ColourBy::Displacement,
+        Some(&[]),
+        &mut elements,
+        &mut values,
+    );
+    beam_rows(&sim.world.beams, None, &mut beams);
+    (elements, beams)
 }
 
 /// The clipping plane in view units: normal along `clip_axis`, at `clip` of the box.
@@ -110,8 +131,9 @@ pub fn setup(
     sim: Res<Simulation>,
     scene: Res<ViewerScene>,
 ) {
-    let element_buffer = buffers.add(frame_buffer(element_bytes(&sim, 1.0, &[])));
-    let beam_buffer = buffers.add(frame_buffer(beam_bytes(&sim, None)));
+    let (element_rows, beam_rows) = initial_rows(&sim);
+    let element_buffer = buffers.add(frame_buffer(&element_rows));
+    let beam_buffer = buffers.add(frame_buffer(&beam_rows));
     let element_material = element_materials.add(ElementMaterial {
         settings: ElementSettings::default(),
         elements: element_buffer.clone(),
@@ -140,9 +162,14 @@ pub fn setup(
             Visibility::Hidden,
         ))
         .id();
-    commands.insert_resource(Shapes {
+    commands.insert_resource(FrameData {
         element_buffer,
         beam_buffer,
+        elements: element_rows,
+        beams: beam_rows,
+        beams_fresh: false,
+    });
+    commands.insert_resource(Shapes {
         element_material,
         beam_material,
         elements,
@@ -156,6 +183,7 @@ pub fn setup(
 /// Builds the meshes and buffers again when another scene has been loaded.
 pub fn rebuild(
     mut shapes: ResMut<Shapes>,
+    frame: Res<FrameData>,
     scene: Res<ViewerScene>,
     sim: Res<Simulation>,
     mut meshes: ResMut<Assets<Mesh>>,
@@ -174,11 +202,12 @@ pub fn rebuild(
         }
     }
     // New sizes: the buffers are created anew on the GPU (the materials keep their handles).
-    if let Some(mut b) = buffers.get_mut(&shapes.element_buffer) {
-        *b = frame_buffer(element_bytes(&sim, 1.0, &[]));
+    let (elements, beams) = initial_rows(&sim);
+    if let Some(mut b) = buffers.get_mut(&frame.element_buffer) {
+        *b = frame_buffer(&elements);
     }
-    if let Some(mut b) = buffers.get_mut(&shapes.beam_buffer) {
-        *b = frame_buffer(beam_bytes(&sim, None));
+    if let Some(mut b) = buffers.get_mut(&frame.beam_buffer) {
+        *b = frame_buffer(&beams);
     }
 }
 
@@ -189,13 +218,14 @@ pub fn fill(
     sim: Res<Simulation>,
     opts: Res<ViewOptions>,
     shapes: Res<Shapes>,
+    mut frame: ResMut<FrameData>,
     mut shown: ResMut<Shown>,
-    mut buffers: ResMut<Assets<ShaderBuffer>>,
     mut element_materials: ResMut<Assets<ElementMaterial>>,
     mut beam_materials: ResMut<Assets<BeamLineMaterial>>,
     mut vis: Query<&mut Visibility>,
     mut timer: ResMut<SyncTimer>,
     mut last: Local<Option<MaterialState>>,
+    mut values: Local<Vec<f64>>,
 ) {
     let start = std::time::Instant::now();
     timer.frames += 1;
@@ -212,16 +242,23 @@ pub fn fill(
         }
     }
     let by = opts.colour_by;
-    let field = colour_field(&sim.world, by);
-    let range = opts.range.of(&field.element, by);
+    // The beam stresses need every beam; the elements' own values are taken in the pass below.
+    let field = (!by.of_elements()).then(|| colour_field(&sim.world, by));
+    let frame = &mut *frame;
+    element_rows(
+        &sim.world.elements,
+        opts.amplification as f64,
+        by,
+        field.as_ref().map(|f| f.element.as_slice()),
+        &mut frame.elements,
+        &mut values,
+    );
+    let range = opts.range.of(&values, by);
     shown.range = range;
-    if let Some(mut b) = buffers.get_mut(&shapes.element_buffer) {
-        b.data = Some(element_bytes(&sim, opts.amplification as f64, &field.element));
-    }
-    if opts.show_beams
-        && let Some(mut b) = buffers.get_mut(&shapes.beam_buffer)
-    {
-        b.data = Some(beam_bytes(&sim, field.beam.as_deref()));
+    let beam_values = field.as_ref().and_then(|f| f.beam.as_deref());
+    frame.beams_fresh = opts.show_beams;
+    if opts.show_beams {
+        beam_rows(&sim.world.beams, beam_values, &mut frame.beams);
     }
     let clip = clip_plane(&opts, shapes.bounds);
     let r = [range[0] as f32, range[1] as f32];
@@ -229,7 +266,7 @@ pub fn fill(
         clip,
         range: r,
         signed: by.signed(),
-        per_beam: field.beam.is_some(),
+        per_beam: beam_values.is_some(),
         show_released: opts.show_released,
     };
     if *last != Some(now) {
@@ -245,7 +282,7 @@ pub fn fill(
             m.settings.range = Vec4::new(
                 r[0],
                 r[1],
-                if field.beam.is_some() { 1.0 } else { 0.0 },
+                if beam_values.is_some() { 1.0 } else { 0.0 },
                 if opts.show_released { 1.0 } else { 0.0 },
             );
             m.settings.palette = map;
@@ -257,6 +294,33 @@ pub fn fill(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use bevy::math::DVec3;
+
+    #[test]
+    fn rows_hold_amplified_centres_in_view_units_and_colour_values() {
+        // Two elements at (0.01, 0, 0) m and (0, 0.02, 0) m; the first moved by (3, 4, 0) µm
+        // (|u| = 5 µm) at 2 m/s along z. Amplified 100 times, its centre is at
+        // (0.01 + 3e-4, 4e-4, 0) m = (10.3, 0.4, 0) view units (1 000 per metre).
+        let mut e = ElementSet::default();
+        e.push(DVec3::new(0.01, 0.0, 0.0), 1e-3, 1e-6);
+        e.push(DVec3::new(0.0, 0.02, 0.0), 1e-3, 1e-6);
+        e.position[0] += DVec3::new(3e-6, 4e-6, 0.0);
+        e.velocity[0] = DVec3::new(0.0, 0.0, 2.0);
+        let (mut rows, mut values) = (vec![[9.0; 4]; 5], Vec::new());
+        element_rows(&e, 100.0, ColourBy::Displacement, None, &mut rows, &mut values);
+        assert_eq!(rows.len(), 2);
+        for (got, want) in rows[0].iter().zip([10.3, 0.4, 0.0, 5e-6]) {
+            assert!((got - want).abs() <= 1e-6 * want.max(1.0), "{:?}", rows[0]);
+        }
+        assert!((values[0] - 5e-6).abs() < 1e-18);
+        assert_eq!(rows[1], [0.0, 20.0, 0.0, 0.0]);
+        element_rows(&e, 1.0, ColourBy::Velocity, None, &mut rows, &mut values);
+        assert_eq!(values, [2.0, 0.0]);
+        assert_eq!(rows[0][3], 2.0);
+        // Values given (the beam stresses) are taken as they are, missing ones as 0.
+        element_rows(&e, 1.0, ColourBy::BeamStress, Some(&[7.0]), &mut rows, &mut values);
+        assert_eq!(values, [7.0, 0.0]);
+    }
 
     #[test]
     fn clip_plane_sits_at_the_fraction_of_the_box() {

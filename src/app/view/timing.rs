@@ -121,8 +121,12 @@ impl Plugin for FrameClockPlugin {
         use bevy::app::{MainScheduleOrder, RunFixedMainLoopSystems};
         // Marks before First and after each main schedule.
         app.init_resource::<PhaseClock>();
+        // Each mark is a timestamp: on the main thread, not handed to the task pool (seven
+        // schedules handed there cost about a millisecond a frame under lavapipe).
         for k in 0..=6 {
-            app.add_schedule(Schedule::new(Mark(k)));
+            let mut schedule = Schedule::new(Mark(k));
+            schedule.set_executor(bevy::ecs::schedule::SingleThreadedExecutor::new());
+            app.add_schedule(schedule);
             app.add_systems(Mark(k), mark(k));
         }
         {
