@@ -6,7 +6,7 @@
 //!
 //! Rooms: `camera` (orbit and placement), `input` (keys → commands), `sync` (the buffers and
 //! the materials' settings), `panel` (the egui panel, one function per section), `capture`
-//! (screenshots, movies), `timing` (the frame's CPU time).
+//! (screenshots, movies), `timing` (the frame's main-thread time, wall clock).
 
 mod camera;
 mod capture;

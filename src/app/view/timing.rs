@@ -1,12 +1,14 @@
-//! The frame's CPU time: the viewer's own systems (`SyncTimer`: buffers and panel), the whole
-//! main-thread frame outside the DEM step (`FrameClock`: the main schedule less the fixed
-//! loop, plus the render world's extraction), and the displayed frame rate and step rate
-//! (`FrameStats`). Screenshot mode prints them.
+//! The frame's main-thread time, by the wall clock (a core taken by other threads counts):
+//! the viewer's own systems (`SyncTimer`: buffers and panel), the whole main-thread frame
+//! outside the DEM step (`FrameClock`: the main schedule less the fixed loop, plus the render
+//! world's extraction), and the displayed frame rate and step rate (`FrameStats`). Screenshot
+//! mode prints them.
 
 use crate::app::sim::Simulation;
 use bevy::prelude::*;
 
-/// CPU time of the main-world systems outside the DEM step (element and beam sync, UI) [s].
+/// Wall-clock time of the viewer's own main-world systems outside the DEM step (element and
+/// beam sync, UI) [s].
 #[derive(Resource, Default)]
 pub struct SyncTimer {
     /// total [s]
@@ -17,7 +19,7 @@ pub struct SyncTimer {
     pub frames: u32,
 }
 
-/// The whole frame's CPU time on the main thread outside the DEM step: the main schedule
+/// The whole frame's wall-clock time on the main thread outside the DEM step: the main schedule
 /// from `First` to `Last` less the fixed-timestep loop (the DEM), plus the render world's
 /// extraction [s]. (The render world's own work runs on the render thread, pipelined.)
 #[derive(Resource, Default)]
