@@ -4,8 +4,9 @@
 //! Run with `cargo run --release --no-default-features --example oscillating_lattice`.
 
 use glam::DVec3;
-use shellcrack::dem::{BeamMaterial, BeamSet, ElementSet, Motion, World, sphere_volume};
+use shellcrack::dem::{BeamMaterial, BeamSet, ElementSet, Motion, World};
 use shellcrack::geometry::{LatticeKind, neighbour_pairs, regular_lattice};
+use shellcrack::math::sphere_volume;
 
 fn main() {
     // 10 × 3 × 3 touching spheres of 1 mm on a simple cubic lattice.

@@ -40,7 +40,7 @@ pub fn bench_world(n: usize) -> World {
     let mut e = ElementSet::from_spheres(
         &arr.centres,
         &arr.radii,
-        2150.0 * a * a * a / crate::dem::sphere_volume(0.5 * a),
+        2150.0 * a * a * a / crate::math::sphere_volume(0.5 * a),
     );
     let m = BeamMaterial {
         young: 4.5e9,

@@ -1,7 +1,7 @@
 //! The library's one error type: what went wrong, and whose fault it was ([`Kind`]), from
-//! which the command line takes its exit code in one place.
+//! which the command line takes its exit code in one place; and [`SceneError`], why a scene
+//! cannot be used (the scene module's errors, kept here at the bottom of the layers).
 
-use crate::scene::SceneError;
 use std::path::{Path, PathBuf};
 
 /// Why a library call failed.
@@ -86,6 +86,71 @@ impl Error {
     pub fn context(self, context: impl std::fmt::Display) -> Error {
         Error::of_kind(self.kind(), format!("{context}: {self}"))
     }
+}
+
+/// Why a scene cannot be used.
+#[derive(Debug, thiserror::Error)]
+pub enum SceneError {
+    /// the file could not be read
+    #[error("{file}: cannot read: {source}")]
+    Io {
+        /// file
+        file: PathBuf,
+        /// cause
+        source: std::io::Error,
+    },
+    /// RON syntax error, unknown field, wrong type
+    #[error("{file}:{line}:{column}: {message}")]
+    Syntax {
+        /// file
+        file: PathBuf,
+        /// 1-based line
+        line: usize,
+        /// 1-based column
+        column: usize,
+        /// what is wrong
+        message: String,
+    },
+    /// a version this build does not read
+    #[error("{file}: version: unsupported scene version {found}; this build reads version {reads}")]
+    Version {
+        /// file
+        file: PathBuf,
+        /// the version found
+        found: u32,
+        /// the version this build reads
+        reads: u32,
+    },
+    /// a value outside its physical range
+    #[error("{file}{}: {field}: {message}", line.map(|l| format!(":{l}")).unwrap_or_default())]
+    Invalid {
+        /// file
+        file: PathBuf,
+        /// line of the field, when it can be found
+        line: Option<usize>,
+        /// field path, e.g. `material.young`
+        field: String,
+        /// what is wrong
+        message: String,
+    },
+    /// a bad `--set` override
+    #[error("--set {spec}: {message}")]
+    Override {
+        /// the override as given
+        spec: String,
+        /// what is wrong
+        message: String,
+    },
+    /// a problem in a referenced file (element list) or in what the scene builds
+    #[error("{file}{}: {message}", line.map(|l| format!(":{l}")).unwrap_or_default())]
+    Data {
+        /// file
+        file: PathBuf,
+        /// 1-based line, when the problem is on one
+        line: Option<usize>,
+        /// what is wrong
+        message: String,
+    },
 }
 
 /// A `Result` with the library's [`Error`].

@@ -14,6 +14,7 @@ pub mod error;
 pub mod fracture;
 pub mod geometry;
 pub mod material;
+pub mod math;
 pub mod memory;
 pub mod output;
 pub mod report;

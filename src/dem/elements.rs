@@ -1,5 +1,6 @@
 //! `ElementSet`: the rigid spherical elements as a struct of arrays (f64).
 
+use crate::math::sphere_volume;
 use glam::{DQuat, DVec3};
 use serde::{Deserialize, Serialize};
 
@@ -95,11 +96,6 @@ impl ElementSet {
     pub fn displacement(&self, i: usize) -> DVec3 {
         self.position[i] - self.reference[i]
     }
-}
-
-/// Volume of a sphere of radius `r` [m]: `4/3 π r³` [m³].
-pub fn sphere_volume(r: f64) -> f64 {
-    4.0 / 3.0 * std::f64::consts::PI * r * r * r
 }
 
 /// Moment of inertia of a solid sphere of mass `m` [kg] and radius `r` [m]: `2/5 m r²` [kg·m²].

@@ -23,7 +23,7 @@ pub mod world;
 pub use beam_law::{BeamLoad, BeamStiffness, StrainEnergy, axial_stress, beam_load, max_normal_stress};
 pub use beams::{BeamId, BeamMaterial, BeamSet};
 pub use crack::{Crack, CrackPath, Fronts, release_factor};
-pub use elements::{ElementId, ElementSet, Motion, sphere_volume};
+pub use elements::{ElementId, ElementSet, Motion};
 pub use energy::{BalanceTracker, Energies, Flows};
 pub use platens::Platen;
 pub use program::{Action, Program};

@@ -12,6 +12,7 @@
 use super::beam_law::BeamStiffness;
 use super::beams::BeamSet;
 use super::elements::ElementSet;
+use crate::math::symmetric_eigen;
 
 /// Highest angular frequency estimate of the lattice [rad/s] (0 when there are no beams).
 pub fn omega_max_estimate(elements: &ElementSet, beams: &BeamSet) -> f64 {
@@ -111,66 +112,9 @@ pub fn single_beam_top_mode(k: &BeamStiffness, m: [f64; 2], inertia: [f64; 2]) -
     (vals[top].max(0.0).sqrt(), shape)
 }
 
-/// Eigenvalues and eigenvectors (columns) of a symmetric `n×n` row-major matrix by cyclic
-/// Jacobi rotations; `a` is destroyed.
-pub fn symmetric_eigen(a: &mut [f64], n: usize) -> (Vec<f64>, Vec<f64>) {
-    let mut v = vec![0.0; n * n];
-    for d in 0..n {
-        v[d * n + d] = 1.0;
-    }
-    for _sweep in 0..100 {
-        let off: f64 = (0..n)
-            .flat_map(|r| (0..n).filter(move |&c| c != r).map(move |c| (r, c)))
-            .map(|(r, c)| a[r * n + c].powi(2))
-            .sum();
-        let diag: f64 = (0..n).map(|d| a[d * n + d].powi(2)).sum();
-        if off <= 1e-30 * diag {
-            break;
-        }
-        for p in 0..n {
-            for q in p + 1..n {
-                let apq = a[p * n + q];
-                if apq == 0.0 {
-                    continue;
-                }
-                let theta = (a[q * n + q] - a[p * n + p]) / (2.0 * apq);
-                let t = theta.signum() / (theta.abs() + (theta * theta + 1.0).sqrt());
-                let t = if theta == 0.0 { 1.0 } else { t };
-                let c = 1.0 / (t * t + 1.0).sqrt();
-                let s = t * c;
-                for k in 0..n {
-                    let (akp, akq) = (a[k * n + p], a[k * n + q]);
-                    a[k * n + p] = c * akp - s * akq;
-                    a[k * n + q] = s * akp + c * akq;
-                }
-                for k in 0..n {
-                    let (apk, aqk) = (a[p * n + k], a[q * n + k]);
-                    a[p * n + k] = c * apk - s * aqk;
-                    a[q * n + k] = s * apk + c * aqk;
-                }
-                for k in 0..n {
-                    let (vkp, vkq) = (v[k * n + p], v[k * n + q]);
-                    v[k * n + p] = c * vkp - s * vkq;
-                    v[k * n + q] = s * vkp + c * vkq;
-                }
-            }
-        }
-    }
-    ((0..n).map(|d| a[d * n + d]).collect(), v)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn jacobi_on_a_known_matrix() {
-        // [[2,1],[1,2]] has eigenvalues 1 and 3.
-        let mut a = vec![2.0, 1.0, 1.0, 2.0];
-        let (mut vals, _) = symmetric_eigen(&mut a, 2);
-        vals.sort_by(f64::total_cmp);
-        assert!((vals[0] - 1.0).abs() < 1e-12 && (vals[1] - 3.0).abs() < 1e-12);
-    }
 
     #[test]
     fn axial_mode_of_a_stiff_thin_beam() {

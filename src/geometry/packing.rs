@@ -70,7 +70,7 @@ pub struct Packing {
 
 /// Expected sphere volume for radii uniform in R̄(1 ± d): `4/3 π R̄³ (1 + d²)` [m³].
 pub fn mean_sphere_volume(mean_radius: f64, dispersion: f64) -> f64 {
-    crate::dem::sphere_volume(mean_radius) * (1.0 + dispersion * dispersion)
+    crate::math::sphere_volume(mean_radius) * (1.0 + dispersion * dispersion)
 }
 
 /// A uniform grid of cells of edge `cell` over a box, listing the spheres in each cell.

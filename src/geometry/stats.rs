@@ -98,14 +98,14 @@ pub fn lattice_stats(
     for f in &mut fabric {
         *f /= nb;
     }
-    let (mut eig, _) = crate::dem::timestep::symmetric_eigen(&mut fabric, 3);
+    let (mut eig, _) = crate::math::symmetric_eigen(&mut fabric, 3);
     eig.sort_by(f64::total_cmp);
     let maxc = count.iter().cloned().max().unwrap_or(0);
     let mut hist = vec![0usize; maxc + 1];
     for &c in &count {
         hist[c] += 1;
     }
-    let vs: f64 = radii.iter().map(|r| crate::dem::sphere_volume(*r)).sum();
+    let vs: f64 = radii.iter().map(|r| crate::math::sphere_volume(*r)).sum();
     LatticeStats {
         elements: n,
         beams: pairs.len(),

@@ -8,14 +8,14 @@ use super::schema::{
     Shell,
 };
 use crate::dem::{
-    Action, BeamMaterial, BeamSet, Crack, CrackPath, ElementSet, Fronts, Motion, Platen, Program, ViscousDamping,
-    World, sphere_volume,
+    Action, BeamMaterial, BeamSet, Crack, CrackPath, ElementSet, Fronts, Motion, Platen, Program, ViscousDamping, World,
 };
 use crate::geometry::{
     Arrangement, BeamRule, Domain, PackingParams, beam_pairs, neighbour_pairs, pack, regular_lattice, shell_thickness,
 };
 use crate::material::calibration::{Calibrated, Recipe, cache_dir, cached_table, invert};
 use crate::material::{WaveSpeeds, wave_speeds};
+use crate::math::sphere_volume;
 use glam::DVec3;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;

@@ -5,70 +5,8 @@ use super::schema::{
     CrackPathSpec, CrackSpec, Damping, Geometry, InitialField, Material, Region, RunLength, SCENE_VERSION, Scene,
     Speed, Stage,
 };
+pub use crate::error::SceneError;
 use std::path::{Path, PathBuf};
-
-/// Why a scene cannot be used.
-#[derive(Debug, thiserror::Error)]
-pub enum SceneError {
-    /// the file could not be read
-    #[error("{file}: cannot read: {source}")]
-    Io {
-        /// file
-        file: PathBuf,
-        /// cause
-        source: std::io::Error,
-    },
-    /// RON syntax error, unknown field, wrong type
-    #[error("{file}:{line}:{column}: {message}")]
-    Syntax {
-        /// file
-        file: PathBuf,
-        /// 1-based line
-        line: usize,
-        /// 1-based column
-        column: usize,
-        /// what is wrong
-        message: String,
-    },
-    /// a version this build does not read
-    #[error("{file}: version: unsupported scene version {found}; this build reads version {SCENE_VERSION}")]
-    Version {
-        /// file
-        file: PathBuf,
-        /// the version found
-        found: u32,
-    },
-    /// a value outside its physical range
-    #[error("{file}{}: {field}: {message}", line.map(|l| format!(":{l}")).unwrap_or_default())]
-    Invalid {
-        /// file
-        file: PathBuf,
-        /// line of the field, when it can be found
-        line: Option<usize>,
-        /// field path, e.g. `material.young`
-        field: String,
-        /// what is wrong
-        message: String,
-    },
-    /// a bad `--set` override
-    #[error("--set {spec}: {message}")]
-    Override {
-        /// the override as given
-        spec: String,
-        /// what is wrong
-        message: String,
-    },
-    /// a problem in a referenced file (element list) or in what the scene builds
-    #[error("{file}{}: {message}", line.map(|l| format!(":{l}")).unwrap_or_default())]
-    Data {
-        /// file
-        file: PathBuf,
-        /// 1-based line, when the problem is on one
-        line: Option<usize>,
-        /// what is wrong
-        message: String,
-    },
-}
 
 /// A scene and the file it came from.
 #[derive(Clone, Debug)]
@@ -137,7 +75,13 @@ pub fn parse_scene(text: &str, file: &Path, overrides: &[String]) -> Result<Load
                 message: format!("missing; write `version: {SCENE_VERSION}`"),
             });
         }
-        found => return Err(SceneError::Version { file, found }),
+        found => {
+            return Err(SceneError::Version {
+                file,
+                found,
+                reads: SCENE_VERSION,
+            });
+        }
     }
     let mut scene: Scene = ron_options.from_str(text).map_err(syntax)?;
     if !overrides.is_empty() {
