@@ -41,8 +41,8 @@ fn main() {
         "{} elements, {} beams, dt = {:.3e} s (critical {:.3e} s)",
         world.elements.len(),
         world.beams.len(),
-        world.dt,
-        world.dt_critical
+        world.params.dt,
+        world.params.dt_critical
     );
     let tip = world.elements.len() - 1;
     let e0 = world.energies().balance();

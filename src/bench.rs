@@ -112,7 +112,7 @@ pub fn bench_threads(world: &World, threads: usize, steps: u64) -> BenchResult {
     in_pool(threads, || {
         let mut w = world.clone();
         let (nb, ne) = (w.beams.len() as f64, w.elements.len() as f64);
-        let dt = w.dt;
+        let dt = w.params.dt;
         w.run(10); // warm up
         let force = best_of(3, || {
             for _ in 0..steps {

@@ -7,8 +7,7 @@
 //! stretch raised) by a tenth of what the stages did, and (2) the crack grown by one
 //! increment `growth` [m] per front at that load, which gives G_I0 over the increment.
 
-use crate::dem::statics::DirectStats;
-use crate::dem::{Action, Program, StaticSolver, Status, World};
+use crate::dem::{Action, DirectStats, Program, SolveCounts, StaticSolver, Status, World};
 use crate::error::{Error, Result};
 use crate::runner::{HeadlessOptions, run_headless};
 use crate::scene::{build_scene, load_scene};
@@ -31,12 +30,9 @@ const TOLERANCE: f64 = 1e-6;
 pub struct SolveTiming {
     /// wall time [s]
     pub wall_s: f64,
-    /// force evaluations
-    pub evaluations: usize,
-    /// Newton steps
-    pub newton_steps: usize,
-    /// factorisations (direct solver)
-    pub factorisations: usize,
+    /// force evaluations, Newton steps and factorisations (direct solver)
+    #[serde(flatten)]
+    pub counts: SolveCounts,
     /// residual reached [-]
     pub residual: f64,
 }
@@ -84,9 +80,7 @@ fn timing(w: &mut World) -> SolveTiming {
     let s = w.solve_static(TOLERANCE, 10_000_000);
     SolveTiming {
         wall_s: t.elapsed().as_secs_f64(),
-        evaluations: s.evaluations,
-        newton_steps: s.newton_steps,
-        factorisations: s.factorisations,
+        counts: s.counts,
         residual: s.residual,
     }
 }
@@ -159,34 +153,33 @@ pub fn bench_scene(
     let mut rows = Vec::new();
     for &solver in solvers {
         let mut w = start.clone();
-        w.statics.solver = solver;
+        w.params.statics.solver = solver;
         // A fresh analysis for each solver: the shared one would spare the direct solver its
         // ordering, and time nothing for Newton-CG.
-        w.static_symbolic = None;
-        w.static_numeric = None;
+        w.factors = Default::default();
         load_step(&mut w, &actions).map_err(|e| e.context(file.display()))?;
         let equilibrium = timing(&mut w);
         progress(&format!(
             "  {solver:?}: load step in {:.2} s ({} evaluations, {} factorisations)",
-            equilibrium.wall_s, equilibrium.evaluations, equilibrium.factorisations
+            equilibrium.wall_s, equilibrium.counts.evaluations, equilibrium.counts.factorisations
         ));
         let mut g = start.clone();
-        g.statics.solver = solver;
-        g.static_symbolic = w.static_symbolic.clone();
-        g.static_numeric = None;
+        g.params.statics.solver = solver;
+        g.factors.symbolic = w.factors.symbolic.clone();
+        g.factors.numeric = None;
         let crack = g
             .crack
             .as_ref()
             .ok_or_else(|| Error::Other(format!("{}: the crack stage set no crack", file.display())))?;
         let (a0, area0) = (crack.length, crack.area(crack.length));
-        let before = g.elastic_energy() - g.flows.external_work;
+        let before = g.potential();
         g.set_crack_length(a0 + growth);
         let grown = timing(&mut g);
         let area = g.crack.as_ref().map_or(0.0, |c| c.area(a0 + growth)) - area0;
-        let g_i0 = -(g.elastic_energy() - g.flows.external_work - before) / area;
+        let g_i0 = -(g.potential() - before) / area;
         progress(&format!(
             "  {solver:?}: growth increment in {:.2} s ({} evaluations, {} factorisations), G_I0 = {g_i0:.6e} J/m²",
-            grown.wall_s, grown.evaluations, grown.factorisations
+            grown.wall_s, grown.counts.evaluations, grown.counts.factorisations
         ));
         rows.push(StaticBenchRow {
             scene: file.display().to_string(),
@@ -230,10 +223,10 @@ pub fn format_static(rows: &[StaticBenchRow]) -> String {
             r.elements,
             r.equilibrium.wall_s,
             r.growth.wall_s,
-            r.equilibrium.evaluations,
-            r.growth.evaluations,
-            r.equilibrium.factorisations,
-            r.growth.factorisations,
+            r.equilibrium.counts.evaluations,
+            r.growth.counts.evaluations,
+            r.equilibrium.counts.factorisations,
+            r.growth.counts.factorisations,
             r.g_i0,
             rel,
             r.peak_memory_bytes

@@ -877,8 +877,8 @@ fn check(scene: PathBuf, set: Vec<String>) -> Result<(), Failure> {
         scene.display(),
         b.world.elements.len(),
         b.world.beams.len(),
-        b.world.dt,
-        b.world.dt_critical,
+        b.world.params.dt,
+        b.world.params.dt_critical,
         b.steps
     );
     Ok(())

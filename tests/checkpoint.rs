@@ -56,7 +56,7 @@ fn outcome_text(o: &RunOutcome) -> String {
         w.elements.velocity,
         w.elements.orientation,
         w.beams.factor,
-        w.flows,
+        w.ledger,
         f,
         o.sim
             .program

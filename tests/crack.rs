@@ -77,7 +77,7 @@ fn a_change_of_speed_keeps_the_ledger_balanced() {
     sim.advance(150);
     let c = sim.world.crack.as_ref().unwrap();
     assert!(
-        (c.length - (a1 + 2.0 * v1 * 150.0 * sim.world.dt)).abs() < 1e-12,
+        (c.length - (a1 + 2.0 * v1 * 150.0 * sim.world.params.dt)).abs() < 1e-12,
         "the new speed reached the front"
     );
     assert!(

@@ -8,7 +8,7 @@ fn run_with(threads: usize) -> shellcrack::dem::World {
     pool.install(|| {
         // 12 000 elements, 35 000 beams: several parallel chunks of elements and beams.
         let mut w = bench_world(12_000);
-        w.damping = Some(shellcrack::dem::ViscousDamping { rate: 1e3 });
+        w.params.damping = Some(shellcrack::dem::ViscousDamping { rate: 1e3 });
         w.run(200);
         w
     })

@@ -46,7 +46,7 @@ fn bar_in_its_first_bending_mode_conserves_energy() {
             groups: [(region: Slab(axis: X, min: -1.0, max: 1e-3), motion: Fixed)],
             run: Steps(1))"#,
     );
-    assert_eq!(w.dt / w.dt_critical, 0.3, "default safety factor");
+    assert_eq!(w.params.dt / w.params.dt_critical, 0.3, "default safety factor");
     // Deflect the tip slowly, hold it, and let damping bring the bar to a static shape.
     let tip: Vec<usize> = (0..w.elements.len())
         .filter(|&k| w.elements.position[k].x > 11e-3)
@@ -55,7 +55,7 @@ fn bar_in_its_first_bending_mode_conserves_energy() {
         w.elements.motion[k] = Motion::Prescribed(glam::DVec3::new(0.0, 0.0, 0.02));
     }
     w.refresh_motions();
-    w.damping = Some(ViscousDamping { rate: 3e4 });
+    w.params.damping = Some(ViscousDamping { rate: 3e4 });
     w.run(2000); // tip moved 2000 · dt · 0.02 m/s ≈ 9 µm
     for &k in &tip {
         w.elements.motion[k] = Motion::Fixed;
@@ -69,10 +69,10 @@ fn bar_in_its_first_bending_mode_conserves_energy() {
         w.elements.motion[k] = Motion::Free;
     }
     w.refresh_motions();
-    w.damping = Some(ViscousDamping { rate: 4e4 });
+    w.params.damping = Some(ViscousDamping { rate: 4e4 });
     w.run(3000);
-    w.damping = None;
-    w.flows = Default::default();
+    w.params.damping = None;
+    w.ledger = Default::default();
     let e = w.energies();
     assert!(
         e.kinetic_rotational < 1e-2 * (e.kinetic() + e.strain()),
@@ -103,7 +103,7 @@ fn random_velocities_stay_bounded_without_drift() {
         *wv = glam::DVec3::new((k as f64 * 0.7).sin(), (k as f64 * 1.3).cos(), (k as f64 * 2.1).sin()) * 2.0;
     }
     // The scheme's bound for the highest mode (ω_max from the estimate, which is an upper bound).
-    let wh = w.dt * 2.0 / w.dt_critical;
+    let wh = w.params.dt * 2.0 / w.params.dt_critical;
     let bound = (wh * wh / 4.0) / (1.0 - wh * wh / 4.0);
     let (dev, _) = deviations(&mut w, 100);
     let n = dev.len();

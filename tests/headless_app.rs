@@ -117,7 +117,7 @@ fn the_crack_waits_for_its_start_and_speed_changes_reach_the_solver() {
     }
     let s = app.world().resource::<Simulation>();
     let c = s.world.crack.as_ref().unwrap();
-    let expected = a1 + 300.0 * (s.world.step - step1) as f64 * s.world.dt;
+    let expected = a1 + 300.0 * (s.world.step - step1) as f64 * s.world.params.dt;
     assert!((c.length - expected).abs() < 1e-12, "front {} vs {expected}", c.length);
     // Reset to the crack start: the state then, held again.
     let mut s = app.world_mut().resource_mut::<Simulation>();

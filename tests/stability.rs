@@ -37,7 +37,7 @@ fn growth(ratio: f64, factor: f64, steps: u64) -> f64 {
     let e = &w.elements;
     let (m, inertia) = ([e.mass[0], e.mass[1]], [e.inertia[0], e.inertia[1]]);
     let (omega, shape) = single_beam_top_mode(&w.beams.stiffness[0], m, inertia);
-    w.dt = factor * 2.0 / omega;
+    w.params.dt = factor * 2.0 / omega;
     let amp = 1e-9 / shape.iter().fold(0.0f64, |a, b| a.max(b.abs()));
     let v3 = |o: usize| DVec3::new(shape[o], shape[o + 1], shape[o + 2]) * amp;
     let x0 = [w.elements.position[0], w.elements.position[1]];
@@ -153,7 +153,7 @@ fn explosion_is_detected_within_a_step() {
     w.run(10);
     // A velocity that crosses an element radius in one step.
     let r = w.elements.radius[5];
-    w.elements.velocity[5] = DVec3::new(3.0 * r / w.dt, 0.0, 0.0);
+    w.elements.velocity[5] = DVec3::new(3.0 * r / w.params.dt, 0.0, 0.0);
     w.run(10);
     let Status::BlownUp(b) = w.status().clone() else {
         panic!("explosion not detected")
@@ -173,7 +173,7 @@ fn large_rigid_rotation_creates_no_strain() {
     let mut w = shellcrack::scene::build_scene(&loaded).unwrap().world;
     let e0 = w.energies();
     // Five full turns at 5000 rad/s.
-    let steps = (5.0 * 2.0 * std::f64::consts::PI / 5000.0 / w.dt) as u64;
+    let steps = (5.0 * 2.0 * std::f64::consts::PI / 5000.0 / w.params.dt) as u64;
     w.run(steps);
     let e = w.energies();
     assert_eq!(w.status(), &Status::Running);

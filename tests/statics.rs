@@ -78,8 +78,8 @@ fn the_tangent_is_the_derivative_of_the_force_field() {
         stiffness: 1e6,
         start: DVec3::ZERO,
     }]);
-    let p = Pattern::new(&w, vec![0x3f; n]);
-    let t = Tangent::assemble(&w, &p);
+    let p = Pattern::new(&w.beams, vec![0x3f; n]);
+    let t = Tangent::assemble(&w.elements, &w.beams, &w.platens, w.time, &p);
     let l = 1e-3; // the lattice spacing: rotations and translations compared in one unit
     let base = w.clone();
     let mut checked = 0;
@@ -136,7 +136,7 @@ fn cantilever(s: StaticSolver) -> (World, f64) {
     let pairs: Vec<(usize, usize)> = (0..10).map(|k| (k, k + 1)).collect();
     let b = BeamSet::from_pairs(&e, &pairs, &BEAMS);
     let mut w = World::new(e, b, 0.3);
-    w.statics = solver(s);
+    w.params.statics = solver(s);
     let delta = 1e-5;
     w.elements.position[10].z -= delta;
     w.elements.motion[10] = Motion::Slide { axis: 2, velocity: 0.0 };
@@ -170,7 +170,7 @@ fn both_solvers_give_the_spring_on_a_platen() {
         e.motion[0] = Motion::Fixed;
         let b = BeamSet::from_pairs(&e, &[(0, 1)], &BEAMS);
         let mut w = World::new(e, b, 0.3);
-        w.statics = solver(s);
+        w.params.statics = solver(s);
         let (o, kp) = (1e-7, 2e5);
         let origin = DVec3::new(0.0, 0.0, 1.5e-3 - o);
         w.set_platens(vec![Platen {
@@ -207,7 +207,7 @@ fn both_solvers_give_the_same_plate_under_a_central_load() {
     let mut results = Vec::new();
     for s in [StaticSolver::Direct, StaticSolver::NewtonCg] {
         let mut w = scene(text, &[]).world;
-        w.statics = solver(s);
+        w.params.statics = solver(s);
         let punch: Vec<usize> = (0..w.elements.len())
             .filter(|&k| {
                 let x = w.elements.position[k];
@@ -260,7 +260,7 @@ fn growth_g_i0(statics: StaticSettings) -> f64 {
     pre.program = shellcrack::dem::Program::new(b.program.actions[..2].to_vec(), None);
     pre.steps = 0;
     let mut start = run_headless(pre, &HeadlessOptions::default()).sim.world;
-    start.statics = statics;
+    start.params.statics = statics;
     start.solve_static(1e-9, 1_000_000);
     let g = shellcrack::fracture::quasi_static_growth(&start, &[4e-3, 5e-3], 1e-9, &Default::default(), &|_, _| {});
     assert!(g.iter().all(|p| p.residual <= 1e-9), "{g:?}");

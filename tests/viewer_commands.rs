@@ -97,7 +97,7 @@ fn crack_commands() {
     let s = sim(&app);
     let crack = s.world.crack.as_ref().unwrap();
     assert!(s.playback.paused, "paused at the front");
-    assert!(crack.length >= at && crack.length < at + 400.0 * crack.speed * s.world.dt);
+    assert!(crack.length >= at && crack.length < at + 400.0 * crack.speed * s.world.params.dt);
     assert!(s.world.step > start);
     send(&mut app, C::ResetToCrack);
     let s = sim(&app);

@@ -1,5 +1,5 @@
 //! The step's lane code — the force stage and both element passes — compiled for 256-bit AVX
-//! registers, chosen at run time where the CPU has AVX2 (`lanes::avx2`).
+//! registers, chosen at run time where the CPU has AVX2 (`dem::kernels`).
 //!
 //! `A4` is four `f64` in one AVX register. It is private to this module and made only inside
 //! the `#[target_feature(enable = "avx2")]` entries below, which the callers enter once AVX2
@@ -210,19 +210,19 @@ impl Lanes4 for A4 {
     }
 }
 
-/// [`super::forces::loads_into`] on AVX registers.
+/// [`super::kernels::beam_loads`]'s work on a chunk, on AVX registers.
 #[target_feature(enable = "avx2")]
 pub(super) fn loads(e: &ElementSet, b: &BeamSet, first: usize, out: &mut [Load3]) {
     loads_into::<A4>(e, b, first, out);
 }
 
-/// [`super::passes::first_half`] on AVX registers.
+/// [`super::kernels::first_half`] on AVX registers.
 #[target_feature(enable = "avx2")]
 pub(super) fn first_half(m: Moving, body: Body, kick: Kick) -> f64 {
     first_half_in::<A4>(m, body, kick)
 }
 
-/// [`super::passes::second_half`] on AVX registers.
+/// [`super::kernels::second_half`] on AVX registers.
 #[target_feature(enable = "avx2")]
 pub(super) fn second_half(k: Kicked, body: Body, kick: Kick) -> (f64, Bad) {
     second_half_in::<A4>(k, body, kick)

@@ -1,26 +1,110 @@
-//! `Energies`: the state energies and the cumulative energy flows of a run, and the balance.
+//! The energy ledger of a run: its cumulative flows ([`Ledger`], booked only through its
+//! methods), a snapshot of every energy ([`Energies`]), and the balance.
 //!
-//! Balance: `T + U + U_contact + D_crack + D_damping − W_ext` is constant for an exact integration; its
-//! drift from the start, over the run's largest `T + U`, is the balance error.
+//! Balance: `T + U + U_contact + D_crack + D_damping − W_ext` is constant for an exact
+//! integration; its drift from the start, over the run's largest `T + U`, is the balance
+//! error ([`BalanceTracker`]). Every flow into or out of the system is booked here:
+//!
+//! - work `W_ext` of prescribed motions and platens in each step, and of fields imposed at
+//!   once (a stretch, a K-field: the strain energy they add) — [`Ledger::book_work`];
+//! - damping `D_damping`: the viscous decay of the half kicks, the energy a static solve
+//!   releases (a static solve is the limit of heavy damping) — [`Ledger::book_damping`];
+//! - the crack energy `D_crack` of released path beams — [`Ledger::book_release`];
+//! - a quasi-static load step, whose work is the energy stored — [`Ledger::book_quasi_static_step`].
 
 use super::beam_law::StrainEnergy;
 use serde::Serialize;
 
-/// Cumulative energy flows since the start of the run [J].
+/// Cumulative energy flows since the start of the run [J], booked through the methods below.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, serde::Deserialize)]
-pub struct Flows {
-    /// work done on the system by prescribed motions (and, later, platens) [J]
-    pub external_work: f64,
+pub struct Ledger {
+    /// work done on the system by prescribed motions, platens and imposed fields [J]
+    external_work: f64,
     /// energy removed by damping [J]
-    pub damping: f64,
+    damping: f64,
     /// energy removed by releasing beams (crack energy D) [J]
-    pub crack: f64,
+    crack: f64,
     /// of it, removed from beams shorter than their rest length (path beams in compression,
     /// as near a squeezed pole), their whole energy [J]
-    pub crack_compressive: f64,
+    crack_compressive: f64,
     /// of that, the axial part: the energy of the compressive axial force alone, which a
     /// frictionless contact between the released faces would keep to first order [J]
-    pub crack_axial_compressive: f64,
+    crack_axial_compressive: f64,
+}
+
+/// Energy removed by releasing beams, and its parts [J].
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Release {
+    /// all of it: `Σ (U_b − U_c,b) (λ_old − λ_new)` [J]
+    pub energy: f64,
+    /// of it, from beams shorter than their rest length [J]
+    pub compressive: f64,
+    /// of that, the axial part [J]
+    pub axial_compressive: f64,
+}
+
+/// The damping booked when a quasi-static load step began (see
+/// [`Ledger::book_quasi_static_step`]).
+#[derive(Clone, Copy, Debug)]
+pub struct DampingMark(f64);
+
+impl Ledger {
+    /// Work `w` done on the system [J] (negative: by the system).
+    pub fn book_work(&mut self, w: f64) {
+        self.external_work += w;
+    }
+
+    /// Energy `d` removed by damping [J].
+    pub fn book_damping(&mut self, d: f64) {
+        self.damping += d;
+    }
+
+    /// Energy removed by releasing beams.
+    pub fn book_release(&mut self, r: Release) {
+        self.crack += r.energy;
+        self.crack_compressive += r.compressive;
+        self.crack_axial_compressive += r.axial_compressive;
+    }
+
+    /// Where the damping stands before a quasi-static load step.
+    pub fn damping_mark(&self) -> DampingMark {
+        DampingMark(self.damping)
+    }
+
+    /// A quasi-static load step begun at `mark`: along a path of equilibria the load's work
+    /// ∫F·dδ is the energy the body stores, `stored` [J], and nothing is dissipated but the
+    /// kinetic energy `kinetic` [J] a dynamic stage may have left. What the static solve
+    /// booked as damping since `mark` (the jump of the step's sudden move: the scheme's, not
+    /// the load's) is replaced by that kinetic energy.
+    pub fn book_quasi_static_step(&mut self, mark: DampingMark, kinetic: f64, stored: f64) {
+        self.damping = mark.0 + kinetic;
+        self.external_work += stored;
+    }
+
+    /// Cumulative work done on the system `W_ext` [J].
+    pub fn external_work(&self) -> f64 {
+        self.external_work
+    }
+
+    /// Cumulative damping dissipation [J].
+    pub fn damping(&self) -> f64 {
+        self.damping
+    }
+
+    /// Cumulative crack energy D [J].
+    pub fn crack(&self) -> f64 {
+        self.crack
+    }
+
+    /// Of the crack energy, the part from path beams in compression [J].
+    pub fn crack_compressive(&self) -> f64 {
+        self.crack_compressive
+    }
+
+    /// Of that, the axial part [J].
+    pub fn crack_axial_compressive(&self) -> f64 {
+        self.crack_axial_compressive
+    }
 }
 
 /// One snapshot of all energies [J].
@@ -48,7 +132,7 @@ pub struct Energies {
 
 impl Energies {
     /// Builds the snapshot from its parts.
-    pub fn new(kinetic: (f64, f64), strain: StrainEnergy, flows: Flows) -> Self {
+    pub fn new(kinetic: (f64, f64), strain: StrainEnergy, flows: &Ledger) -> Self {
         Self {
             kinetic_translational: kinetic.0,
             kinetic_rotational: kinetic.1,
@@ -128,6 +212,14 @@ mod tests {
 
     #[test]
     fn balance_by_hand() {
+        let mut ledger = Ledger::default();
+        ledger.book_work(3.0);
+        ledger.book_damping(0.5);
+        ledger.book_release(Release {
+            energy: 1.0,
+            compressive: 0.2,
+            axial_compressive: 0.1,
+        });
         let e = Energies::new(
             (1.0, 0.5),
             StrainEnergy {
@@ -135,13 +227,7 @@ mod tests {
                 bending: 0.25,
                 torsion: 0.25,
             },
-            Flows {
-                external_work: 3.0,
-                damping: 0.5,
-                crack: 1.0,
-                crack_compressive: 0.2,
-                crack_axial_compressive: 0.1,
-            },
+            &ledger,
         );
         // 1.5 + 2.5 + 1 + 0.5 − 3 = 2.5
         assert_eq!(e.balance(), 2.5);
@@ -151,5 +237,21 @@ mod tests {
         e2.kinetic_translational += 0.04;
         t.record(&e2);
         assert!((t.relative_error() - 0.04 / 4.04).abs() < 1e-15);
+        assert_eq!(
+            (ledger.crack_compressive(), ledger.crack_axial_compressive()),
+            (0.2, 0.1)
+        );
+    }
+
+    #[test]
+    fn a_quasi_static_step_books_the_stored_energy_as_work_and_keeps_the_kinetic_as_damping() {
+        // Before: T = 0.5 J left by a dynamic stage, 0.25 J damped so far. The solve books
+        // 0.75 J (the move's jump and the kinetic energy); the step stores 2 J.
+        let mut l = Ledger::default();
+        l.book_damping(0.25);
+        let mark = l.damping_mark();
+        l.book_damping(0.75);
+        l.book_quasi_static_step(mark, 0.5, 2.0);
+        assert_eq!((l.damping(), l.external_work()), (0.75, 2.0));
     }
 }

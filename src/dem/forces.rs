@@ -5,20 +5,16 @@
 //! partly released beam, a released one or a face contact, and the last beams that do not
 //! fill a batch, run it one beam at a time. Both give the same bits (`dem::lanes`), so where
 //! a thread's share begins changes nothing. On x86-64 with AVX2 the whole stage is compiled
-//! a second time for AVX2 and chosen at run time (`dem::avx`; [`simd_width`](super::lanes::simd_width)
-//! says which runs).
+//! a second time for AVX2 (`dem::avx`) and chosen at run time (`dem::kernels`;
+//! [`simd_width`](super::lanes::simd_width) says which runs).
 
 use super::beam_law::{BeamLoad, LoadOf, beam_law};
 use super::beams::BeamSet;
 use super::elements::ElementSet;
 use super::face_contact::face_contact;
-use super::lanes::{F4, LANES, Lanes4, avx2};
+use super::lanes::{LANES, Lanes4};
 use super::real::{Q, V3};
 use glam::{DQuat, DVec3};
-use rayon::prelude::*;
-
-/// Beams per rayon task (a multiple of [`LANES`]).
-const BEAM_CHUNK: usize = 2048;
 
 /// The load of one beam on its two elements; the force on j is `−f`.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -41,25 +37,9 @@ impl From<BeamLoad> for Load3 {
     }
 }
 
-/// Every beam's load into `out` (one slot per beam), in parallel.
-pub(crate) fn beam_loads(e: &ElementSet, b: &BeamSet, out: &mut [Load3]) {
-    let wide = avx2();
-    out.par_chunks_mut(BEAM_CHUNK).enumerate().for_each(|(c, chunk)| {
-        let first = c * BEAM_CHUNK;
-        #[cfg(target_arch = "x86_64")]
-        if wide {
-            // SAFETY: the CPU has AVX2, checked just above.
-            unsafe { super::avx::loads(e, b, first, chunk) };
-            return;
-        }
-        let _ = wide;
-        loads_into::<F4>(e, b, first, chunk);
-    });
-}
-
 /// The loads of beams `first..first + out.len()` into `out`, intact batches in lanes `L`.
 #[inline(always)]
-pub(super) fn loads_into<L: Lanes4>(e: &ElementSet, b: &BeamSet, first: usize, out: &mut [Load3]) {
+pub(crate) fn loads_into<L: Lanes4>(e: &ElementSet, b: &BeamSet, first: usize, out: &mut [Load3]) {
     let mut batches = out.chunks_exact_mut(LANES);
     let mut k = first;
     for batch in &mut batches {
@@ -155,6 +135,8 @@ pub(crate) fn intact_load_with(b: &BeamSet, k: usize, state: impl Fn(usize) -> (
 mod tests {
     use super::*;
     use crate::dem::beams::BeamMaterial;
+    use crate::dem::kernels::beam_loads;
+    use crate::dem::lanes::F4;
     use rand::{Rng, SeedableRng};
     use rand_chacha::ChaCha8Rng;
 

@@ -1,17 +1,27 @@
 //! The solver core: elements, beams, the beam law, time integration and energies. No bevy, no
 //! file I/O.
+//!
+//! The world ([`world`]) owns the state and orders the stages of a step; its parameters are
+//! [`params`]', its energy flows the ledger's ([`energy`]), what it holds now is read in
+//! [`measures`], the imposed crack is [`crack`], static equilibria are [`statics`], and the
+//! loading programme that runs stages on it is [`program`]. The step's kernels ([`kernels`])
+//! run the beam law ([`forces`]) and the element passes in SIMD lanes.
 
 #[cfg(target_arch = "x86_64")]
 mod avx;
 pub mod beam_law;
 pub mod beams;
+pub mod counters;
 pub mod crack;
 pub mod elements;
 pub mod energy;
 pub mod face_contact;
 pub mod forces;
 pub mod integrator;
+mod kernels;
 pub mod lanes;
+pub mod measures;
+pub mod params;
 mod passes;
 pub mod platens;
 pub mod program;
@@ -22,10 +32,12 @@ pub mod world;
 
 pub use beam_law::{BeamLoad, BeamStiffness, StrainEnergy, axial_stress, beam_load, max_normal_stress};
 pub use beams::{BeamId, BeamMaterial, BeamSet};
-pub use crack::{Crack, CrackPath, Fronts, release_factor};
+pub use counters::{DirectStats, SolveCounts, StageTimes};
+pub use crack::{Crack, CrackPath, CrackSpeed, Fronts, release_factor};
 pub use elements::{ElementId, ElementSet, Motion};
-pub use energy::{BalanceTracker, Energies, Flows};
+pub use energy::{BalanceTracker, Energies, Ledger, Release};
+pub use params::{StaticSettings, StaticSolver, StepParams, ViscousDamping};
 pub use platens::Platen;
 pub use program::{Action, Program};
-pub use statics::{StaticSettings, StaticSolve, StaticSolver};
-pub use world::{Blowup, Relaxation, StageTimes, Status, ViscousDamping, World};
+pub use statics::{Relaxation, StaticSolve};
+pub use world::{Blowup, Status, World};

@@ -6,11 +6,12 @@
 //! time. Both take the same IEEE operations in the same order (the integrator's functions are
 //! generic over [`Real`]), so an element's state is the same to the bit whichever ran, and
 //! does not depend on where a thread's share of elements begins. On x86-64 with AVX2 both
-//! passes are compiled a second time for AVX2 and chosen at run time, as the force stage is.
+//! passes are compiled a second time for AVX2 (`dem::avx`) and chosen at run time
+//! (`dem::kernels`), as the force stage is.
 
 use super::elements::Motion;
 use super::integrator::{drift, half_kick, rotate, rotate_common};
-use super::lanes::{F4, LANES, Lanes4};
+use super::lanes::{LANES, Lanes4};
 use super::real::{Real, V3};
 use glam::{DQuat, DVec3};
 
@@ -60,31 +61,10 @@ pub(crate) struct Kicked<'a> {
 pub(crate) type Bad = Option<(u8, usize, &'static str, f64)>;
 
 /// The first half kick (damping decay first) and the drift of the elements `m` under the
-/// loads of `body`. Returns the kinetic energy the decay removed [J], summed in element order.
-pub(crate) fn first_half(m: Moving, body: Body, kick: Kick) -> f64 {
-    #[cfg(target_arch = "x86_64")]
-    if super::lanes::avx2() {
-        // SAFETY: the CPU has AVX2, checked just above.
-        return unsafe { super::avx::first_half(m, body, kick) };
-    }
-    first_half_in::<F4>(m, body, kick)
-}
-
-/// The second half kick (damping decay after it) of the elements `k` under the new loads of
-/// `body`, and their health check. Returns the kinetic energy the decay removed [J] and the
-/// first bad element of the run.
-pub(crate) fn second_half(k: Kicked, body: Body, kick: Kick) -> (f64, Bad) {
-    #[cfg(target_arch = "x86_64")]
-    if super::lanes::avx2() {
-        // SAFETY: the CPU has AVX2, checked just above.
-        return unsafe { super::avx::second_half(k, body, kick) };
-    }
-    second_half_in::<F4>(k, body, kick)
-}
-
-/// [`first_half`] with batches in lanes `L`.
+/// loads of `body`, batches in lanes `L`. Returns the kinetic energy the decay removed [J],
+/// summed in element order.
 #[inline(always)]
-pub(super) fn first_half_in<L: Lanes4>(mut m: Moving, body: Body, kick: Kick) -> f64 {
+pub(crate) fn first_half_in<L: Lanes4>(mut m: Moving, body: Body, kick: Kick) -> f64 {
     let mut lost = 0.0;
     let mut s = 0;
     while s < m.x.len() {
@@ -111,9 +91,11 @@ pub(super) fn first_half_in<L: Lanes4>(mut m: Moving, body: Body, kick: Kick) ->
     lost
 }
 
-/// [`second_half`] with batches in lanes `L`.
+/// The second half kick (damping decay after it) of the elements `k` under the new loads of
+/// `body`, and their health check, batches in lanes `L`. Returns the kinetic energy the decay
+/// removed [J] and the first bad element of the run.
 #[inline(always)]
-pub(super) fn second_half_in<L: Lanes4>(mut k: Kicked, body: Body, kick: Kick) -> (f64, Bad) {
+pub(crate) fn second_half_in<L: Lanes4>(mut k: Kicked, body: Body, kick: Kick) -> (f64, Bad) {
     let (x, r) = (k.x, k.r);
     let (mut lost, mut bad): (f64, Bad) = (0.0, None);
     let mut worse = |s: usize, v: DVec3, w: DVec3| {
@@ -148,7 +130,7 @@ fn all_free(m: &[Motion]) -> bool {
     m.iter().all(|m| matches!(m, Motion::Free))
 }
 
-/// [`first_half`] of the free elements `s..s + 4` in lanes; `None`, with nothing written,
+/// [`first_half_in`] of the free elements `s..s + 4` in lanes; `None`, with nothing written,
 /// where a lane's rotation is off the common path.
 #[inline(always)]
 fn free_first_half<L: Lanes4>(m: &mut Moving, body: &Body, kick: Kick, s: usize) -> Option<[f64; LANES]> {
@@ -173,7 +155,7 @@ fn free_first_half<L: Lanes4>(m: &mut Moving, body: &Body, kick: Kick, s: usize)
     Some(lost.lanes())
 }
 
-/// [`second_half`]'s kick of the free elements `s..s + 4` in lanes, written back. Returns the
+/// [`second_half_in`]'s kick of the free elements `s..s + 4` in lanes, written back. Returns the
 /// energy the decay removed per lane, and whether every lane is clearly healthy: finite, and
 /// moving less than its radius and turning less than a radian in a step. Where one is not,
 /// [`check`] decides.
@@ -323,6 +305,8 @@ fn check(x: DVec3, v: DVec3, w: DVec3, f: DVec3, t: DVec3, r: f64, dt: f64) -> O
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::dem::kernels::{first_half, second_half};
+    use crate::dem::lanes::F4;
     use rand::{Rng, SeedableRng};
     use rand_chacha::ChaCha8Rng;
 

@@ -3,7 +3,8 @@
 //! take a number of steps. The caller steps the world; the programme says how many steps the
 //! current stage still wants and performs the stage changes, keeping the energy ledger whole.
 
-use super::world::{ViscousDamping, World};
+use super::params::{MAX_STATIC_EVALUATIONS, ViscousDamping};
+use super::world::World;
 use glam::DVec3;
 
 /// One stage, with its step count resolved.
@@ -87,9 +88,6 @@ impl Action {
         }
     }
 }
-
-/// Most force evaluations of one static equilibrium.
-const MAX_STATIC_EVALUATIONS: usize = 1_000_000;
 
 /// A programme being run.
 #[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
@@ -195,22 +193,20 @@ impl Program {
             }
             match action {
                 Action::Stretch { axis, strain, about } => {
-                    let before = w.elastic_energy();
-                    for x in w.elements.position.iter_mut() {
-                        x[axis] += strain * (x[axis] - about);
-                    }
-                    w.compute_forces();
-                    w.flows.external_work += w.elastic_energy() - before;
+                    w.impose(|e| {
+                        for x in e.position.iter_mut() {
+                            x[axis] += strain * (x[axis] - about);
+                        }
+                    });
                     self.note(format!("stretch: strain {strain:e} along axis {axis}"));
                     self.current += 1;
                 }
                 Action::Displace { label, by } => {
-                    let before = w.elastic_energy();
-                    for (x, u) in w.elements.position.iter_mut().zip(by.iter()) {
-                        *x += *u;
-                    }
-                    w.compute_forces();
-                    w.flows.external_work += w.elastic_energy() - before;
+                    w.impose(|e| {
+                        for (x, u) in e.position.iter_mut().zip(by.iter()) {
+                            *x += *u;
+                        }
+                    });
                     self.note(format!("displace: {label}"));
                     self.current += 1;
                 }
@@ -228,19 +224,16 @@ impl Program {
                     tolerance,
                 } => {
                     let t = std::time::Instant::now();
-                    let (stored, kinetic, damping) = (w.elastic_energy(), w.kinetic_total(), w.flows.damping);
+                    let (stored, kinetic, mark) = (w.elastic_energy(), w.kinetic_total(), w.ledger.damping_mark());
                     for p in w.platens.iter_mut() {
                         p.velocity = DVec3::ZERO;
                         p.origin += (advance / increments as f64) * p.normal;
                     }
                     w.compute_forces();
                     let s = w.solve_static(tolerance, MAX_STATIC_EVALUATIONS);
-                    // Quasi-static loading: along a path of equilibria the platens' work
-                    // ∫F·dδ is what the body stores, and nothing is dissipated but the kinetic
-                    // energy a dynamic stage may have left (the solve booked the jump of the
-                    // step's sudden move as damping; that jump is the scheme's, not the load's).
-                    w.flows.damping = damping + kinetic;
-                    w.flows.external_work += w.elastic_energy() - stored;
+                    // Quasi-static loading: the platens' work is what the body stores.
+                    let added = w.elastic_energy() - stored;
+                    w.ledger.book_quasi_static_step(mark, kinetic, added);
                     self.squeeze_done += 1;
                     let (done, of) = (self.squeeze_done, increments);
                     let forces: Vec<String> = w
@@ -271,22 +264,22 @@ impl Program {
                         p.velocity = speed * p.normal;
                         p.origin = here - p.velocity * t;
                     }
-                    w.damping = self.damping;
+                    w.params.damping = self.damping;
                     w.forget_factorisation();
                     self.stage_end = Some(w.step + steps);
                 }
                 Action::Run { steps } => {
-                    w.damping = self.damping;
+                    w.params.damping = self.damping;
                     w.forget_factorisation();
                     self.stage_end = Some(w.step + steps);
                 }
                 Action::Crack { steps } => {
-                    w.damping = None;
+                    w.params.damping = None;
                     w.forget_factorisation();
                     if let Some(c) = w.crack.as_mut() {
                         c.running = true;
                         c.history.clear();
-                        c.history.push((w.time, c.length, w.flows.crack));
+                        c.history.push((w.time, c.length, w.ledger.crack()));
                     }
                     self.crack_start = Some(Box::new(w.clone()));
                     self.stage_end = Some(w.step + steps);
@@ -313,10 +306,10 @@ impl Program {
         self.note(format!(
             "{what} {} in {} force evaluations ({} Newton steps, {} factorisations, {:?}), residual {:.2e}, {:.2} s, released {:.3e} J {booked}",
             if s.converged { "converged" } else { "NOT converged" },
-            s.evaluations,
-            s.newton_steps,
-            s.factorisations,
-            w.statics.solver,
+            s.counts.evaluations,
+            s.counts.newton_steps,
+            s.counts.factorisations,
+            w.params.statics.solver,
             s.residual,
             t.elapsed().as_secs_f64(),
             s.released
@@ -335,7 +328,7 @@ impl Program {
                 }
                 self.note(format!(
                     "squeeze: platens advanced {:.4e} m each at {speed} m/s in {steps} steps",
-                    *speed * *steps as f64 * w.dt
+                    *speed * *steps as f64 * w.params.dt
                 ));
             }
             Action::Run { steps } => self.note(format!("run: {steps} steps")),
@@ -348,7 +341,7 @@ impl Program {
                         c.length
                     ));
                 }
-                w.damping = self.damping;
+                w.params.damping = self.damping;
             }
             _ => {}
         }

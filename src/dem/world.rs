@@ -1,41 +1,34 @@
-//! `World`: owns the elements, beams and energy flows, and runs one time step in a fixed order
-//! of stages: half kick + drift, beam forces, gather + half kick + health check.
+//! `World`: the simulated system — elements, beams, platens, the crack, the energy ledger
+//! and the step's parameters — and the order of the stages of one time step: half kick +
+//! drift, crack advance, beam forces, gather + half kick + health check, bookkeeping.
 //!
 //! Parallel and deterministic: beam loads are computed per beam into their own slots, then
 //! each element sums its beams in a fixed order (its adjacency row). No stage depends on the
 //! number of threads, so the state after N steps is bit-identical for any thread count.
-//! Energy sums use fixed-size chunks for the same reason.
+//! Energy sums use fixed-size chunks for the same reason. What the world holds now (its
+//! energies, beam loads, stresses) is read in [`super::measures`]; static equilibria are
+//! [`super::statics`]'.
 
-use super::beam_law::{BeamLoad, StrainEnergy, axial_stress, max_normal_stress};
 use super::beams::{Adjacency, BeamSet};
+use super::counters::StageTimes;
 use super::crack::Crack;
 use super::elements::{ElementSet, Motion};
-use super::energy::{Energies, Flows};
-use super::face_contact::face_contact;
-use super::forces::{Load3, beam_load_at, beam_loads, intact_load_with};
-use super::integrator::rotate;
-use super::passes::{Bad, Body, Kick, Kicked, Moving, first_half, second_half};
+use super::energy::Ledger;
+use super::forces::Load3;
+use super::kernels::{beam_loads, first_half, second_half};
+use super::params::StepParams;
+use super::passes::{Bad, Body, Kick, Kicked, Moving};
 use super::platens::Platen;
-use super::statics::StaticSettings;
-use super::statics::direct::{Numeric, Symbolic};
+use super::statics::direct::FactorCache;
 use super::timestep::critical_dt;
 use glam::{DQuat, DVec3};
 use rayon::prelude::*;
-use std::sync::Arc;
 use std::time::Instant;
 
 /// Chunk size of the deterministic energy sums.
-const SUM_CHUNK: usize = 1024;
+pub(crate) const SUM_CHUNK: usize = 1024;
 /// A good state is kept every this many steps, for recovery after a blow-up.
 const SNAPSHOT_EVERY: u64 = 64;
-
-/// Global viscous damping, applied as an exact decay `v ← v e^{−α h/2}` in each half kick;
-/// the kinetic energy it removes is recorded.
-#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
-pub struct ViscousDamping {
-    /// decay rate α [1/s]
-    pub rate: f64,
-}
 
 /// Why a run stopped early.
 #[derive(Clone, Debug, PartialEq)]
@@ -86,7 +79,7 @@ pub enum Status {
 struct Snapshot {
     step: u64,
     time: f64,
-    flows: Flows,
+    ledger: Ledger,
     position: Vec<DVec3>,
     velocity: Vec<DVec3>,
     orientation: Vec<DQuat>,
@@ -95,45 +88,6 @@ struct Snapshot {
     torque: Vec<DVec3>,
     /// crack length and the path beams' release factors
     crack: Option<(f64, Vec<f64>)>,
-}
-
-/// Wall time spent in each stage of `World::step_once` since the counters were last reset
-/// [s] (a profile of the step: `shellcrack bench --profile`).
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct StageTimes {
-    /// first half kick (with the damping decay) and drift
-    pub kick_drift: f64,
-    /// crack front advance and release of the path beams
-    pub crack: f64,
-    /// the beam law: every beam's load from its ends' positions and orientations
-    pub beam_law: f64,
-    /// the load gather per element, the second half kick and the finiteness check
-    pub gather_kick: f64,
-    /// external work of driven elements and platens, damping and the step count
-    pub bookkeeping: f64,
-    /// the rolling snapshot for blow-up recovery (every `SNAPSHOT_EVERY` steps)
-    pub snapshot: f64,
-    /// steps counted
-    pub steps: u64,
-}
-
-impl StageTimes {
-    /// The stages' names and times, in the order of the step.
-    pub fn stages(&self) -> [(&'static str, f64); 6] {
-        [
-            ("kick and drift", self.kick_drift),
-            ("crack advance", self.crack),
-            ("beam law", self.beam_law),
-            ("load gather, kick, check", self.gather_kick),
-            ("bookkeeping (work, damping)", self.bookkeeping),
-            ("snapshot", self.snapshot),
-        ]
-    }
-
-    /// The whole step's time [s].
-    pub fn total(&self) -> f64 {
-        self.stages().iter().map(|s| s.1).sum()
-    }
 }
 
 /// The simulated system and its time stepping.
@@ -147,42 +101,31 @@ pub struct World {
     /// scratch: each beam's load of the current step (not saved; sized on use)
     #[serde(skip)]
     loads: Vec<Load3>,
-    /// time step [s]
-    pub dt: f64,
-    /// critical time step estimate [s]
-    pub dt_critical: f64,
+    /// the time step, its bound, the damping and the static solver's settings
+    pub params: StepParams,
     /// steps done
     pub step: u64,
     /// simulated time [s]
     pub time: f64,
-    /// optional viscous damping
-    pub damping: Option<ViscousDamping>,
     /// cumulative energy flows
-    pub flows: Flows,
+    pub ledger: Ledger,
     /// elements that move at a prescribed non-zero velocity
     driven: Vec<u32>,
     /// rigid platens
     pub platens: Vec<Platen>,
     /// force of each platen on the specimen in the current step [N]
     pub platen_force: Vec<DVec3>,
-    /// the time-step safety factor [-]
-    pub safety: f64,
     /// the imposed crack, if any
     pub crack: Option<Crack>,
     /// not saved: a checkpoint is taken of a running world only
     #[serde(skip)]
     status: Status,
     snapshot: Option<Snapshot>,
-    /// how static solves are made
-    pub statics: StaticSettings,
-    /// the direct solver's symbolic analysis, shared by copies of this world (not saved: it
-    /// is made again from the same pattern, the same)
+    /// the direct solver's symbolic analysis (shared by copies of this world) and last
+    /// factorisation (not saved: made again from the same pattern, the same; see
+    /// [`World::forget_factorisation`])
     #[serde(skip)]
-    pub(crate) static_symbolic: Option<Arc<Symbolic>>,
-    /// the direct solver's last factorisation, reused while it still converges fast (not
-    /// saved; see [`World::forget_factorisation`])
-    #[serde(skip)]
-    pub(crate) static_numeric: Option<Arc<Numeric>>,
+    pub(crate) factors: FactorCache,
     /// time per stage of the step (not saved)
     #[serde(skip)]
     pub stage_times: StageTimes,
@@ -199,22 +142,17 @@ impl World {
             beams,
             adjacency,
             loads,
-            dt: safety * dt_critical,
-            dt_critical,
+            params: StepParams::at(dt_critical, safety),
             step: 0,
             time: 0.0,
-            damping: None,
-            flows: Flows::default(),
+            ledger: Ledger::default(),
             driven: Vec::new(),
             platens: Vec::new(),
             platen_force: Vec::new(),
-            safety,
             crack: None,
             status: Status::Running,
             snapshot: None,
-            statics: StaticSettings::default(),
-            static_symbolic: None,
-            static_numeric: None,
+            factors: FactorCache::default(),
             stage_times: StageTimes::default(),
         };
         w.refresh_motions();
@@ -257,33 +195,16 @@ impl World {
     pub fn set_platens(&mut self, platens: Vec<Platen>) {
         let kmax = platens.iter().map(|p| p.stiffness).fold(0.0, f64::max);
         let mmin = self.elements.mass.iter().cloned().fold(f64::INFINITY, f64::min);
-        let wb = if self.dt_critical.is_finite() {
-            2.0 / self.dt_critical
-        } else {
-            0.0
-        };
+        let dt_c = self.params.dt_critical;
+        let wb = if dt_c.is_finite() { 2.0 / dt_c } else { 0.0 };
         let w = (wb * wb + if mmin.is_finite() { kmax / mmin } else { 0.0 }).sqrt();
         if w > 0.0 {
-            self.dt_critical = 2.0 / w;
-            self.dt = self.safety * self.dt_critical;
+            self.params.set_critical(2.0 / w);
         }
         self.platen_force = vec![DVec3::ZERO; platens.len()];
         self.platens = platens;
         self.compute_forces();
         self.take_snapshot();
-    }
-
-    /// Platen contact energy now [J].
-    pub fn contact_energy(&self) -> f64 {
-        let e = &self.elements;
-        let mut u = 0.0;
-        for p in &self.platens {
-            let pt = p.point(self.time);
-            for k in 0..e.len() {
-                u += super::platens::contact(e.position[k], e.radius[k], pt, p).1;
-            }
-        }
-        u
     }
 
     /// Health of the run.
@@ -311,12 +232,14 @@ impl World {
         if self.status != Status::Running {
             return false;
         }
-        let dt = self.dt;
-        let decay = self.damping.map(|d| (-0.5 * d.rate * dt).exp());
+        let dt = self.params.dt;
+        let decay = self.params.damping.map(|d| (-0.5 * d.rate * dt).exp());
         let t0 = Instant::now();
         let mut damped = self.kick_drift(dt, decay);
         let t1 = Instant::now();
-        self.advance_crack(dt);
+        if let Some(c) = self.crack.as_mut() {
+            c.advance(dt, self.time, &mut self.beams, &self.elements, &mut self.ledger);
+        }
         let t2 = Instant::now();
         let old_driven: Vec<DVec3> = self.driven.iter().map(|&k| self.elements.force[k as usize]).collect();
         let old_platen = self.platen_force.clone();
@@ -334,12 +257,13 @@ impl World {
                 Motion::Slide { axis, velocity } => f_avg[axis as usize] * velocity,
                 _ => f_avg.dot(self.elements.velocity[k]),
             };
-            self.flows.external_work -= power * dt;
+            self.ledger.book_work(-(power * dt));
         }
         damped += d2;
-        self.flows.damping += damped;
+        self.ledger.book_damping(damped);
         for (n, p) in self.platens.iter().enumerate() {
-            self.flows.external_work += 0.5 * (old_platen[n] + self.platen_force[n]).dot(p.velocity) * dt;
+            self.ledger
+                .book_work(0.5 * (old_platen[n] + self.platen_force[n]).dot(p.velocity) * dt);
         }
         self.step += 1;
         self.time += dt;
@@ -501,26 +425,21 @@ impl World {
         self.snapshot = Some(Snapshot {
             step: self.step,
             time: self.time,
-            flows: self.flows,
+            ledger: self.ledger,
             position: e.position.clone(),
             velocity: e.velocity.clone(),
             orientation: e.orientation.clone(),
             angular_velocity: e.angular_velocity.clone(),
             force: e.force.clone(),
             torque: e.torque.clone(),
-            crack: self.crack.as_ref().map(|c| {
-                (
-                    c.length,
-                    c.beams.iter().map(|&b| self.beams.factor[b as usize]).collect(),
-                )
-            }),
+            crack: self.crack.as_ref().map(|c| c.saved(&self.beams)),
         });
     }
 
     fn restore(&mut self, s: Snapshot) {
         self.step = s.step;
         self.time = s.time;
-        self.flows = s.flows;
+        self.ledger = s.ledger;
         let e = &mut self.elements;
         e.position = s.position;
         e.velocity = s.velocity;
@@ -528,110 +447,19 @@ impl World {
         e.angular_velocity = s.angular_velocity;
         e.force = s.force;
         e.torque = s.torque;
-        if let (Some(c), Some((length, factors))) = (self.crack.as_mut(), s.crack) {
-            c.length = length;
-            for (&b, f) in c.beams.iter().zip(factors) {
-                self.beams.factor[b as usize] = f;
-            }
-            c.history.retain(|h| h.0 <= s.time);
+        if let (Some(c), Some(saved)) = (self.crack.as_mut(), s.crack) {
+            c.restore(saved, &mut self.beams, s.time);
         }
     }
 
-    /// Translational and rotational kinetic energy [J].
-    pub fn kinetic_energy(&self) -> (f64, f64) {
-        let e = &self.elements;
-        let parts: Vec<(f64, f64)> = (
-            e.velocity.par_iter(),
-            e.angular_velocity.par_iter(),
-            e.mass.par_iter(),
-            e.inertia.par_iter(),
-        )
-            .into_par_iter()
-            .with_min_len(SUM_CHUNK)
-            .chunks(SUM_CHUNK)
-            .map(|c| {
-                c.iter().fold((0.0, 0.0), |(a, b), (v, w, m, i)| {
-                    (a + 0.5 * *m * v.length_squared(), b + 0.5 * *i * w.length_squared())
-                })
-            })
-            .collect();
-        parts.iter().fold((0.0, 0.0), |(a, b), p| (a + p.0, b + p.1))
-    }
-
-    /// Strain energy of all beams, by mode [J].
-    pub fn strain_energy(&self) -> StrainEnergy {
-        let parts: Vec<StrainEnergy> = (0..self.beams.len())
-            .into_par_iter()
-            .with_min_len(SUM_CHUNK)
-            .chunks(SUM_CHUNK)
-            .map(|c| {
-                let mut s = StrainEnergy::default();
-                for k in c {
-                    s += self.beam_load(k).energy;
-                }
-                s
-            })
-            .collect();
-        let mut total = StrainEnergy::default();
-        for p in parts {
-            total += p;
-        }
-        total
-    }
-
-    /// The current load of beam `k`.
-    pub fn beam_load(&self, k: usize) -> BeamLoad {
-        beam_load_at(&self.elements, &self.beams, k)
-    }
-
-    /// The largest normal stress in each beam now, release factors applied [Pa].
-    pub fn beam_stresses(&self) -> Vec<f64> {
-        self.per_beam_stress(max_normal_stress)
-    }
-
-    /// `stress(load, unit chord i → j, stiffness)` of each beam under its present load [Pa].
-    fn per_beam_stress(&self, stress: fn(&BeamLoad, DVec3, &super::BeamStiffness) -> f64) -> Vec<f64> {
-        let (e, b) = (&self.elements, &self.beams);
-        (0..b.len())
-            .into_par_iter()
-            .map(|k| {
-                let axis = (e.position[b.j[k] as usize] - e.position[b.i[k] as usize]).normalize_or_zero();
-                stress(&beam_load_at(e, b, k), axis, &b.stiffness[k])
-            })
-            .collect()
-    }
-
-    /// Signed axial stress of each beam, tension positive [Pa] (`beam_law::axial_stress`; a
-    /// partly released beam carries its share).
-    pub fn beam_axial_stresses(&self) -> Vec<f64> {
-        self.per_beam_stress(axial_stress)
-    }
-
-    /// Energy held by the face contacts of the released path beams, `Σ (1 − λ) U_c` [J]
-    /// (part of the axial strain energy).
-    pub fn face_contact_energy(&self) -> f64 {
-        let (e, b) = (&self.elements, &self.beams);
-        let Some(c) = &self.crack else { return 0.0 };
-        c.beams
-            .iter()
-            .map(|&k| k as usize)
-            .filter(|&k| b.contact[k])
-            .map(|k| {
-                let u = face_contact(
-                    e.position[b.i[k] as usize],
-                    e.position[b.j[k] as usize],
-                    &b.stiffness[k],
-                );
-                (1.0 - b.factor[k]) * u.energy.axial
-            })
-            .fold(0.0, |a, u| a + u)
-    }
-
-    /// All energies now [J].
-    pub fn energies(&self) -> Energies {
-        let mut e = Energies::new(self.kinetic_energy(), self.strain_energy(), self.flows);
-        e.contact = self.contact_energy();
-        e
+    /// Moves the elements at once by `displace` (a prescribed field: a stretch, the K-field
+    /// of a boundary-layer test); the strain energy it adds is booked as the work of whatever
+    /// imposed it. Forces are recomputed.
+    pub fn impose(&mut self, displace: impl FnOnce(&mut ElementSet)) {
+        let before = self.elastic_energy();
+        displace(&mut self.elements);
+        self.compute_forces();
+        self.ledger.book_work(self.elastic_energy() - before);
     }
 }
 
@@ -650,7 +478,7 @@ impl World {
     /// away from it, and a checkpoint does not keep it: a static solve after either starts
     /// from a new one, the same in a resumed run as in one never stopped).
     pub fn forget_factorisation(&mut self) {
-        self.static_numeric = None;
+        self.factors.numeric = None;
     }
 
     /// Moves the crack front to length `a` [m] at once, releasing the path beams by the
@@ -658,386 +486,14 @@ impl World {
     /// energy D. Forces are recomputed.
     pub fn set_crack_length(&mut self, a: f64) {
         let Some(c) = self.crack.as_mut() else { return };
-        let (lo, hi) = (c.length.min(a), c.length.max(a));
-        c.length = a;
-        let range = c.affected(lo, hi);
-        let (released, compressive, axial) = release_to(c, &mut self.beams, &self.elements, range, 0.0);
-        self.flows.crack += released;
-        self.flows.crack_compressive += compressive;
-        self.flows.crack_axial_compressive += axial;
-        if released != 0.0 {
+        if c.move_to(a, &mut self.beams, &self.elements, &mut self.ledger).energy != 0.0 {
             // The stiffness changed where the beams were released: a factorisation of the
             // tangent before it would only slow the next static solve down.
-            self.static_numeric = None;
+            self.forget_factorisation();
         }
         self.compute_forces();
-    }
-
-    /// The crack's part of a step (after the drift, before the forces): a running front
-    /// advances by `v dt`; the path beams it passes lose factor, and their energy at the
-    /// drift's midpoint, `−Σ U_b(x_{n+½}) Δλ_b`, goes to the crack energy D. Taking the energy
-    /// at the midpoint keeps the scheme time-symmetric, so the ledger error stays of second
-    /// order in dt (at the end of the drift it would be of first order).
-    fn advance_crack(&mut self, dt: f64) {
-        let Some(c) = self.crack.as_mut() else { return };
-        if !c.running {
-            return;
-        }
-        let a0 = c.length;
-        c.length += c.speed * dt;
-        let range = c.affected(a0.min(c.length), a0.max(c.length));
-        let (released, compressive, axial) = release_to(c, &mut self.beams, &self.elements, range, 0.5 * dt);
-        self.flows.crack += released;
-        self.flows.crack_compressive += compressive;
-        self.flows.crack_axial_compressive += axial;
-        c.history.push((self.time + dt, c.length, self.flows.crack));
-    }
-}
-
-/// Sets the factor of the path beams at positions `range` to the release law at the crack's
-/// length; returns the energy removed, `Σ (U_b − U_c,b) (λ_old − λ_new)` [J] (`U_c,b` the
-/// face contact's energy of a beam that keeps one, else 0), `U_b` and `U_c,b` taken `back` [s]
-/// before the current state along the current velocities (0: the current state), the part
-/// of it from beams shorter than their rest length, and of that the axial part [J].
-fn release_to(
-    c: &Crack,
-    beams: &mut BeamSet,
-    e: &ElementSet,
-    range: std::ops::Range<usize>,
-    back: f64,
-) -> (f64, f64, f64) {
-    let (mut removed, mut compressive, mut axial) = (0.0, 0.0, 0.0);
-    for n in range {
-        let b = c.beams[n] as usize;
-        let new = c.factor(n, c.length);
-        let old = beams.factor[b];
-        if new != old {
-            let at = |k: usize| {
-                (
-                    e.position[k] - back * e.velocity[k],
-                    rotate(e.orientation[k], e.angular_velocity[k], -back),
-                )
-            };
-            let energy = intact_load_with(beams, b, at).energy;
-            let (xi, xj) = (at(beams.i[b] as usize).0, at(beams.j[b] as usize).0);
-            let kept = if beams.contact[b] {
-                face_contact(xi, xj, &beams.stiffness[b]).energy.axial
-            } else {
-                0.0
-            };
-            let u = energy.total() - kept;
-            removed += u * (old - new);
-            if (xj - xi).length() < beams.stiffness[b].l0 {
-                compressive += u * (old - new);
-                axial += (energy.axial - kept) * (old - new);
-            }
-            beams.factor[b] = new;
-        }
-    }
-    (removed, compressive, axial)
-}
-
-/// How a static relaxation ended.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Relaxation {
-    /// steps taken
-    pub steps: u64,
-    /// largest unbalanced force on a free element over the largest reaction on a held one [-]
-    pub residual: f64,
-    /// residual below the tolerance
-    pub converged: bool,
-}
-
-impl World {
-    /// The unbalanced-force ratio: the largest |F| on a free element (the free components of
-    /// a sliding one) over the largest |F| on a held element [-].
-    pub fn residual(&self) -> f64 {
-        let e = &self.elements;
-        let (mut free, mut held) = (0.0f64, 0.0f64);
-        for k in 0..e.len() {
-            let f = e.force[k];
-            match e.motion[k] {
-                Motion::Free => free = free.max(f.length()),
-                Motion::Slide { axis, .. } => {
-                    let mut g = f;
-                    g[axis as usize] = 0.0;
-                    free = free.max(g.length());
-                    held = held.max(f[axis as usize].abs());
-                }
-                _ => held = held.max(f.length()),
-            }
-        }
-        if held > 0.0 { free / held } else { free }
-    }
-
-    /// Static equilibrium by damped dynamics: runs with viscous damping `rate` [1/s] until the
-    /// residual is below `tol`, checking every 50 steps, at most `max_steps` steps. The
-    /// damping's dissipation is recorded; the damping setting is restored afterwards.
-    pub fn relax(&mut self, rate: f64, tol: f64, max_steps: u64) -> Relaxation {
-        let saved = self.damping;
-        self.damping = Some(ViscousDamping { rate });
-        let start = self.step;
-        let mut residual = self.residual();
-        while residual >= tol && self.step - start < max_steps && self.status == Status::Running {
-            self.run(50);
-            residual = self.residual();
-        }
-        self.damping = saved;
-        Relaxation {
-            steps: self.step - start,
-            residual,
-            converged: residual < tol,
-        }
     }
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::dem::beams::BeamMaterial;
-    use crate::dem::crack::{CrackPath, Fronts};
-    use crate::dem::platens::Platen;
-
-    fn two_elements() -> World {
-        let mut e = ElementSet::default();
-        e.push(DVec3::ZERO, 0.5e-3, 1e-6);
-        e.push(DVec3::new(1e-3, 0.0, 0.0), 0.5e-3, 1e-6);
-        let mut b = BeamSet::default();
-        b.connect(
-            &e,
-            0,
-            1,
-            &BeamMaterial {
-                young: 1e9,
-                poisson: 0.3,
-                radius_ratio: 0.5,
-            },
-        );
-        World::new(e, b, 0.3)
-    }
-
-    /// Two elements whose beam crosses the plane x = 0.5 mm, that beam fully released by a
-    /// crack with or without face contact.
-    fn released_pair(face_contact: bool) -> World {
-        let mut w = two_elements();
-        let path = CrackPath::Plane {
-            start: DVec3::new(0.5e-3, 0.0, 0.0),
-            normal: DVec3::X,
-            direction: DVec3::Y,
-        };
-        let mut c = Crack::new(path, Fronts::One, &w.beams, &w.elements.position, 0.0, 1.0, 1e-3);
-        c.face_contact = face_contact;
-        w.set_crack(c);
-        w.set_crack_length(1.0);
-        assert_eq!(w.beams.factor[0], 0.0);
-        w
-    }
-
-    #[test]
-    fn released_faces_with_contact_bounce_apart_and_without_close_in() {
-        let approach = |face_contact: bool| {
-            let mut w = released_pair(face_contact);
-            // A contact lasts π/ω; at a twentieth of the critical step that is about 30
-            // steps, so that entering and leaving it costs little energy.
-            w.dt = 0.05 * w.dt_critical;
-            w.elements.velocity[0].x = 0.01;
-            w.elements.velocity[1].x = -0.01;
-            let e0 = w.energies().balance();
-            let mut closest = f64::INFINITY;
-            for _ in 0..20_000 {
-                w.run(1);
-                closest = closest.min(w.elements.position[1].x - w.elements.position[0].x);
-            }
-            (w, e0, closest)
-        };
-        let (w, e0, closest) = approach(true);
-        // Elastic rebound: the velocities reversed, the energy kept (the contact's onset and
-        // end are where Verlet loses order), and the pair never closer than L0 by more than
-        // the contact's static overlap for this kinetic energy, v √(2m/k) · (1 + 5 %).
-        let k = w.beams.stiffness[0].k_axial;
-        let overlap = 0.02 * (0.5 * 1e-6 / k).sqrt();
-        assert!(
-            (w.elements.velocity[0].x + 0.01).abs() < 3e-5 && (w.elements.velocity[1].x - 0.01).abs() < 3e-5,
-            "{:?}",
-            w.elements.velocity
-        );
-        assert!((w.energies().balance() - e0).abs() < 6e-3 * e0);
-        assert!(
-            1e-3 - closest < 1.05 * overlap && 1e-3 - closest > 0.9 * overlap,
-            "{closest} {overlap}"
-        );
-        assert_eq!(w.energies().crack, 0.0);
-        // Without: nothing stops the two elements; they keep closing at 0.02 m/s.
-        let (w, _, closest) = approach(false);
-        assert!(1e-3 - closest > 100.0 * overlap, "{closest}");
-        assert_eq!(w.elements.velocity[1].x - w.elements.velocity[0].x, -0.02);
-    }
-
-    #[test]
-    fn releasing_a_pressed_beam_with_face_contact_keeps_its_axial_energy_by_hand() {
-        // Pressed by 1 µm and bent: releasing it in steps removes only the bending part, U_b −
-        // ½ k_a δ², into D, and the energy stored plus D stays U_b.
-        for face_contact in [true, false] {
-            let mut w = released_pair(face_contact);
-            w.set_crack_length(-1.0);
-            assert_eq!(w.beams.factor[0], 1.0);
-            w.elements.position[1] = DVec3::new(0.999e-3, 0.0, 0.0);
-            w.elements.orientation[1] = DQuat::from_rotation_z(1e-2);
-            w.compute_forces();
-            let load = w.beam_load(0);
-            let (u_b, axial) = (load.energy.total(), load.energy.axial);
-            assert!((axial - 0.5 * w.beams.stiffness[0].k_axial * 1e-12).abs() < 1e-9 * axial);
-            assert!(load.energy.bending > 0.1 * axial);
-            {
-                let c = w.crack.as_mut().unwrap();
-                c.release_length = 1e-3;
-            }
-            for a in [-0.25e-3, 0.0, 0.25e-3, 1.0] {
-                w.set_crack_length(a);
-            }
-            assert_eq!(w.beams.factor[0], 0.0);
-            let (d, stored) = (w.flows.crack, w.strain_energy().total());
-            let kept = if face_contact { axial } else { 0.0 };
-            assert!((d - (u_b - kept)).abs() < 1e-12 * u_b, "D {d} against {}", u_b - kept);
-            assert!((stored - kept).abs() < 1e-12 * u_b, "stored {stored}");
-            assert!((w.face_contact_energy() - kept).abs() < 1e-12 * u_b);
-            // The contact pushes the pair apart along the chord and turns nothing.
-            let f = w.elements.force[1];
-            assert!(
-                if face_contact { f.x > 0.0 } else { f.x == 0.0 } && w.elements.torque[1] == DVec3::ZERO,
-                "{f} {}",
-                w.elements.torque[1]
-            );
-        }
-    }
-
-    #[test]
-    fn damping_removes_recorded_energy() {
-        let mut w = two_elements();
-        w.elements.velocity[1] = DVec3::new(0.01, 0.0, 0.0);
-        w.damping = Some(ViscousDamping { rate: 1e5 });
-        let e0 = w.energies().balance();
-        w.run(500);
-        let e = w.energies();
-        assert!(e.damping > 0.5 * e0, "damping took {} of {}", e.damping, e0);
-        assert!((e.balance() - e0).abs() < 1e-3 * e0);
-    }
-
-    #[test]
-    fn sliding_grip_work_is_recorded_and_lateral_motion_free() {
-        let mut w = two_elements();
-        w.elements.motion[0] = Motion::Fixed;
-        w.elements.motion[1] = Motion::Slide {
-            axis: 0,
-            velocity: 1e-3,
-        };
-        // A sideways push: the grip leaves y free.
-        w.elements.velocity[1].y = 1e-3;
-        w.refresh_motions();
-        w.run(1000);
-        let e = w.energies();
-        assert!(w.elements.velocity[1].x == 1e-3);
-        assert!(w.elements.position[1].y != 0.0, "y is free");
-        assert!(e.external_work > 0.0);
-        let b0 = 0.5 * w.elements.mass[1] * (1e-6 + 1e-6);
-        assert!(
-            (e.balance() - b0).abs() < 1e-4 * e.external_work,
-            "{} vs {}",
-            e.balance(),
-            b0
-        );
-    }
-
-    #[test]
-    fn relaxation_reaches_static_equilibrium() {
-        let mut w = two_elements();
-        w.elements.motion[0] = Motion::Fixed;
-        w.elements.position[1].x += 1e-7;
-        w.elements.motion[1] = Motion::Slide { axis: 0, velocity: 0.0 };
-        w.elements.position[1].y += 1e-8;
-        w.refresh_motions();
-        w.compute_forces();
-        let r = w.relax(1e6, 1e-9, 200_000);
-        assert!(r.converged, "{r:?}");
-        assert!(
-            w.elements.position[1].y.abs() < 1e-11,
-            "the bent beam straightened: y = {}",
-            w.elements.position[1].y
-        );
-        assert!(w.energies().damping > 0.0);
-    }
-
-    #[test]
-    fn element_bounces_off_a_platen_elastically() {
-        // A lone element flying at a wall. A contact lasts π/ω; at safety 0.05 that is about
-        // 30 steps, so that entering and leaving it costs little energy.
-        let mut e = ElementSet::default();
-        e.push(DVec3::new(0.0, 0.0, 0.6e-3), 0.5e-3, 1e-6);
-        e.velocity[0] = DVec3::new(0.0, 0.0, -0.1);
-        let mut w = World::new(e, BeamSet::default(), 0.05);
-        w.dt = f64::INFINITY;
-        w.dt_critical = f64::INFINITY;
-        w.set_platens(vec![Platen {
-            origin: DVec3::ZERO,
-            normal: DVec3::Z,
-            velocity: DVec3::ZERO,
-            stiffness: 1e4,
-            start: DVec3::ZERO,
-        }]);
-        // Only the contact sets the step: 2√(m/k) · 0.05.
-        assert!((w.dt - 0.05 * 2.0 * (1e-6f64 / 1e4).sqrt()).abs() < 1e-15);
-        let e0 = w.energies().balance();
-        w.run(3000);
-        let v = w.elements.velocity[0].z;
-        // Within 0.3 %: the non-smooth onset and end of a contact is where Verlet loses order.
-        assert!((v - 0.1).abs() < 3e-3 * 0.1, "rebound {v}");
-        assert!((w.energies().balance() - e0).abs() < 6e-3 * e0);
-    }
-
-    #[test]
-    fn moving_platen_work_is_recorded() {
-        let mut w = two_elements();
-        w.elements.motion[0] = Motion::Fixed;
-        w.refresh_motions();
-        // A platen approaching element 1 (at x = 1 mm, radius 0.5 mm) from +x at 1 mm/s.
-        w.set_platens(vec![Platen {
-            origin: DVec3::new(1.5e-3, 0.0, 0.0),
-            normal: DVec3::NEG_X,
-            velocity: DVec3::new(-1e-3, 0.0, 0.0),
-            stiffness: 1e5,
-            start: DVec3::new(1.5e-3, 0.0, 0.0),
-        }]);
-        w.damping = None;
-        w.run(20_000);
-        let e = w.energies();
-        assert!(e.external_work > 0.0 && e.contact > 0.0 && e.strain() > 0.0);
-        // Started at rest with nothing stored: the balance stays at zero.
-        assert!(
-            e.balance().abs() < 1e-4 * e.external_work,
-            "balance {} of work {}",
-            e.balance(),
-            e.external_work
-        );
-        // The platen pushes: its force on the specimen points along its normal.
-        assert!(w.platen_force[0].x < 0.0);
-    }
-
-    #[test]
-    fn prescribed_motion_work_is_recorded() {
-        let mut w = two_elements();
-        w.elements.motion[1] = Motion::Prescribed(DVec3::new(1e-3, 0.0, 0.0));
-        w.elements.motion[0] = Motion::Fixed;
-        w.refresh_motions();
-        w.run(1000);
-        let e = w.energies();
-        // Pulling a spring from rest: the work done equals the strain energy stored
-        // (plus the constant kinetic energy of the driven element).
-        assert!(e.external_work > 0.0);
-        assert!(
-            (e.strain() - e.external_work).abs() < 1e-6 * e.external_work,
-            "{} vs {}",
-            e.strain(),
-            e.external_work
-        );
-    }
-}
+mod tests;

@@ -93,29 +93,26 @@ pub fn quasi_static_growth(
     if let Some(c) = w.crack.as_mut() {
         c.running = false;
     }
-    let potential = |w: &World| w.elastic_energy() - w.flows.external_work;
     let mut out: Vec<StaticPoint> = Vec::with_capacity(lengths.len());
     for (n, &a) in lengths.iter().enumerate() {
         w.set_crack_length(a);
         let s = w.solve_static(tol, 1_000_000);
-        let (mut evaluations, mut residual) = (s.evaluations, s.residual);
-        let mut here = potential(&w);
+        let (mut evaluations, mut residual) = (s.counts.evaluations, s.residual);
+        let mut here = w.potential();
         let release = out.last().map_or(f64::NAN, |p: &StaticPoint| p.potential - here);
         if let GrowthLoading::FollowTip(field) = loading {
             // The frame to the present tip for the next increment.
-            let before = w.elastic_energy();
-            let e = &mut w.elements;
-            for k in 0..e.len() {
-                if e.motion[k] == Motion::Fixed {
-                    e.position[k] = e.reference[k] + field.displacement(e.reference[k], a);
+            w.impose(|e| {
+                for k in 0..e.len() {
+                    if e.motion[k] == Motion::Fixed {
+                        e.position[k] = e.reference[k] + field.displacement(e.reference[k], a);
+                    }
                 }
-            }
-            w.compute_forces();
-            w.flows.external_work += w.elastic_energy() - before;
+            });
             let s = w.solve_static(tol, 1_000_000);
-            evaluations += s.evaluations;
+            evaluations += s.counts.evaluations;
             residual = residual.max(s.residual);
-            here = potential(&w);
+            here = w.potential();
         }
         let area = w.crack.as_ref().map_or(0.0, |c| c.area(a));
         out.push(StaticPoint {
@@ -395,10 +392,11 @@ pub fn combine(
     let (first, last) = (out.first()?, out.last()?);
     let released: f64 = statics[1..].iter().map(|p| p.release).sum();
     let ratio_whole_crack = (last.crack_energy - first.crack_energy) / released;
-    let d_run = end.flows.crack - start.flows.crack;
+    let (l0, l1) = (&start.ledger, &end.ledger);
+    let d_run = l1.crack() - l0.crack();
     let u0 = start.elastic_energy();
-    let compressive_share = (end.flows.crack_compressive - start.flows.crack_compressive) / d_run;
-    let axial_compressive_share = (end.flows.crack_axial_compressive - start.flows.crack_axial_compressive) / d_run;
+    let compressive_share = (l1.crack_compressive() - l0.crack_compressive()) / d_run;
+    let axial_compressive_share = (l1.crack_axial_compressive() - l0.crack_axial_compressive()) / d_run;
     let v_over = settings.c_r.map(|c| crack.speed / c);
     Some(Fracture {
         c_r: settings.c_r,

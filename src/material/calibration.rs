@@ -125,7 +125,7 @@ pub fn tension_on(
     let elements = ElementSet::from_spheres(centres, radii, 1000.0);
     let beams = BeamSet::from_pairs(&elements, pairs, mat);
     let mut w = World::new(elements, beams, 0.3);
-    w.statics = statics;
+    w.params.statics = statics;
     let (solve, top) = pull(&mut w, 2, side, r, 1e-4);
     let e = &w.elements;
     let sigma = top / (side * side);
@@ -145,7 +145,7 @@ pub fn tension_on(
     Tension {
         young_ratio: sigma / ezz / mat.young,
         poisson: -(exx + eyy) / (2.0 * ezz),
-        steps: solve.evaluations as u64,
+        steps: solve.counts.evaluations as u64,
         residual: solve.residual,
         elements: e.len(),
     }

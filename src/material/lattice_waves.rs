@@ -126,7 +126,7 @@ pub fn measure(mut w: World, kind: WaveKind, width: f64, expected: f64) -> Measu
             w.elements.velocity[k][axis as usize] = 0.0;
         }
     }
-    w.damping = None;
+    w.params.damping = None;
     w.refresh_motions();
     // Each station's elements, and the component it averages: (element, unit direction).
     let stations: Vec<f64> = match kind {
@@ -203,7 +203,7 @@ fn arrivals(w: &mut World, bands: &[Vec<(usize, glam::DVec3)>], stations: &[f64]
     } = search;
     let last = stations[stations.len() - 1];
     let duration = late * last / expected + 4.0 * width / expected;
-    let steps = (duration / w.dt).ceil() as u64;
+    let steps = (duration / w.params.dt).ceil() as u64;
     let every = (steps / 2000).max(1);
     let end = w.step + steps;
     let mut samples: Vec<Vec<(f64, f64)>> = vec![Vec::new(); stations.len()];
@@ -270,7 +270,7 @@ pub fn measure_shell_edge(mut w: World, cut: &ShellCut, width: f64, expected: f6
             glam::DVec3::ZERO
         };
     }
-    w.damping = None;
+    w.params.damping = None;
     w.refresh_motions();
     let stations = EDGE_STATIONS.to_vec();
     let bands: Vec<Vec<(usize, glam::DVec3)>> = stations

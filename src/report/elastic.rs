@@ -196,7 +196,7 @@ fn equilibrate(w: &mut World, method: Method, rate: f64, relax_tol: f64) -> Resu
                     s.residual
                 )));
             }
-            Ok((s.evaluations as u64, None))
+            Ok((s.counts.evaluations as u64, None))
         }
         Method::Relax(_) => {
             let r = w.relax(rate, relax_tol, 2_000_000);
@@ -206,7 +206,7 @@ fn equilibrate(w: &mut World, method: Method, rate: f64, relax_tol: f64) -> Resu
                     r.residual, r.steps
                 )));
             }
-            Ok((r.steps, Some(w.dt)))
+            Ok((r.steps, Some(w.params.dt)))
         }
     }
 }
@@ -411,7 +411,7 @@ pub fn bar_case(n: f64, safety: f64, seed: u64) -> Result<CaseResult> {
         method: "explicit",
         safety: Some(safety),
         steps: w.step,
-        dt: Some(w.dt),
+        dt: Some(w.params.dt),
     };
     Ok(CaseResult {
         specimen_young: own,

@@ -302,7 +302,7 @@ pub fn speed_series(plan: &SeriesPlan, progress: &dyn Fn(&str)) -> Result<SpeedS
         crack.speed = speed;
         let steps = match run {
             CrackRun::AsScene => scene_steps,
-            CrackRun::Extension(x) => (x / (speed * w.dt)).ceil().max(1.0) as u64,
+            CrackRun::Extension(x) => (x / (speed * w.params.dt)).ceil().max(1.0) as u64,
         };
         let mut b = built.clone();
         b.world = w;

@@ -24,7 +24,7 @@ pub const CHECKPOINT_FILE: &str = "checkpoint.bin";
 pub const MAGIC: &[u8; 22] = b"shellcrack checkpoint\n";
 
 /// The layout of the state this build writes and reads.
-pub const FORMAT: u32 = 1;
+pub const FORMAT: u32 = 2;
 
 /// What a checkpoint says about itself.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

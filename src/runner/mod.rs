@@ -156,7 +156,7 @@ impl Runner {
     pub fn new(world: World, record_every: u64, program: Option<Program>) -> Self {
         let open_ended = program.is_none();
         let mut s = Self {
-            program: program.unwrap_or_else(|| Program::new(Vec::new(), world.damping)),
+            program: program.unwrap_or_else(|| Program::new(Vec::new(), world.params.damping)),
             world,
             open_ended,
             target_steps: None,

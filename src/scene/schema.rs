@@ -1,6 +1,7 @@
 //! The RON scene schema, version 1. Every field is in SI units. See `scenes/` for examples.
 
-use crate::geometry::LatticeKind;
+pub use crate::dem::CrackSpeed;
+use crate::geometry::{Domain, LatticeKind, shell_thickness};
 use serde::{Deserialize, Serialize};
 
 /// The scene format version this build reads.
@@ -192,6 +193,41 @@ pub enum DomainSpec {
         /// the shell wall
         shell: Shell,
     },
+}
+
+impl DomainSpec {
+    /// The domain this spec describes [m].
+    pub fn domain(&self) -> Domain {
+        let v3 = glam::DVec3::from_array;
+        match self {
+            DomainSpec::Box { size, origin } => Domain::Box {
+                lo: v3(*origin),
+                hi: v3(*origin) + v3(*size),
+            },
+            DomainSpec::Cylinder { radius, length } => Domain::Cylinder {
+                radius: *radius,
+                length: *length,
+            },
+            DomainSpec::Disc { radius, thickness } => Domain::Cylinder {
+                radius: *radius,
+                length: *thickness,
+            },
+            DomainSpec::Plate { size, thickness } => Domain::Box {
+                lo: glam::DVec3::ZERO,
+                hi: glam::DVec3::new(size[0], size[1], *thickness),
+            },
+            DomainSpec::HollowSphere { outer_radius, shell } => {
+                let e = match shell {
+                    Shell::Thickness(e) => *e,
+                    Shell::Ratio(rt) => shell_thickness(*outer_radius, *rt),
+                };
+                Domain::HollowSphere {
+                    inner: outer_radius - e,
+                    outer: *outer_radius,
+                }
+            }
+        }
+    }
 }
 
 /// A shell wall given by its thickness or by its thickness ratio.
@@ -577,7 +613,7 @@ pub struct CrackSpec {
     #[serde(default = "default_fronts")]
     pub fronts: FrontsSpec,
     /// front speed
-    pub speed: Speed,
+    pub speed: CrackSpeed,
     /// initial crack length a_0 per front, released before the first stage [m]
     #[serde(default)]
     pub initial_length: f64,
@@ -653,42 +689,6 @@ pub enum FrontsSpec {
     One,
     /// two fronts, both ways from the start
     Both,
-}
-
-/// A crack speed. A bare number is a fraction of c_R (`--set crack.speed=0.3`).
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(from = "SpeedInput")]
-pub enum Speed {
-    /// a fraction of the Rayleigh wave speed c_R [-]
-    Fraction(f64),
-    /// metres per second [m/s]
-    MetresPerSecond(f64),
-}
-
-/// How a speed may be written: `Fraction(f)`, `MetresPerSecond(v)` or a bare fraction.
-#[derive(Deserialize)]
-#[serde(
-    untagged,
-    expecting = "a crack speed: a fraction of c_R (0.3 or Fraction(0.3)) or MetresPerSecond(v)"
-)]
-enum SpeedInput {
-    Bare(f64),
-    Tagged(SpeedTagged),
-}
-
-#[derive(Deserialize)]
-enum SpeedTagged {
-    Fraction(f64),
-    MetresPerSecond(f64),
-}
-
-impl From<SpeedInput> for Speed {
-    fn from(s: SpeedInput) -> Self {
-        match s {
-            SpeedInput::Bare(f) | SpeedInput::Tagged(SpeedTagged::Fraction(f)) => Speed::Fraction(f),
-            SpeedInput::Tagged(SpeedTagged::MetresPerSecond(v)) => Speed::MetresPerSecond(v),
-        }
-    }
 }
 
 /// Which Rayleigh speed: plane stress (thin plates and shells) or 3D.

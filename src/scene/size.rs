@@ -1,7 +1,6 @@
 //! A scene's size before it is built: the element count its geometry asks for, refused when
 //! it would not fit in memory (`crate::memory`), and a packing element that fits its domain.
 
-use super::build::domain_of;
 use super::schema::{ElementSize, Geometry, Scene};
 use crate::geometry::packing::mean_sphere_volume;
 
@@ -25,7 +24,7 @@ pub fn estimated_elements(s: &Scene) -> Option<f64> {
             solid_fraction,
             ..
         } => {
-            let d = domain_of(domain);
+            let d = domain.domain();
             let r = mean_radius(element, d.thickness());
             Some((solid_fraction * d.volume() / mean_sphere_volume(r, *dispersion)).max(1.0))
         }
@@ -46,7 +45,7 @@ fn mean_radius(element: &ElementSize, thickness: f64) -> f64 {
 /// elements would not fit in memory, as (field, message).
 pub(crate) fn check_size(s: &Scene) -> Result<(), (String, String)> {
     if let Geometry::Packing { domain, element, .. } = &s.geometry {
-        let t = domain_of(domain).thickness();
+        let t = domain.domain().thickness();
         let r = mean_radius(element, t);
         if r > 0.5 * t {
             return Err((

@@ -106,7 +106,7 @@ fn scene_section(ui: &mut egui::Ui, p: &PanelParams, sent: &mut Vec<C>) {
         "{} elements, {} beams, dt = {:.3e} s",
         w.elements.len(),
         w.beams.len(),
-        w.dt
+        w.params.dt
     ));
     egui::ComboBox::from_label("scene")
         .selected_text("open…")
@@ -400,7 +400,7 @@ fn crack_section(ui: &mut egui::Ui, p: &PanelParams, sent: &mut Vec<C>) {
         "a = {:.2} mm per front, {released} of {} path beams released, D = {:.3e} J{}",
         crack.length * 1e3,
         crack.beams.len(),
-        sim.world.flows.crack,
+        sim.world.ledger.crack(),
         crack
             .recent_release_rate()
             .map_or(String::new(), |g| format!(", G_ID ≈ {g:.3} J/m² (recent)"))

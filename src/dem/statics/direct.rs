@@ -15,6 +15,7 @@
 //! the equilibrium does not depend on ε (measured: see `tests/statics.rs`).
 
 use super::tangent::{Pattern, Tangent};
+use crate::dem::params::REGULARISATION;
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::sparse::linalg::cholesky::{
     LltRef, SymbolicCholesky, SymbolicCholeskyRaw, SymmetricOrdering, factorize_symbolic_cholesky,
@@ -23,10 +24,16 @@ use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
 use faer::{Conj, MatMut, Par, Side};
 use std::sync::Arc;
 
-/// The default relative regularisation of the factorised matrix (see the module header;
-/// `StaticSettings::regularisation`). Well above f32's rounding (6e-8), so that a direction
-/// nothing resists gives a clean pivot.
-pub const REGULARISATION: f64 = 1e-6;
+/// What a world keeps of the direct solver between its static solves: the symbolic analysis
+/// (shared by the world's copies, as long as its pattern fits) and the last factorisation
+/// (reused while it still converges fast). Neither is saved in a checkpoint.
+#[derive(Clone, Debug, Default)]
+pub struct FactorCache {
+    /// the ordering and symbolic analysis of the last pattern
+    pub symbolic: Option<Arc<Symbolic>>,
+    /// the last numeric factorisation
+    pub numeric: Option<Arc<Numeric>>,
+}
 
 /// The factor's number type.
 type Fp = f32;

@@ -8,7 +8,7 @@
 //! the platen springs. The finite-difference error only slows convergence: the Newton
 //! iteration corrects with the true residual.
 
-use super::{Dofs, dot, project};
+use super::problem::{Dofs, dot, project};
 use crate::dem::integrator::rotate;
 use crate::dem::world::World;
 use glam::{DMat3, DVec3};

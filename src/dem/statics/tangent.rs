@@ -16,9 +16,11 @@
 //! symmetric part, and the Newton iteration corrects with the true residual.
 
 use crate::dem::beam_law::{BeamStiffness, beam_law};
+use crate::dem::beams::BeamSet;
+use crate::dem::elements::ElementSet;
 use crate::dem::face_contact::face_contact_tangent;
+use crate::dem::platens::Platen;
 use crate::dem::real::{Dual, Q, V3};
-use crate::dem::world::World;
 use glam::{DQuat, DVec3};
 use rayon::prelude::*;
 
@@ -93,10 +95,10 @@ pub struct Pattern {
 }
 
 impl Pattern {
-    /// The pattern of `w`'s beams with the free components `free` of each element.
-    pub fn new(w: &World, free: Vec<FreeMask>) -> Self {
-        let n = w.elements.len();
-        let b = &w.beams;
+    /// The pattern of the beams `b` with the free components `free` of each element (one
+    /// mask per element).
+    pub fn new(b: &BeamSet, free: Vec<FreeMask>) -> Self {
+        let n = free.len();
         let mut neighbours: Vec<Vec<u32>> = (0..n).map(|a| vec![a as u32]).collect();
         for k in 0..b.len() {
             let (i, j) = (b.i[k].min(b.j[k]), b.i[k].max(b.j[k]));
@@ -163,11 +165,11 @@ pub struct Tangent {
 const BATCH: usize = 16_384;
 
 impl Tangent {
-    /// The tangent of `w` in its current configuration (release factors and platen contacts
-    /// as they are now) on `p`. Held components are included in the blocks and ignored by
-    /// the users of the pattern.
-    pub fn assemble(w: &World, p: &Pattern) -> Self {
-        let (e, b) = (&w.elements, &w.beams);
+    /// The tangent of the elements `e` and beams `b` between the `platens` at `time` [s], in
+    /// their current configuration (release factors and platen contacts as they are now) on
+    /// `p`. Held components are included in the blocks and ignored by the users of the
+    /// pattern.
+    pub fn assemble(e: &ElementSet, b: &BeamSet, platens: &[Platen], time: f64, p: &Pattern) -> Self {
         let mut lower = vec![[[0.0; 6]; 6]; p.rows.len()];
         let mut upper = lower.clone();
         let active: Vec<usize> = (0..b.len()).filter(|&k| b.factor[k] != 0.0 || b.contact[k]).collect();
@@ -225,8 +227,8 @@ impl Tangent {
                 add(&mut upper[slot], &up);
             }
         }
-        for pl in &w.platens {
-            let point = pl.point(w.time);
+        for pl in platens {
+            let point = pl.point(time);
             let n = pl.normal.to_array();
             for k in 0..e.len() {
                 if crate::dem::platens::overlap(e.position[k], e.radius[k], point, pl.normal) > 0.0 {

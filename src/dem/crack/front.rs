@@ -1,112 +1,12 @@
-//! The imposed crack (physics.md §7): the path beams that cross a surface, their front
-//! coordinates, the crack fronts running at a set speed, and the gradual release law
-//! `λ = (1 − ξ)^p` over a release length Δ around each beam's crossing.
-//!
-//! The release removes energy `dD = −Σ U_b dλ_b`; `World` applies it between the drift and
-//! the force computation of each step (see `World::advance_crack`), so that the ledger
-//! `T + U + D + D_damping − W_ext` stays balanced whatever the speed does.
+//! The crack's fronts (physics.md §7): the path beams that cross the path surface, ordered by
+//! their front coordinate, where the fronts are, how fast they run, and what the crack has
+//! grown (its area, its history). The release of the beams the fronts pass, and its booking,
+//! is [`super::release`]'s.
 
-use super::beams::BeamSet;
+use super::law::release_factor;
+use super::path::{CrackPath, Fronts};
+use crate::dem::beams::BeamSet;
 use glam::DVec3;
-
-/// The surface the crack runs on, and how distance along it is measured.
-#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
-pub enum CrackPath {
-    /// a plane through `start` with unit `normal`; the front coordinate is the distance
-    /// `(c − start)·direction` of a beam's crossing point `c` along the unit in-plane `direction` [m]
-    Plane {
-        /// start point of the crack [m]
-        start: DVec3,
-        /// plane normal (unit)
-        normal: DVec3,
-        /// direction of propagation, in the plane (unit)
-        direction: DVec3,
-    },
-    /// the meridian plane of a sphere: through `center`, containing the unit loading `axis`,
-    /// with unit `normal` (⊥ axis). The crack starts at the pole `center + r·axis`; the front
-    /// coordinate is the arc length `r_m θ` from the pole, θ the polar angle, signed by the side
-    /// (`+` towards `axis × normal`) [m]
-    Meridian {
-        /// sphere centre [m]
-        center: DVec3,
-        /// loading axis (unit), pointing to the starting pole
-        axis: DVec3,
-        /// meridian plane normal (unit, ⊥ axis)
-        normal: DVec3,
-        /// mid-surface radius r_m [m]
-        radius: f64,
-    },
-}
-
-impl CrackPath {
-    /// Unit normal of the path surface at the point `x` [m].
-    pub fn normal(&self) -> DVec3 {
-        match *self {
-            CrackPath::Plane { normal, .. } | CrackPath::Meridian { normal, .. } => normal,
-        }
-    }
-
-    /// A point of the path surface [m].
-    fn point(&self) -> DVec3 {
-        match *self {
-            CrackPath::Plane { start, .. } => start,
-            CrackPath::Meridian { center, .. } => center,
-        }
-    }
-
-    /// Signed distance of `x` from the path surface [m].
-    pub fn side(&self, x: DVec3) -> f64 {
-        (x - self.point()).dot(self.normal())
-    }
-
-    /// Signed front coordinate of a point of the surface [m] (see the variants).
-    pub fn coordinate(&self, c: DVec3) -> f64 {
-        match *self {
-            CrackPath::Plane { start, direction, .. } => (c - start).dot(direction),
-            CrackPath::Meridian {
-                center,
-                axis,
-                normal,
-                radius,
-            } => {
-                let d = c - center;
-                let along = d.dot(axis);
-                let across = d.dot(axis.cross(normal));
-                radius * across.atan2(along)
-            }
-        }
-    }
-
-    /// The crossing point of the segment `a`–`b` with the surface, if it crosses [m].
-    pub fn crossing(&self, a: DVec3, b: DVec3) -> Option<DVec3> {
-        let (sa, sb) = (self.side(a), self.side(b));
-        if (sa < 0.0) == (sb < 0.0) {
-            return None;
-        }
-        let t = sa / (sa - sb);
-        Some(a + t * (b - a))
-    }
-}
-
-/// How many fronts run from the start point.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
-pub enum Fronts {
-    /// one front, towards positive coordinates
-    One,
-    /// two fronts, both ways
-    Both,
-}
-
-/// The release factor of a beam whose crossing is at front coordinate `s` [m] when the front
-/// is at `a` [m]: `ξ = clamp((a − s + Δ/2)/Δ, 0, 1)`, `λ = (1 − ξ)^p`; with `Δ = 0` the beam is
-/// released abruptly as the front passes it (`λ = 1` for `a < s`, 0 otherwise).
-pub fn release_factor(s: f64, a: f64, delta: f64, p: f64) -> f64 {
-    if delta <= 0.0 {
-        return if a < s { 1.0 } else { 0.0 };
-    }
-    let xi = ((a - s + 0.5 * delta) / delta).clamp(0.0, 1.0);
-    (1.0 - xi).powf(p)
-}
 
 /// A crack in a lattice: its path beams and fronts.
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -224,6 +124,25 @@ impl Crack {
         release_factor(self.coordinate[n], a, self.release_length, self.exponent)
     }
 
+    /// What a snapshot keeps of the crack in `beams`: its length [m] and its path beams'
+    /// release factors.
+    pub fn saved(&self, beams: &BeamSet) -> (f64, Vec<f64>) {
+        (
+            self.length,
+            self.beams.iter().map(|&b| beams.factor[b as usize]).collect(),
+        )
+    }
+
+    /// Goes back to a state [`saved`](Self::saved) at `time` [s]: the length, the path
+    /// beams' factors in `beams`, the history up to then.
+    pub fn restore(&mut self, (length, factors): (f64, Vec<f64>), beams: &mut BeamSet, time: f64) {
+        self.length = length;
+        for (&b, f) in self.beams.iter().zip(factors) {
+            beams.factor[b as usize] = f;
+        }
+        self.history.retain(|h| h.0 <= time);
+    }
+
     /// The path beams whose factor may differ between crack lengths `a0 ≤ a1` [m]: a range of
     /// positions in `beams`.
     pub fn affected(&self, a0: f64, a1: f64) -> std::ops::Range<usize> {
@@ -239,35 +158,6 @@ impl Crack {
 mod tests {
     use super::*;
     use crate::dem::{BeamMaterial, ElementSet};
-
-    #[test]
-    fn release_law_by_hand() {
-        // Δ = 2, s = 5: release from a = 4 to a = 6; half way at a = 5.
-        assert_eq!(release_factor(5.0, 3.9, 2.0, 1.0), 1.0);
-        assert_eq!(release_factor(5.0, 5.0, 2.0, 1.0), 0.5);
-        assert!((release_factor(5.0, 5.5, 2.0, 1.0) - 0.25).abs() < 1e-15);
-        assert!((release_factor(5.0, 5.5, 2.0, 0.5) - 0.5).abs() < 1e-15);
-        assert_eq!(release_factor(5.0, 6.1, 2.0, 1.0), 0.0);
-        // Abrupt.
-        assert_eq!(release_factor(5.0, 4.999, 0.0, 1.0), 1.0);
-        assert_eq!(release_factor(5.0, 5.0, 0.0, 1.0), 0.0);
-    }
-
-    #[test]
-    fn meridian_coordinate_is_the_arc_length_from_the_pole() {
-        let p = CrackPath::Meridian {
-            center: DVec3::ZERO,
-            axis: DVec3::Z,
-            normal: DVec3::X,
-            radius: 2.0,
-        };
-        // axis × normal = z × x = y: the meridian runs from +z towards +y.
-        let quarter = p.coordinate(DVec3::new(0.0, 3.0, 0.0));
-        assert!((quarter - std::f64::consts::PI).abs() < 1e-15, "{quarter}");
-        let back = p.coordinate(DVec3::new(0.0, -1.0, 1.0));
-        assert!((back + 2.0 * std::f64::consts::FRAC_PI_4).abs() < 1e-15);
-        assert_eq!(p.side(DVec3::new(0.5, 9.0, 9.0)), 0.5);
-    }
 
     #[test]
     fn path_beams_are_those_crossing_ahead_of_the_start() {

@@ -1,0 +1,93 @@
+//! A scene built in its steps, in order: the elements and beams ([`super::geometry`]), the
+//! world with its platens, damping and static solver, the crack ([`super::crack`]), the
+//! loading programme ([`super::programme`]) — and what a run of it needs besides.
+
+use super::crack::{FractureSetup, check_window, install_crack};
+use super::geometry::build_lattice;
+use super::material::MaterialReport;
+use super::programme::{actions, damping, platens};
+use crate::dem::{Program, World};
+use crate::scene::parse::{LoadedScene, SceneError};
+use crate::scene::schema::CheckpointEvery;
+
+/// A scene made ready to run.
+#[derive(Clone, Debug)]
+pub struct Built {
+    /// the simulated system
+    pub world: World,
+    /// steps the scene asks for
+    pub steps: u64,
+    /// record energies every this many steps
+    pub record_every: u64,
+    /// write a VTK state every this many steps
+    pub vtk_every: Option<u64>,
+    /// how often a headless run writes its checkpoint
+    pub checkpoint: CheckpointEvery,
+    /// scene name
+    pub name: String,
+    /// the calibration, for a `Calibrated` material (or the measured lattice moduli of a
+    /// `Beam` material in a crack scene)
+    pub calibration: Option<MaterialReport>,
+    /// the loading programme
+    pub program: Program,
+    /// what the scene does that runs but may not mean what was meant (see `load::warnings`)
+    pub warnings: Vec<String>,
+    /// the crack's reference speeds and analysis settings
+    pub fracture: Option<FractureSetup>,
+}
+
+/// Builds the world a scene describes.
+pub fn build_scene(loaded: &LoadedScene) -> Result<Built, SceneError> {
+    build_scene_with(loaded, &|_| {})
+}
+
+/// Builds the world a scene describes, reporting the packing's progress (0–1).
+pub fn build_scene_with(loaded: &LoadedScene, progress: &dyn Fn(f64)) -> Result<Built, SceneError> {
+    let s = &loaded.scene;
+    let lattice = build_lattice(loaded, progress)?;
+    let mut warnings = loaded.warnings.clone();
+    warnings.extend(lattice.warning.clone());
+    let calibration = lattice.calibration;
+    let mut world = World::new(lattice.elements, lattice.beams, s.time_step.safety);
+    world.params.statics.solver = s.static_solver;
+    if !s.platens.is_empty() {
+        world.set_platens(platens(s, &world));
+    }
+    world.params.damping = damping(s);
+    if !world.params.dt.is_finite() {
+        return Err(loaded.invalid(
+            "geometry",
+            "the lattice has no beams, so there is no time scale: bring elements closer or raise neighbour_gap".into(),
+        ));
+    }
+    let mut fracture = match &s.crack {
+        Some(c) => Some(install_crack(
+            loaded,
+            c,
+            &mut world,
+            lattice.domain.as_ref(),
+            lattice.mean_radius,
+            calibration.as_ref(),
+        )?),
+        None => None,
+    };
+    let program = Program::new(
+        actions(loaded, &world, calibration.as_ref(), &mut fracture)?,
+        world.params.damping,
+    );
+    if let (Some(_), Some(w)) = (&fracture, s.crack.as_ref().and_then(|c| c.window)) {
+        check_window(loaded, &world, &program.actions, w)?;
+    }
+    Ok(Built {
+        world,
+        steps: program.total_steps(),
+        record_every: s.record.every,
+        vtk_every: s.record.vtk_every,
+        checkpoint: s.record.checkpoint,
+        name: s.name.clone(),
+        calibration,
+        program,
+        fracture,
+        warnings,
+    })
+}
