@@ -579,7 +579,7 @@ fn run(io: SceneIo) -> Result<(), Failure> {
 /// `run --resume DIR`: the scene of DIR's checkpoint built again, and run on from the
 /// checkpoint's state, into DIR.
 fn resume_run(dir: PathBuf, quiet: bool) -> Result<(), Failure> {
-    use shellcrack::runner::checkpoint;
+    use shellcrack::runner::recorders::checkpoint;
     let path = dir.join(checkpoint::CHECKPOINT_FILE);
     if !path.is_file() {
         return bad(format!(
@@ -647,7 +647,7 @@ fn resume_run(dir: PathBuf, quiet: bool) -> Result<(), Failure> {
 #[allow(clippy::too_many_arguments)]
 fn run_to_end(
     built: shellcrack::scene::Built,
-    resume: Option<shellcrack::runner::checkpoint::SavedState>,
+    resume: Option<shellcrack::runner::SavedState>,
     label: &str,
     out: &std::path::Path,
     quiet: bool,

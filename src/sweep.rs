@@ -3,7 +3,8 @@
 //! not run again), and a combined `sweep.csv`.
 
 use crate::error::{Error, Result};
-use crate::runner::checkpoint::{self, CHECKPOINT_FILE, SavedState};
+use crate::runner::SavedState;
+use crate::runner::recorders::checkpoint::{self, CHECKPOINT_FILE};
 use crate::runner::{Checkpointing, HeadlessOptions, run_headless_from};
 use crate::scene::{build_scene, load_scene};
 use serde::Deserialize;

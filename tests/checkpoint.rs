@@ -3,7 +3,7 @@
 //! — whether the checkpoint was taken in a dynamic stage before the crack or inside the crack
 //! stage; a run that ends removes its checkpoint; a damaged file is refused with the reason.
 
-use shellcrack::runner::checkpoint::{self, CHECKPOINT_FILE};
+use shellcrack::runner::recorders::checkpoint::{self, CHECKPOINT_FILE};
 use shellcrack::runner::{Checkpointing, HeadlessOptions, RunOutcome, run_headless, run_headless_from};
 use shellcrack::scene::{build_scene, parse_scene};
 use std::path::{Path, PathBuf};

@@ -5,10 +5,13 @@
 //! shipped lessons read and step through.
 
 use bevy::app::App;
-use shellcrack::app::command::{CameraPreset, RatioRuns, Requests, ViewerCommand as C, ViewerScene, load};
+use shellcrack::app::command::{RatioRuns, Requests};
 use shellcrack::app::lesson::{LessonState, lesson_files, read_lesson};
+use shellcrack::app::message::{CameraPreset, ViewerCommand as C};
 use shellcrack::app::options::{ColourBy, RangeMode};
+use shellcrack::app::scene::{ViewerScene, load};
 use shellcrack::app::{CameraState, Simulation, ViewOptions, headless_viewer};
+use shellcrack::dem::CrackSpeed;
 use std::path::Path;
 
 fn root() -> &'static Path {
@@ -76,13 +79,26 @@ fn crack_commands() {
     let mut app = viewer();
     to_crack_start(&mut app);
     let c_r = app.world().resource::<ViewerScene>().c_r().unwrap();
-    send(&mut app, C::SetCrackSpeed(0.6));
+    send(&mut app, C::SetCrackSpeed(CrackSpeed::Fraction(0.6)));
     let v = sim(&app).world.crack.as_ref().unwrap().speed;
     assert!((v - 0.6 * c_r).abs() < 1e-9 * c_r, "{v} vs {}", 0.6 * c_r);
-    send(&mut app, C::SetCrackSpeed(1.7));
+    // The one bound, the scene validator's: a front runs at most at c_R.
+    send(&mut app, C::SetCrackSpeed(CrackSpeed::Fraction(1.7)));
     let v = sim(&app).world.crack.as_ref().unwrap().speed;
-    assert!((v - 0.99 * c_r).abs() < 1e-9 * c_r, "capped below c_R: {v}");
-    send(&mut app, C::SetCrackSpeed(0.6));
+    assert!(
+        (v - CrackSpeed::MAX_FRACTION * c_r).abs() < 1e-9 * c_r,
+        "capped at c_R: {v}"
+    );
+    send(&mut app, C::SetCrackSpeed(CrackSpeed::MetresPerSecond(2.0 * c_r)));
+    let v = sim(&app).world.crack.as_ref().unwrap().speed;
+    assert!((v - c_r).abs() < 1e-9 * c_r, "a speed in m/s too: {v}");
+    send(&mut app, C::SetCrackSpeed(CrackSpeed::Fraction(-0.5)));
+    assert_eq!(
+        sim(&app).world.crack.as_ref().unwrap().speed,
+        v,
+        "a negative speed is ignored"
+    );
+    send(&mut app, C::SetCrackSpeed(CrackSpeed::Fraction(0.6)));
     let start = sim(&app).world.step;
     // Pause a quarter of the way along the path.
     send(&mut app, C::PauseAtFront(Some(0.25)));
@@ -113,7 +129,7 @@ fn crack_commands() {
 fn a_finished_crack_run_adds_its_point_to_the_ratio_plot() {
     let mut app = viewer();
     to_crack_start(&mut app);
-    send(&mut app, C::SetCrackSpeed(0.6));
+    send(&mut app, C::SetCrackSpeed(CrackSpeed::Fraction(0.6)));
     send(&mut app, C::StartCrack);
     for _ in 0..60 {
         app.update();
@@ -127,6 +143,9 @@ fn a_finished_crack_run_adds_its_point_to_the_ratio_plot() {
     runs.wait();
     assert_eq!(runs.points.len(), 1, "one run, one point");
     let (speed, f) = &runs.points[0];
+    let CrackSpeed::Fraction(speed) = *speed else {
+        panic!("the scene knows c_R: {speed:?}")
+    };
     assert!((speed - 0.6).abs() < 1e-12);
     assert!(f.ratio > 0.0 && f.ratio < 1.0, "G_ID/G_I0 = {}", f.ratio);
 }
@@ -332,7 +351,14 @@ fn the_fast_crack_lesson_ends_with_the_slow_run_above_the_fast_one_on_the_ratio_
     assert_eq!(app.world().resource::<LessonState>().current, 5);
     let mut runs = app.world_mut().resource_mut::<RatioRuns>();
     runs.wait();
-    let mut points: Vec<(f64, f64)> = runs.points.iter().map(|(v, f)| (*v, f.ratio)).collect();
+    let mut points: Vec<(f64, f64)> = runs
+        .points
+        .iter()
+        .map(|(v, f)| match v {
+            CrackSpeed::Fraction(v) => (*v, f.ratio),
+            CrackSpeed::MetresPerSecond(_) => panic!("the scene knows c_R: {v:?}"),
+        })
+        .collect();
     points.sort_by(|a, b| a.0.total_cmp(&b.0));
     assert_eq!(points.len(), 2, "{points:?} ({} too short)", runs.too_short);
     assert!(

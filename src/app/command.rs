@@ -6,203 +6,19 @@
 //! the renderer can carry out ([`Requests`]) and the crack runs' ratios ([`RatioRuns`]).
 
 use super::lesson::LessonState;
+use super::message::{CameraPreset, ViewerCommand};
 use super::options::{ColourBy, RangeMode, ViewOptions, auto_amplification, colour_field};
+use super::scene::{ViewerScene, load, new_simulation};
 use super::sim::Simulation;
+use crate::dem::CrackSpeed;
 use crate::fracture::Fracture;
-use crate::scene::{Built, build_scene, load_scene, parse_scene};
+use crate::scene::Built;
 use bevy::prelude::*;
-use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex};
-
-/// The built-in scene.
-pub const DEFAULT_SCENE: &str = include_str!("../../scenes/crack_demo.ron");
 
 /// Scene metres → view units (millimetres), so that f32 and the camera's near plane are
 /// comfortable at the scale of these specimens.
 pub const VIEW_SCALE: f32 = 1000.0;
-
-/// A camera view to go to.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum CameraPreset {
-    /// the scene's own view: across the crack path when there is one
-    Home,
-    /// looking along +y
-    Front,
-    /// looking along −x
-    Side,
-    /// looking down −z
-    Top,
-}
-
-/// Everything a key, a button or a lesson step can ask of the viewer.
-#[derive(Message, Clone, Debug, PartialEq)]
-pub enum ViewerCommand {
-    /// run or pause
-    TogglePause,
-    /// run
-    Run,
-    /// pause
-    Pause,
-    /// one DEM step (pauses)
-    Step,
-    /// back to the start of the scene
-    Reset,
-    /// release the crack that waits at its start
-    StartCrack,
-    /// back to the state at the crack start, the crack waiting again
-    ResetToCrack,
-    /// the crack speed: v/c_R when the scene knows c_R, else m/s
-    SetCrackSpeed(f64),
-    /// pause once the fronts have run this share of the crack path (None: do not)
-    PauseAtFront(Option<f64>),
-    /// DEM steps per fixed tick
-    SetStepsPerTick(u64),
-    /// show or hide the elements
-    ToggleElements,
-    /// show or hide the beams
-    ToggleBeams,
-    /// show the beams (true) or hide them
-    ShowBeams(bool),
-    /// what the colour shows
-    SetColour(ColourBy),
-    /// the next colour quantity
-    NextColour,
-    /// hold the colour range of the state now
-    HoldRange,
-    /// a colour range that follows each frame
-    FrameRange,
-    /// a fixed colour range [lo, hi] in SI units
-    SetRange(f64, f64),
-    /// the displacement amplification (stops choosing it from the crack start)
-    SetAmplification(f32),
-    /// the energy plot's line to stand out (None: all alike)
-    FocusEnergy(Option<String>),
-    /// a camera view
-    Camera(CameraPreset),
-    /// the help window
-    ToggleHelp,
-    /// save a screenshot of the window
-    Screenshot,
-    /// start a movie (a PNG frame every so many steps), or stop the one recording
-    ToggleMovie,
-    /// start or stop recording the energies (stopping saves them)
-    ToggleRecord,
-    /// fracture analysis of the crack run so far (G_I0 by quasi-static growth, the ratio)
-    AnalyseRun,
-    /// open a scene (None: the built-in one)
-    LoadScene(Option<PathBuf>),
-    /// the lesson's next step
-    LessonNext,
-    /// the lesson's previous step (its state restored)
-    LessonBack,
-}
-
-/// The scene being shown and how to rebuild it.
-#[derive(Resource)]
-pub struct ViewerScene {
-    /// the scene as built (its world at the start)
-    pub built: Built,
-    /// what the panel calls it
-    pub label: String,
-    /// the scene files the panel offers
-    pub available: Vec<PathBuf>,
-    /// `--set` overrides given on the command line
-    pub overrides: Vec<String>,
-    /// the last error loading a scene
-    pub error: Option<String>,
-    /// hold the crack until the user starts it
-    pub hold_crack: bool,
-    /// DEM steps per fixed tick chosen on the command line
-    pub steps_per_tick: Option<u64>,
-    /// increases with each scene loaded, so that the renderer rebuilds what it draws
-    pub generation: u64,
-    /// energies recorded from this row on (Record on)
-    pub recording_from: Option<usize>,
-    /// where the last recording or screenshot went, or why it could not be written
-    pub last_saved: Option<String>,
-    /// the folder that gets `recordings/` and `screenshots/` (the working folder)
-    pub save_dir: PathBuf,
-}
-
-impl ViewerScene {
-    /// The scene `built`, called `label`.
-    pub fn new(
-        built: Built,
-        label: String,
-        overrides: Vec<String>,
-        hold_crack: bool,
-        steps_per_tick: Option<u64>,
-    ) -> Self {
-        Self {
-            built,
-            label,
-            available: scene_files(Path::new("scenes")),
-            overrides,
-            error: None,
-            hold_crack,
-            steps_per_tick,
-            generation: 0,
-            recording_from: None,
-            last_saved: None,
-            save_dir: PathBuf::from("."),
-        }
-    }
-
-    /// A new folder's path for what the viewer saves of this scene:
-    /// `<save_dir>/<kind>/<scene>-<seconds since 1970>`.
-    pub fn output_dir(&self, kind: &str) -> PathBuf {
-        let stamp = std::time::SystemTime::now()
-            .duration_since(std::time::UNIX_EPOCH)
-            .map_or(0, |d| d.as_secs());
-        let name = if self.built.name.is_empty() {
-            "scene"
-        } else {
-            &self.built.name
-        };
-        self.save_dir.join(kind).join(format!("{name}-{stamp}"))
-    }
-
-    /// The crack speed unit: c_R when the scene knows it [m/s].
-    pub fn c_r(&self) -> Option<f64> {
-        self.built.fracture.as_ref().and_then(|f| f.c_r)
-    }
-}
-
-/// Loads and builds `scene` (None: the built-in one) with `overrides`; returns it and its label.
-pub fn load(scene: Option<&Path>, overrides: &[String]) -> crate::error::Result<(Built, String)> {
-    let loaded = match scene {
-        Some(p) => load_scene(p, overrides)?,
-        None => parse_scene(DEFAULT_SCENE, Path::new("built-in:crack_demo.ron"), overrides)?,
-    };
-    let built = build_scene(&loaded)?;
-    let label = scene.map_or_else(|| "built-in: crack_demo".to_string(), |p| p.display().to_string());
-    Ok((built, label))
-}
-
-/// The `.ron` scene files in `dir`, sorted.
-pub fn scene_files(dir: &Path) -> Vec<PathBuf> {
-    let mut v: Vec<PathBuf> = std::fs::read_dir(dir)
-        .map(|d| {
-            d.filter_map(|e| e.ok().map(|e| e.path()))
-                .filter(|p| p.extension().is_some_and(|e| e == "ron"))
-                .collect()
-        })
-        .unwrap_or_default();
-    v.sort();
-    v
-}
-
-/// A fresh simulation of `built`: running, the crack held for the user when `hold_crack`, and
-/// about 12 ms of DEM per tick at ~15 million beam-steps/s unless `steps_per_tick` says.
-pub fn new_simulation(built: &Built, hold_crack: bool, steps_per_tick: Option<u64>) -> Simulation {
-    let mut sim = Simulation::new(built.world.clone(), built.record_every, Some(built.program.clone()));
-    sim.open_ended = true;
-    sim.program.hold_before_crack = hold_crack;
-    sim.playback.steps_per_tick =
-        steps_per_tick.unwrap_or((180_000 / built.world.beams.len().max(1) as u64).clamp(1, 1000));
-    sim.playback.paused = false;
-    sim
-}
 
 /// The orbit camera, in view units: it looks at `target` from `distance` along the direction
 /// of azimuth `yaw` and elevation `pitch` [rad], z up.
@@ -309,8 +125,8 @@ pub struct Requests {
 /// The G_ID/G_I0 points of the crack runs done in the viewer, and the analyses running.
 #[derive(Resource, Default)]
 pub struct RatioRuns {
-    /// each run analysed: v/c_R (or m/s when c_R is unknown) and its fracture result
-    pub points: Vec<(f64, Fracture)>,
+    /// each run analysed: its speed and its fracture result
+    pub points: Vec<(CrackSpeed, Fracture)>,
     /// analyses running on worker threads: the run's speed, (equilibria done, in all), the worker
     pub running: Vec<Analysis>,
     /// runs whose crack grew too little for a result
@@ -323,8 +139,8 @@ pub struct RatioRuns {
 
 /// A fracture analysis on a worker thread.
 pub struct Analysis {
-    /// the run's speed (v/c_R, or m/s)
-    pub speed: f64,
+    /// the run's speed (a fraction of c_R when the scene knows c_R)
+    pub speed: CrackSpeed,
     /// (equilibria done, in all)
     pub progress: Arc<Mutex<(usize, usize)>>,
     /// the worker
@@ -340,7 +156,7 @@ impl RatioRuns {
         else {
             return false;
         };
-        let speed = scene.c_r().map_or(crack.speed, |c| crack.speed / c);
+        let speed = CrackSpeed::of(crack.speed, scene.c_r());
         let settings = f.analysis_settings(f.static_increments.max(1));
         let (start, end, rows) = ((**start).clone(), sim.world.clone(), sim.rows.clone());
         let progress = Arc::new(Mutex::new((0, 0)));
@@ -488,10 +304,10 @@ pub fn apply(c: &ViewerCommand, t: &mut Targets) {
         C::SetCrackSpeed(v) => {
             let c_r = t.scene.c_r();
             if let Some(crack) = sim.world.crack.as_mut()
-                && v.is_finite()
-                && *v > 0.0
+                && let Some(v) = v.within_bound(c_r)
+                && let Ok(speed) = v.resolve(c_r)
             {
-                crack.speed = c_r.map_or(*v, |c| v.min(0.99) * c);
+                crack.speed = speed;
             }
         }
         C::PauseAtFront(share) => {

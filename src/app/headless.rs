@@ -4,8 +4,9 @@
 //! and lesson step without a renderer. Batch runs do not go through it
 //! ([`crate::runner::batch`]).
 
-use super::command::{CameraState, CommandPlugin, ViewerScene, new_simulation};
+use super::command::{CameraState, CommandPlugin};
 use super::lesson::LessonState;
+use super::scene::{ViewerScene, new_simulation};
 use super::sim::{SimPlugin, Simulation};
 use crate::scene::Built;
 use bevy::prelude::*;

@@ -18,9 +18,10 @@
 //! )
 //! ```
 
-use super::command::ViewerCommand;
+use super::message::ViewerCommand;
 use super::options::{ColourBy, ViewOptions};
 use super::sim::Simulation;
+use crate::dem::CrackSpeed;
 use crate::error::{Error, Result};
 use bevy::prelude::Resource;
 use std::path::{Path, PathBuf};
@@ -110,11 +111,15 @@ impl LessonAction {
         match self {
             LessonAction::Load => vec![C::Run],
             LessonAction::StartCrack { speed, pause_at } => {
-                vec![C::SetCrackSpeed(*speed), C::PauseAtFront(*pause_at), C::StartCrack]
+                vec![
+                    C::SetCrackSpeed(CrackSpeed::Fraction(*speed)),
+                    C::PauseAtFront(*pause_at),
+                    C::StartCrack,
+                ]
             }
             LessonAction::Rerun { speed, pause_at } => vec![
                 C::ResetToCrack,
-                C::SetCrackSpeed(*speed),
+                C::SetCrackSpeed(CrackSpeed::Fraction(*speed)),
                 C::PauseAtFront(*pause_at),
                 C::StartCrack,
             ],
@@ -129,13 +134,12 @@ impl LessonAction {
 
     /// Why the action cannot be taken as written, if it cannot.
     fn check(&self) -> std::result::Result<(), String> {
-        let speed_ok = |v: f64| v > 0.0 && v < 1.0;
         let share_ok = |p: Option<f64>| p.is_none_or(|p| p > 0.0 && p <= 1.0);
         match self {
             LessonAction::StartCrack { speed, pause_at } | LessonAction::Rerun { speed, pause_at } => {
-                if !speed_ok(*speed) {
-                    return Err(format!("speed {speed}: expected v/c_R between 0 and 1"));
-                }
+                CrackSpeed::Fraction(*speed)
+                    .check()
+                    .map_err(|m| format!("speed {speed}: {m}"))?;
                 if !share_ok(*pause_at) {
                     return Err(format!("pause_at {pause_at:?}: expected a share of the path in (0, 1]"));
                 }
@@ -184,7 +188,7 @@ pub fn read_lesson(path: &Path) -> Result<(Lesson, PathBuf)> {
 
 /// The `.ron` lessons in `dir`, sorted.
 pub fn lesson_files(dir: &Path) -> Vec<PathBuf> {
-    super::command::scene_files(dir)
+    super::scene::scene_files(dir)
 }
 
 /// An open lesson: its steps, the one shown, and the states each step was entered from.
@@ -306,7 +310,7 @@ mod tests {
             cmds,
             vec![
                 ViewerCommand::Run,
-                ViewerCommand::SetCrackSpeed(0.1),
+                ViewerCommand::SetCrackSpeed(CrackSpeed::Fraction(0.1)),
                 ViewerCommand::PauseAtFront(Some(0.5)),
                 ViewerCommand::StartCrack,
                 ViewerCommand::FocusEnergy(Some("kinetic".into())),

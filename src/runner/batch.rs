@@ -1,63 +1,18 @@
 //! Batch runs (`run`, `sweep`, `report`, `bench --static`): a [`Runner`] stepped in chunks
-//! to the scene's end with its recorders — the VTK series, the streamed energies, the
-//! checkpoints and the progress bar — then the fracture analysis and the summary. No bevy.
+//! to the scene's end with its recorders (`super::recorders`), then the fracture analysis and
+//! the summary. No bevy.
 
-use super::checkpoint::SavedState;
-use super::{Recorder, Runner, VtkRecorder, When};
+use super::options::HeadlessOptions;
+use super::recorders::Recorders;
+use super::recorders::checkpoint::CHECKPOINT_FILE;
+use super::recorders::progress::progress_bar;
+use super::run::{Runner, SavedState, When};
 use crate::dem::Status;
 use crate::fracture::{Fracture, analyse, write_fracture};
 use crate::output::{Summary, write_energies, write_platens, write_summary};
 use crate::scene::Built;
-use crate::scene::schema::CheckpointEvery;
 use std::path::Path;
 use std::sync::atomic::{AtomicBool, Ordering};
-
-/// How to run.
-#[derive(Clone, Debug, Default)]
-pub struct HeadlessOptions {
-    /// draw a progress bar on the terminal
-    pub progress: bool,
-    /// where to write the VTK series a scene asks for (`record.vtk_every`); none: not written
-    pub vtk_dir: Option<std::path::PathBuf>,
-    /// leave out the quasi-static growth that gives G_I0 (the fracture result then has G_ID
-    /// only), for runs whose G_I0 is computed once for several (`fracture::analyse_shared`)
-    pub skip_quasi_static: bool,
-    /// write `energies.csv` (and `platens.csv`) here as the rows are recorded
-    pub stream_dir: Option<std::path::PathBuf>,
-    /// write checkpoints (as the scene's `record.checkpoint` says, and when interrupted)
-    pub checkpoint: Option<Checkpointing>,
-    /// stop once this step is reached, as if interrupted (a checkpoint is written there)
-    pub stop_at_step: Option<u64>,
-}
-
-/// Where and of what a run writes its checkpoints.
-#[derive(Clone, Debug, Default)]
-pub struct Checkpointing {
-    /// the output folder (gets `checkpoint.bin`)
-    pub dir: std::path::PathBuf,
-    /// the scene file, absolute (for the header: relative paths in the scene are relative to
-    /// it, wherever a resumed run is started from)
-    pub scene_file: String,
-    /// the resolved scene, RON (for the header)
-    pub scene: String,
-}
-
-impl Checkpointing {
-    /// Checkpoints into `dir` of the scene `loaded` (overrides applied), read from
-    /// `scene_file`.
-    pub fn of(dir: &Path, scene_file: &Path, loaded: &crate::scene::LoadedScene) -> crate::error::Result<Self> {
-        let scene = ron::ser::to_string_pretty(&loaded.scene, ron::ser::PrettyConfig::default())
-            .map_err(|e| crate::Error::Other(format!("cannot write the resolved scene: {e}")))?;
-        Ok(Self {
-            dir: dir.to_path_buf(),
-            scene_file: std::path::absolute(scene_file)
-                .unwrap_or_else(|_| scene_file.to_path_buf())
-                .display()
-                .to_string(),
-            scene,
-        })
-    }
-}
 
 /// Set by [`interrupt`]: runs stop at the end of their current chunk.
 static INTERRUPTED: AtomicBool = AtomicBool::new(false);
@@ -109,7 +64,7 @@ pub fn run_headless(built: Built, opts: &HeadlessOptions) -> RunOutcome {
 }
 
 /// Runs a built scene to its end, from the state of a checkpoint of the same scene when
-/// `resume` has one (see [`super::checkpoint`]).
+/// `resume` has one (see `super::recorders::checkpoint`).
 pub fn run_headless_from(built: Built, resume: Option<SavedState>, opts: &HeadlessOptions) -> RunOutcome {
     let beams = built.world.beams.len().max(1) as u64;
     let total = built.steps;
@@ -118,88 +73,19 @@ pub fn run_headless_from(built: Built, resume: Option<SavedState>, opts: &Headle
     if let Some(state) = resume {
         sim.restore(state);
     }
-    // The recorders.
-    let mut vtk = match (built.vtk_every, &opts.vtk_dir) {
-        (Some(every), Some(dir)) if resumed => Some(VtkRecorder::resume(dir.clone(), every, sim.world.step)),
-        (Some(every), Some(dir)) => {
-            let mut v = VtkRecorder::new(dir.clone(), every, sim.world.step);
-            v.frame(&sim.world);
-            Some(v)
-        }
-        _ => None,
-    };
-    let mut stream = opts
-        .stream_dir
-        .as_ref()
-        .map(|dir| StreamRecorder::create(dir, sim.world.platens.len()));
-    let mut checkpoints = opts
-        .checkpoint
-        .as_ref()
-        .map(|c| Checkpointer::new(c.clone(), built.checkpoint, sim.world.step));
-    let mut progress = ProgressRecorder::new(opts.progress, total);
-    // About 2 million beam-steps per chunk keeps the progress bar lively at little overhead.
-    let per_chunk = (2_000_000 / beams).clamp(1, 100_000);
-    let mut stopped = false;
-    loop {
-        let mut recorders: Vec<&mut dyn Recorder> = vec![&mut progress];
-        if let Some(v) = vtk.as_mut() {
-            recorders.push(v);
-        }
-        if let Some(s) = stream.as_mut() {
-            recorders.push(s);
-        }
-        if let Some(c) = checkpoints.as_mut() {
-            recorders.push(c);
-        }
-        // A chunk ends where the stop is due, so that it falls on its step.
-        let step = sim.world.step;
-        let chunk = opts
-            .stop_at_step
-            .map_or(per_chunk, |s| per_chunk.min(s.saturating_sub(step).max(1)));
-        sim.advance_recording(chunk, &mut recorders);
-        for r in recorders.iter_mut() {
-            r.see(&sim, When::Chunk);
-        }
-        if sim.finished() {
-            break;
-        }
-        if interrupted() || opts.stop_at_step.is_some_and(|s| sim.world.step >= s) {
-            for r in recorders.iter_mut() {
-                r.see(&sim, When::Stop);
-            }
-            stopped = true;
-            break;
-        }
-    }
-    progress.finish();
+    let mut recorders = Recorders::of(&sim, total, built.vtk_every, built.checkpoint, opts, resumed);
+    let stopped = step_to_end(&mut sim, &mut recorders, beams, opts);
+    recorders.progress.finish();
     let mut summary = summarise(&built.name, &sim);
     if stopped {
         summary.status = "interrupted".into();
-        let resume = match checkpoints
-            .as_ref()
-            .and_then(|c| Some((c.target.dir.display(), c.written?)))
-        {
-            Some((dir, s)) if s == sim.world.step => format!("; `shellcrack run --resume {dir}` continues from it"),
-            Some((dir, s)) => format!("; `shellcrack run --resume {dir}` continues from step {s}, its last checkpoint"),
-            None => String::new(),
-        };
-        summary.message = Some(format!(
-            "interrupted at step {} (t = {:.4e} s) of {total}; the results are those up to it{resume}",
-            sim.world.step, sim.world.time
-        ));
+        summary.message = Some(interrupted_message(&sim, total, &recorders));
     } else if let Some(c) = &opts.checkpoint {
         // A run that ended (completed, or blown up: it would blow up again) needs none.
-        let _ = std::fs::remove_file(c.dir.join(super::checkpoint::CHECKPOINT_FILE));
+        let _ = std::fs::remove_file(c.dir.join(CHECKPOINT_FILE));
     }
     summary.warnings = built.warnings.clone();
-    if let Some(e) = checkpoints.and_then(|c| c.error) {
-        summary.warnings.push(format!("a checkpoint could not be written: {e}"));
-    }
-    if let Some(e) = stream.and_then(|s| s.error) {
-        summary.warnings.push(format!(
-            "energies.csv could not be written as the run went ({e}); it is written at the end"
-        ));
-    }
+    summary.warnings.extend(recorder_warnings(&recorders));
     summary
         .warnings
         .extend(summary.stages.iter().filter(|l| l.contains("NOT converged")).map(|l| {
@@ -231,139 +117,69 @@ pub fn run_headless_from(built: Built, resume: Option<SavedState>, opts: &Headle
         sim,
         summary,
         fracture,
-        vtk_error: vtk.and_then(|v| v.error),
+        vtk_error: recorders.vtk.and_then(|v| v.error),
     }
 }
 
-/// Writes `energies.csv` (and `platens.csv`) row by row as they are recorded.
-struct StreamRecorder {
-    stream: Option<crate::output::RowStream>,
-    error: Option<String>,
-}
-
-impl StreamRecorder {
-    fn create(dir: &Path, platens: usize) -> Self {
-        match crate::output::RowStream::create(dir, platens) {
-            Ok(s) => Self {
-                stream: Some(s),
-                error: None,
-            },
-            Err(e) => Self {
-                stream: None,
-                error: Some(e.to_string()),
-            },
+/// Steps `sim` in chunks of about 2 million beam-steps (`beams` of them per step) to its end,
+/// showing the state to the recorders; returns whether it was stopped before (interrupted, or
+/// at `opts.stop_at_step`).
+fn step_to_end(sim: &mut Runner, recorders: &mut Recorders, beams: u64, opts: &HeadlessOptions) -> bool {
+    // About 2 million beam-steps per chunk keeps the progress bar lively at little overhead.
+    let per_chunk = (2_000_000 / beams).clamp(1, 100_000);
+    loop {
+        let mut list = recorders.list();
+        // A chunk ends where the stop is due, so that it falls on its step.
+        let step = sim.world.step;
+        let chunk = opts
+            .stop_at_step
+            .map_or(per_chunk, |s| per_chunk.min(s.saturating_sub(step).max(1)));
+        sim.advance_recording(chunk, &mut list);
+        for r in list.iter_mut() {
+            r.see(sim, When::Chunk);
         }
-    }
-}
-
-impl Recorder for StreamRecorder {
-    fn see(&mut self, r: &Runner, when: When) {
-        if when == When::Step {
-            return;
+        if sim.finished() {
+            return false;
         }
-        if let Some(s) = &mut self.stream
-            && let Err(e) = s.append(&r.rows)
-        {
-            self.error = Some(e.to_string());
-            self.stream = None;
+        if interrupted() || opts.stop_at_step.is_some_and(|s| sim.world.step >= s) {
+            for r in list.iter_mut() {
+                r.see(sim, When::Stop);
+            }
+            return true;
         }
     }
 }
 
-/// Writes the checkpoint every so many steps or minutes after the last one, and when the run
-/// is stopped; only between two steps of a dynamic stage (see `Program::at_step_boundary`).
-struct Checkpointer {
-    target: Checkpointing,
-    every: CheckpointEvery,
-    last_step: u64,
-    last_time: std::time::Instant,
-    /// the step of the last checkpoint written
-    written: Option<u64>,
-    error: Option<String>,
-}
-
-impl Checkpointer {
-    fn new(target: Checkpointing, every: CheckpointEvery, step: u64) -> Self {
-        Self {
-            target,
-            every,
-            last_step: step,
-            last_time: std::time::Instant::now(),
-            written: None,
-            error: None,
-        }
-    }
-
-    fn due(&self, step: u64) -> bool {
-        match self.every {
-            CheckpointEvery::Steps(n) => step >= self.last_step + n,
-            CheckpointEvery::Minutes(m) => self.last_time.elapsed().as_secs_f64() >= 60.0 * m,
-            CheckpointEvery::Never => false,
-        }
-    }
-}
-
-impl Recorder for Checkpointer {
-    fn next_step(&self) -> Option<u64> {
-        match self.every {
-            CheckpointEvery::Steps(n) => Some(self.last_step + n),
-            _ => None,
-        }
-    }
-
-    fn see(&mut self, r: &Runner, when: When) {
-        let step = r.world.step;
-        if !(r.program.at_step_boundary() && (when == When::Stop || self.due(step))) || self.written == Some(step) {
-            return;
-        }
-        let c = &self.target;
-        match super::checkpoint::write(&c.dir, &c.scene_file, &c.scene, r) {
-            Ok(()) => self.written = Some(step),
-            Err(e) => self.error = Some(e.to_string()),
-        }
-        self.last_step = step;
-        self.last_time = std::time::Instant::now();
-    }
-}
-
-/// A progress bar of `len` with `template`, drawn only when `shown`.
-fn progress_bar(shown: bool, len: u64, template: &str) -> indicatif::ProgressBar {
-    let bar = if shown {
-        indicatif::ProgressBar::new(len)
-    } else {
-        indicatif::ProgressBar::hidden()
+/// What the summary says of a run stopped at its present step of `total`: where, and how to
+/// go on from its last checkpoint.
+fn interrupted_message(sim: &Runner, total: u64, recorders: &Recorders) -> String {
+    let resume = match recorders
+        .checkpoints
+        .as_ref()
+        .and_then(|c| Some((c.target.dir.display(), c.written?)))
+    {
+        Some((dir, s)) if s == sim.world.step => format!("; `shellcrack run --resume {dir}` continues from it"),
+        Some((dir, s)) => format!("; `shellcrack run --resume {dir}` continues from step {s}, its last checkpoint"),
+        None => String::new(),
     };
-    bar.set_style(indicatif::ProgressStyle::with_template(template).expect("valid template"));
-    bar
+    format!(
+        "interrupted at step {} (t = {:.4e} s) of {total}; the results are those up to it{resume}",
+        sim.world.step, sim.world.time
+    )
 }
 
-/// The progress bar on the terminal (hidden when not asked for).
-struct ProgressRecorder {
-    bar: indicatif::ProgressBar,
-}
-
-impl ProgressRecorder {
-    fn new(shown: bool, total: u64) -> Self {
-        Self {
-            bar: progress_bar(
-                shown,
-                total,
-                "{spinner} [{elapsed_precise}] {bar:40} {pos}/{len} steps ({per_sec}, eta {eta})",
-            ),
-        }
+/// The recorders' failures to write, as the summary's warnings.
+fn recorder_warnings(recorders: &Recorders) -> Vec<String> {
+    let mut out = Vec::new();
+    if let Some(e) = recorders.checkpoints.as_ref().and_then(|c| c.error.as_ref()) {
+        out.push(format!("a checkpoint could not be written: {e}"));
     }
-
-    fn finish(&self) {
-        self.bar.finish_and_clear();
+    if let Some(e) = recorders.stream.as_ref().and_then(|s| s.error.as_ref()) {
+        out.push(format!(
+            "energies.csv could not be written as the run went ({e}); it is written at the end"
+        ));
     }
-}
-
-impl Recorder for ProgressRecorder {
-    fn see(&mut self, r: &Runner, when: When) {
-        if when == When::Chunk {
-            self.bar.set_position(r.world.step);
-        }
-    }
+    out
 }
 
 /// The summary of a simulation's state.

@@ -133,7 +133,7 @@ pub fn toggle_movie(
     mut requests: ResMut<Requests>,
     movie: Option<ResMut<Movie>>,
     every: Res<MovieEvery>,
-    scene: Res<crate::app::command::ViewerScene>,
+    scene: Res<crate::app::scene::ViewerScene>,
 ) {
     if !std::mem::take(&mut requests.movie) {
         return;
@@ -150,7 +150,7 @@ pub fn toggle_movie(
 pub fn take_requested(
     mut commands: Commands,
     mut requests: ResMut<Requests>,
-    mut scene: ResMut<crate::app::command::ViewerScene>,
+    mut scene: ResMut<crate::app::scene::ViewerScene>,
 ) {
     if !std::mem::take(&mut requests.screenshot) {
         return;

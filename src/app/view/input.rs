@@ -1,7 +1,7 @@
 //! Keys → [`ViewerCommand`]s (the panel's buttons send the same ones). The help window lists
 //! [`KEYS`].
 
-use crate::app::command::{CameraPreset, ViewerCommand};
+use crate::app::message::{CameraPreset, ViewerCommand};
 use bevy::prelude::*;
 use bevy_egui::input::EguiWantsInput;
 

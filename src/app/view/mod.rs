@@ -15,14 +15,15 @@ mod panel;
 mod sync;
 mod timing;
 
-use super::command::{CameraState, CommandPlugin, ViewerScene, load};
+use super::command::{CameraState, CommandPlugin};
 use super::lesson::{LessonState, read_lesson};
 use super::options::ViewOptions;
 use super::render::ViewMaterialsPlugin;
+use super::scene::{ViewerScene, load, new_simulation};
 use super::sim::{SimPlugin, SimSystems};
-use crate::correct::CurvePoint;
 use bevy::prelude::*;
 use bevy_egui::{EguiPlugin, EguiPrimaryContextPass};
+use panel::report_curves;
 use std::path::PathBuf;
 
 pub use super::options::view_options;
@@ -52,13 +53,6 @@ pub struct ViewerArgs {
     pub curves: Option<PathBuf>,
 }
 
-/// The ratio curves of `report fracture` for the ratio plot (empty when none was found).
-#[derive(Resource, Default)]
-struct ReportCurves {
-    points: Vec<CurvePoint>,
-    from: Option<String>,
-}
-
 /// A reason the viewer cannot start.
 fn no_display() -> Option<String> {
     #[cfg(target_os = "linux")]
@@ -72,20 +66,6 @@ fn no_display() -> Option<String> {
         }
     }
     None
-}
-
-/// The report curves: from `dir`, or from `assets/fracture_sphere.csv` when it is there.
-fn report_curves(dir: Option<&std::path::Path>) -> crate::error::Result<ReportCurves> {
-    let dir = match dir {
-        Some(d) => d.to_path_buf(),
-        None if std::path::Path::new("assets/fracture_sphere.csv").is_file() => PathBuf::from("assets"),
-        None => return Ok(ReportCurves::default()),
-    };
-    let points = crate::correct::read_curves(&dir)?;
-    Ok(ReportCurves {
-        points,
-        from: Some(dir.display().to_string()),
-    })
 }
 
 /// Runs the main world's schedules on the main thread, one system after another, all but the
@@ -119,7 +99,7 @@ pub fn run_viewer(args: ViewerArgs) -> crate::error::Result<()> {
     let curves = report_curves(args.curves.as_deref())?;
     // A lesson's crack waits for its steps even in screenshot mode.
     let hold_crack = args.screenshot.is_none() || lesson.is_some();
-    let sim = super::command::new_simulation(&built, hold_crack, args.steps_per_tick);
+    let sim = new_simulation(&built, hold_crack, args.steps_per_tick);
     let camera = CameraState::of(&sim.world);
     let state = ViewerScene::new(built, label, overrides, hold_crack, args.steps_per_tick);
     let movie = args.movie.clone().map(|dir| capture::Movie::new(dir, args.movie_every));

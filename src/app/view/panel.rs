@@ -3,19 +3,44 @@
 //! Next, and the help window. Buttons send [`ViewerCommand`]s; only display settings without a
 //! key (the clipping plane, a typed colour range) are edited in place.
 
-use super::ReportCurves;
 use super::capture::{Movie, ScreenshotPlan};
 use super::input::KEYS;
 use super::sync::Shown;
 use super::timing::{FrameStats, SyncTimer};
-use crate::app::command::{RatioRuns, ViewerCommand as C, ViewerScene};
+use crate::app::command::RatioRuns;
 use crate::app::lesson::{ENERGY_LINES, LessonState};
+use crate::app::message::ViewerCommand as C;
 use crate::app::options::{ColourBy, RangeMode, ViewOptions};
+use crate::app::scene::ViewerScene;
 use crate::app::sim::Simulation;
+use crate::correct::CurvePoint;
+use crate::dem::CrackSpeed;
 use crate::output::colormap::{cool_warm, viridis};
 use bevy::ecs::system::SystemParam;
 use bevy::prelude::*;
 use bevy_egui::{EguiContexts, egui};
+use std::path::PathBuf;
+
+/// The ratio curves of `report fracture` for the ratio plot (empty when none was found).
+#[derive(Resource, Default)]
+pub struct ReportCurves {
+    points: Vec<CurvePoint>,
+    from: Option<String>,
+}
+
+/// The report curves: from `dir`, or from `assets/fracture_sphere.csv` when it is there.
+pub fn report_curves(dir: Option<&std::path::Path>) -> crate::error::Result<ReportCurves> {
+    let dir = match dir {
+        Some(d) => d.to_path_buf(),
+        None if std::path::Path::new("assets/fracture_sphere.csv").is_file() => PathBuf::from("assets"),
+        None => return Ok(ReportCurves::default()),
+    };
+    let points = crate::correct::read_curves(&dir)?;
+    Ok(ReportCurves {
+        points,
+        from: Some(dir.display().to_string()),
+    })
+}
 
 /// What the panel reads and the one thing it sends.
 #[derive(SystemParam)]
@@ -374,12 +399,12 @@ fn crack_section(ui: &mut egui::Ui, p: &PanelParams, sent: &mut Vec<C>) {
     });
     let c_r = p.scene.c_r();
     if let Some(cr) = c_r {
-        let mut f = crack.speed / cr;
+        let mut f = CrackSpeed::fraction_of(crack.speed, cr);
         if ui
-            .add(egui::Slider::new(&mut f, 0.01..=0.99).text("crack speed v/c_R"))
+            .add(egui::Slider::new(&mut f, 0.01..=CrackSpeed::MAX_FRACTION).text("crack speed v/c_R"))
             .changed()
         {
-            sent.push(C::SetCrackSpeed(f));
+            sent.push(C::SetCrackSpeed(CrackSpeed::Fraction(f)));
         }
         ui.label(format!("v = {:.0} m/s, c_R = {:.0} m/s", crack.speed, cr));
     } else {
@@ -392,7 +417,7 @@ fn crack_section(ui: &mut egui::Ui, p: &PanelParams, sent: &mut Vec<C>) {
             )
             .changed()
         {
-            sent.push(C::SetCrackSpeed(v));
+            sent.push(C::SetCrackSpeed(CrackSpeed::MetresPerSecond(v)));
         }
     }
     let released = crack.released(&sim.world.beams);
@@ -409,7 +434,7 @@ fn crack_section(ui: &mut egui::Ui, p: &PanelParams, sent: &mut Vec<C>) {
         let (done, all) = *a.progress.lock().expect("not poisoned");
         ui.add(
             egui::ProgressBar::new(if all > 0 { done as f32 / all as f32 } else { 0.0 }).text(format!(
-                "run at {:.2}: G_I0 by quasi-static growth, {done} of {all} equilibria",
+                "run at {}: G_I0 by quasi-static growth, {done} of {all} equilibria",
                 a.speed
             )),
         );
@@ -488,7 +513,14 @@ fn ratio_plot(ui: &mut egui::Ui, p: &PanelParams) {
                 );
                 plot.line(Line::new(name, PlotPoints::from(pts)));
             }
-            let runs: Vec<[f64; 2]> = runs.points.iter().map(|(s, f)| [*s, f.ratio]).collect();
+            let runs: Vec<[f64; 2]> = runs
+                .points
+                .iter()
+                .filter_map(|(s, f)| match s {
+                    CrackSpeed::Fraction(v) => Some([*v, f.ratio]),
+                    CrackSpeed::MetresPerSecond(_) => None,
+                })
+                .collect();
             plot.points(Points::new("runs here", PlotPoints::from(runs)).radius(4.0));
         });
 }

@@ -6,12 +6,13 @@
 //! entity draws all elements, one all beams.
 
 use super::timing::SyncTimer;
-use crate::app::command::{VIEW_SCALE, ViewerScene};
+use crate::app::command::VIEW_SCALE;
 use crate::app::options::{ColourBy, ViewOptions, colour_field, element_value};
 use crate::app::render::{
     BeamLineMaterial, BeamSettings, ElementMaterial, ElementSettings, FrameData, NO_CLIP, beam_lines, element_quads,
     frame_buffer, palette,
 };
+use crate::app::scene::ViewerScene;
 use crate::app::sim::Simulation;
 use crate::dem::{BeamSet, ElementSet};
 use bevy::camera::visibility::NoFrustumCulling;

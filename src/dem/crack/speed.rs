@@ -107,6 +107,15 @@ impl CrackSpeed {
     }
 }
 
+impl std::fmt::Display for CrackSpeed {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            CrackSpeed::Fraction(v) => write!(f, "{v:.2} c_R"),
+            CrackSpeed::MetresPerSecond(v) => write!(f, "{v:.0} m/s"),
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -119,6 +128,7 @@ mod tests {
         assert_eq!(CrackSpeed::of(v, None), CrackSpeed::MetresPerSecond(200.0));
         assert_eq!(CrackSpeed::fraction_of(200.0, 800.0), 0.25);
         assert_eq!(CrackSpeed::MetresPerSecond(120.0).resolve(None), Ok(120.0));
+        assert_eq!(CrackSpeed::Fraction(0.25).to_string(), "0.25 c_R");
     }
 
     #[test]

@@ -2,29 +2,28 @@
 //! (0.1 rad) anywhere, halved while it makes the residual worse (four tries); the state is
 //! put back where no try descends.
 
-use super::problem::{Dofs, dot, project};
-use super::solve::Newton;
+use super::problem::{Dofs, Problem, dot, project};
 use crate::dem::integrator::rotate;
 use crate::dem::world::World;
 
 /// How many times the step is halved at most.
 const TRIES: usize = 4;
 
-/// What the line search found.
-pub(super) enum Trial {
-    /// a step that lowered the residual to this norm [N]; the world and the Newton state's
-    /// residual are there
-    Descended(f64),
-    /// no try lowered it: the world is back where it was
-    Failed,
-}
-
 impl World {
-    /// Takes the step along `d` from the state of `it` (see the module header).
-    pub(super) fn line_search(&mut self, d: &Dofs, it: &mut Newton) -> Trial {
+    /// Takes the step along `d` of problem `p` from a state of residual norm `res` [N] (see
+    /// the module header), counting the force evaluations in `evaluations`. Returns the new
+    /// residual and its norm, or None when no try descended (the world is then back where it
+    /// was).
+    pub(super) fn line_search(
+        &mut self,
+        d: &Dofs,
+        p: &Problem,
+        res: f64,
+        evaluations: &mut usize,
+    ) -> Option<(Dofs, f64)> {
         let du = d.iter().map(|v| v[0].length()).fold(0.0, f64::max);
         let dr = d.iter().map(|v| v[1].length()).fold(0.0, f64::max);
-        let mut step = (0.2 * it.length_scale / du.max(1e-300))
+        let mut step = (0.2 * p.length_scale / du.max(1e-300))
             .min(0.1 / dr.max(1e-300))
             .min(1.0);
         if tracing::enabled!(tracing::Level::DEBUG) {
@@ -44,19 +43,18 @@ impl World {
                 self.elements.orientation[k] = rotate(saved_q[k], v[1], step);
             }
             self.compute_forces();
-            it.counts.evaluations += 1;
-            let mut trial = self.masked_loads(&it.mask);
-            project(&mut trial, &it.rigid);
+            *evaluations += 1;
+            let mut trial = self.masked_loads(&p.mask);
+            project(&mut trial, &p.rigid);
             let new_res = dot(&trial, &trial).sqrt();
-            if new_res < it.res {
-                it.r = trial;
-                return Trial::Descended(new_res);
+            if new_res < res {
+                return Some((trial, new_res));
             }
             step *= 0.5;
         }
         self.elements.position = saved_x;
         self.elements.orientation = saved_q;
         self.compute_forces();
-        Trial::Failed
+        None
     }
 }

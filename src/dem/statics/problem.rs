@@ -13,6 +13,16 @@ use glam::DVec3;
 /// One generalised vector: a translation and a rotation per element.
 pub(super) type Dofs = Vec<[DVec3; 2]>;
 
+/// The problem of one static solve.
+pub(super) struct Problem {
+    /// free components (1) of each element, inert elements held
+    pub mask: Dofs,
+    /// the free rigid modes, orthonormal
+    pub rigid: Vec<Dofs>,
+    /// the mean element radius: the step limit's length [m]
+    pub length_scale: f64,
+}
+
 pub(super) fn dot(a: &Dofs, b: &Dofs) -> f64 {
     a.iter().zip(b).map(|(x, y)| x[0].dot(y[0]) + x[1].dot(y[1])).sum()
 }

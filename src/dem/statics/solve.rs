@@ -5,9 +5,8 @@
 
 use super::assembly::DirectState;
 use super::direct::FactorError;
-use super::line_search::Trial;
 use super::newton_cg;
-use super::problem::{Dofs, dot, free_bits, project};
+use super::problem::{Dofs, Problem, dot, free_bits, project};
 use crate::dem::counters::{DirectStats, SolveCounts};
 use crate::dem::params::StaticSolver;
 use crate::dem::world::World;
@@ -49,29 +48,25 @@ const CG_FORCING: f64 = 1e-4;
 const MAX_SHIFT: f64 = 1e6;
 
 /// The problem of one solve and where its Newton iteration stands.
-pub(super) struct Newton {
-    /// free components (1) of each element, inert elements held
-    pub mask: Dofs,
-    /// the free rigid modes, orthonormal
-    pub rigid: Vec<Dofs>,
-    /// the mean element radius: the step limit's length [m]
-    pub length_scale: f64,
+struct Newton {
+    /// what is solved
+    p: Problem,
     /// the residual on the free components, rigid modes projected out
-    pub r: Dofs,
+    r: Dofs,
     /// its norm [N]
-    pub res: f64,
+    res: f64,
     /// the residual's scale, ‖beam forces‖ [N]
-    pub scale: f64,
+    scale: f64,
     /// the work so far
-    pub counts: SolveCounts,
+    counts: SolveCounts,
     /// Levenberg–Marquardt shift μ: 0 is Newton; raised when a step fails to descend (a
     /// lattice with floppy elements has a nearly singular K), lowered after a success
-    pub mu: f64,
+    mu: f64,
     /// residuals after each Newton step: five steps that together gain less than 1 % mean
     /// stagnation (a non-smooth contact set, a mechanism)
-    pub trail: Vec<f64>,
+    trail: Vec<f64>,
     /// the direct solver's state (None: the matrix-free solver)
-    pub direct: Option<DirectState>,
+    direct: Option<DirectState>,
 }
 
 /// Whether the iteration goes on.
@@ -105,7 +100,7 @@ impl World {
                 break;
             }
         }
-        if tracing::enabled!(tracing::Level::DEBUG) && !it.rigid.is_empty() {
+        if tracing::enabled!(tracing::Level::DEBUG) && !it.p.rigid.is_empty() {
             self.log_unbalanced(&it);
         }
         let released = before - self.elastic_energy() - self.kinetic_total();
@@ -163,9 +158,11 @@ impl World {
             }
         }
         Newton {
-            mask,
-            rigid,
-            length_scale,
+            p: Problem {
+                mask,
+                rigid,
+                length_scale,
+            },
             r,
             res,
             scale,
@@ -188,9 +185,9 @@ impl World {
             Ok(d) => d,
             Err(flow) => return flow,
         };
-        let trial = self.line_search(&d, it);
+        let trial = self.line_search(&d, &it.p, it.res, &mut it.counts.evaluations);
         it.counts.newton_steps += 1;
-        let Trial::Descended(new_res) = trial else {
+        let Some((r, new_res)) = trial else {
             if let Some(st) = it.direct.as_mut() {
                 // A factorisation of an earlier state may just be too far off: make a new
                 // one before shifting.
@@ -205,6 +202,7 @@ impl World {
             it.mu = (10.0 * it.mu).max(1e-2);
             return Flow::Go;
         };
+        it.r = r;
         if let Some(st) = it.direct.as_mut() {
             st.fresh = false;
         }
@@ -238,11 +236,11 @@ impl World {
     fn newton_direction(&mut self, it: &mut Newton, goal: f64, max_evaluations: usize) -> Result<Dofs, Flow> {
         let Some(st) = it.direct.as_mut() else {
             let setup = newton_cg::CgSetup {
-                mask: &it.mask,
-                rigid: &it.rigid,
+                mask: &it.p.mask,
+                rigid: &it.p.rigid,
                 mu: it.mu,
                 goal,
-                length_scale: it.length_scale,
+                length_scale: it.p.length_scale,
                 max_evaluations,
             };
             return Ok(self.cg_direction(&it.r, &setup, &mut it.counts.evaluations));
@@ -285,7 +283,7 @@ impl World {
             m.x,
             m.y,
             m.z,
-            it.rigid.len(),
+            it.p.rigid.len(),
             it.res,
             it.scale
         );

@@ -1,4 +1,4 @@
-//! Checkpoints: the whole state of a batch run (world, programme stage, crack, ledger,
+//! Checkpoints: the recorder that writes them, and the file. The whole state of a batch run (world, programme stage, crack, ledger,
 //! recorded rows) in one binary file, `checkpoint.bin`, written atomically, from which a run
 //! continues and ends bit-identical to one never stopped. The recorders keep their own
 //! positions: the streamed CSV files are written again from the rows, the VTK series reads
@@ -9,13 +9,72 @@
 //! A resumed run builds its scene again from the header and takes everything that moves from
 //! the state; the lattice itself is saved too, and must match the rebuilt one.
 
-use super::Runner;
-use crate::dem::{BalanceTracker, Program, World};
 use crate::error::{Error, Result};
-use crate::output::EnergyRow;
+use crate::runner::options::Checkpointing;
+use crate::runner::run::{Recorder, Runner, SavedState, When};
+use crate::scene::schema::CheckpointEvery;
 use serde::{Deserialize, Serialize};
 use std::io::Write;
 use std::path::Path;
+
+/// Writes the checkpoint every so many steps or minutes after the last one, and when the run
+/// is stopped; only between two steps of a dynamic stage (see `Program::at_step_boundary`).
+pub struct Checkpointer {
+    /// where, and of what scene
+    pub target: Checkpointing,
+    every: CheckpointEvery,
+    last_step: u64,
+    last_time: std::time::Instant,
+    /// the step of the last checkpoint written
+    pub written: Option<u64>,
+    /// the first write error, if any
+    pub error: Option<String>,
+}
+
+impl Checkpointer {
+    /// A checkpointer for `target`, due `every` so often after step `step`.
+    pub fn new(target: Checkpointing, every: CheckpointEvery, step: u64) -> Self {
+        Self {
+            target,
+            every,
+            last_step: step,
+            last_time: std::time::Instant::now(),
+            written: None,
+            error: None,
+        }
+    }
+
+    fn due(&self, step: u64) -> bool {
+        match self.every {
+            CheckpointEvery::Steps(n) => step >= self.last_step + n,
+            CheckpointEvery::Minutes(m) => self.last_time.elapsed().as_secs_f64() >= 60.0 * m,
+            CheckpointEvery::Never => false,
+        }
+    }
+}
+
+impl Recorder for Checkpointer {
+    fn next_step(&self) -> Option<u64> {
+        match self.every {
+            CheckpointEvery::Steps(n) => Some(self.last_step + n),
+            _ => None,
+        }
+    }
+
+    fn see(&mut self, r: &Runner, when: When) {
+        let step = r.world.step;
+        if !(r.program.at_step_boundary() && (when == When::Stop || self.due(step))) || self.written == Some(step) {
+            return;
+        }
+        let c = &self.target;
+        match write(&c.dir, &c.scene_file, &c.scene, r) {
+            Ok(()) => self.written = Some(step),
+            Err(e) => self.error = Some(e.to_string()),
+        }
+        self.last_step = step;
+        self.last_time = std::time::Instant::now();
+    }
+}
 
 /// The checkpoint's file name in a run's output folder.
 pub const CHECKPOINT_FILE: &str = "checkpoint.bin";
@@ -43,32 +102,6 @@ pub struct Header {
     pub time: f64,
 }
 
-/// The state as written (borrowed from the simulation: nothing is copied).
-#[derive(Serialize)]
-struct StateRef<'a> {
-    world: &'a World,
-    program: &'a Program,
-    rows: &'a [EnergyRow],
-    balance: &'a BalanceTracker,
-    step_wall_s: f64,
-}
-
-/// The state as read: everything of a [`Runner`] that its continuation depends on.
-#[derive(Clone, Debug, Deserialize)]
-pub struct SavedState {
-    /// the world (elements, beams and their release factors, crack, platens, flows, the last
-    /// good state kept for a blow-up)
-    pub world: World,
-    /// the programme at its stage (with the state at the crack's start)
-    pub program: Program,
-    /// the rows recorded so far
-    pub rows: Vec<EnergyRow>,
-    /// the balance tracker over those rows
-    pub balance: BalanceTracker,
-    /// wall time spent in DEM steps so far [s]
-    pub step_wall_s: f64,
-}
-
 /// Writes the checkpoint of `sim` to `dir/checkpoint.bin` (through a temporary file and a
 /// rename: a checkpoint on disk is always whole). `scene_file` and `scene`: see [`Header`].
 pub fn write(dir: &Path, scene_file: &str, scene: &str, sim: &Runner) -> Result<()> {
@@ -82,13 +115,7 @@ pub fn write(dir: &Path, scene_file: &str, scene: &str, sim: &Runner) -> Result<
         step: sim.world.step,
         time: sim.world.time,
     };
-    let state = StateRef {
-        world: &sim.world,
-        program: &sim.program,
-        rows: &sim.rows,
-        balance: &sim.balance,
-        step_wall_s: sim.step_wall_s,
-    };
+    let state = sim.saved();
     let serialise = |e: postcard::Error| Error::Other(format!("{}: cannot serialise the state: {e}", tmp.display()));
     let file = std::fs::File::create(&tmp).map_err(Error::write(&tmp))?;
     let mut out = std::io::BufWriter::new(file);
