@@ -9,6 +9,6 @@ fn main() {
         .ok()
         .and_then(|s| s.parse().ok())
         .unwrap_or(60_000);
-    let results = shellcrack::bench::run_bench(n, 200);
-    print!("{}", shellcrack::bench::format_bench(&results));
+    let results = shellcrack::studies::bench::throughput::run_bench(n, 200);
+    print!("{}", shellcrack::studies::bench::throughput::format_bench(&results));
 }

@@ -6,7 +6,7 @@
 //! `platens` (sphere between platens); N elements through the thickness (across the bar);
 //! SAFETY: damped relaxation (the bar: the explicit run) at that time-step safety factor
 //! instead of the static solver.
-use shellcrack::report::elastic::{Method, Support, bar_case, plate_case, sphere_case, sphere_platens_case};
+use shellcrack::studies::report::elastic::{Method, Support, bar_case, plate_case, sphere_case, sphere_platens_case};
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let case = args.first().map_or("clamped", String::as_str);

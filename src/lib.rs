@@ -6,9 +6,6 @@
 //! bevy); [`app`] runs the same runner inside a bevy ECS app, with a window (feature `gui`).
 
 pub mod app;
-pub mod bench;
-pub mod bench_static;
-pub mod correct;
 pub mod dem;
 pub mod error;
 pub mod fracture;
@@ -17,9 +14,8 @@ pub mod material;
 pub mod math;
 pub mod memory;
 pub mod output;
-pub mod report;
 pub mod runner;
 pub mod scene;
-pub mod sweep;
+pub mod studies;
 
 pub use error::Error;

@@ -1,6 +1,7 @@
 //! How much memory a run may use, and what a scene of a given size needs: so that a scene too
 //! large for the machine is refused with the estimate before anything is allocated, rather
-//! than aborting on a failed allocation.
+//! than aborting on a failed allocation; and the process's peak resident memory, which the
+//! benchmarks and the reports measure.
 
 use std::sync::OnceLock;
 
@@ -116,6 +117,21 @@ pub fn check_elements(elements: f64) -> Result<(), OverLimit> {
     )
 }
 
+/// The process's peak resident set size (`VmHWM`) [bytes], where /proc tells it.
+pub fn peak() -> Option<u64> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
+    let kb: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kb * 1024)
+}
+
+/// Resets the process's peak resident set size to its present size (Linux ≥ 4.0: `5` into
+/// `/proc/self/clear_refs`), so that [`peak`] measures what follows; false where it
+/// cannot.
+pub fn reset_peak() -> bool {
+    std::fs::write("/proc/self/clear_refs", "5").is_ok()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -132,5 +148,22 @@ mod tests {
             "{e}"
         );
         assert!(check_elements(1e3).is_ok());
+    }
+
+    #[test]
+    fn the_peak_memory_resets_to_the_present_size() {
+        if !reset_peak() {
+            return; // not Linux: nothing to reset, and the reports say "by then"
+        }
+        let big = vec![1u8; 512 << 20];
+        std::hint::black_box(&big);
+        drop(big);
+        let high = peak().expect("VmHWM where clear_refs works");
+        assert!(reset_peak());
+        let low = peak().unwrap();
+        assert!(
+            low + (256 << 20) < high,
+            "peak {low} B after the reset, {high} B before"
+        );
     }
 }

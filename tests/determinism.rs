@@ -1,7 +1,7 @@
 //! Contract: a run is deterministic and independent of the thread count: the same scene gives
 //! bit-identical state after N steps with 1 and with 2 threads.
 
-use shellcrack::bench::bench_world;
+use shellcrack::studies::bench::throughput::bench_world;
 
 fn run_with(threads: usize) -> shellcrack::dem::World {
     let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();

@@ -114,9 +114,9 @@ fn quick_fracture_report_writes_its_outputs_within_the_bound() {
 /// at that speed with its own growth.
 #[test]
 fn speed_series_matches_separate_runs() {
-    use shellcrack::report::fracture::{CrackRun, Reference, SeriesPlan, speed_series};
     use shellcrack::runner::{HeadlessOptions, run_headless};
     use shellcrack::scene::{build_scene, parse_scene};
+    use shellcrack::studies::report::fracture::{CrackRun, Reference, SeriesPlan, speed_series};
     use std::path::Path;
     let scene = include_str!("../scenes/plate_crack.ron");
     let small: Vec<String> = [

@@ -58,9 +58,9 @@ fn every_shipped_sweep_names_valid_cases() {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/sweeps");
     for e in std::fs::read_dir(dir).unwrap() {
         let p = e.unwrap().path();
-        let spec = shellcrack::sweep::read_sweep(&p).unwrap_or_else(|e| panic!("{e}"));
+        let spec = shellcrack::studies::sweep::read_sweep(&p).unwrap_or_else(|e| panic!("{e}"));
         let scene = p.parent().unwrap().join(&spec.scene);
-        for c in shellcrack::sweep::cases(&spec) {
+        for c in shellcrack::studies::sweep::cases(&spec) {
             load_scene(&scene, &c.overrides).unwrap_or_else(|e| panic!("{}: {}: {e}", p.display(), c.name));
         }
     }

@@ -39,7 +39,7 @@ fn loads(w: &mut World) -> Vec<f64> {
 fn the_tangent_is_the_derivative_of_the_force_field() {
     // A jittered lattice of about 400 elements, deformed by random displacements and
     // rotations, some beams half released, a platen pressing a corner.
-    let mut w = shellcrack::bench::bench_world(400);
+    let mut w = shellcrack::studies::bench::throughput::bench_world(400);
     let n = w.elements.len();
     let mut state = 1u64;
     let mut rnd = move || {
@@ -309,7 +309,7 @@ fn the_tension_test_gives_the_same_moduli_with_either_solver() {
 #[test]
 fn a_body_nothing_holds_is_refused() {
     // A free lattice: no held element, no platen.
-    let mut w = shellcrack::bench::bench_world(64);
+    let mut w = shellcrack::studies::bench::throughput::bench_world(64);
     w.elements.position[0].x += 1e-6;
     let before = w.elements.position.clone();
     let s = w.solve_static(1e-6, 1000);
@@ -318,7 +318,7 @@ fn a_body_nothing_holds_is_refused() {
     assert_eq!(w.elements.position, before, "a refused solve changes nothing");
     // A loose piece beside a held one: the held block's first element fixed, the beams
     // between the halves released.
-    let mut w = shellcrack::bench::bench_world(64);
+    let mut w = shellcrack::studies::bench::throughput::bench_world(64);
     let xs: Vec<f64> = w.elements.position.iter().map(|x| x.x).collect();
     let mid =
         0.5 * (xs.iter().cloned().fold(f64::INFINITY, f64::min) + xs.iter().cloned().fold(f64::NEG_INFINITY, f64::max));

@@ -9,7 +9,7 @@
 
 pub mod reference;
 
-use crate::dem::{Crack, Motion, World};
+use crate::dem::{Crack, CrackSpeed, Motion, World};
 use crate::output::EnergyRow;
 use glam::DVec3;
 use serde::Serialize;
@@ -397,7 +397,7 @@ pub fn combine(
     let u0 = start.elastic_energy();
     let compressive_share = (l1.crack_compressive() - l0.crack_compressive()) / d_run;
     let axial_compressive_share = (l1.crack_axial_compressive() - l0.crack_axial_compressive()) / d_run;
-    let v_over = settings.c_r.map(|c| crack.speed / c);
+    let v_over = settings.c_r.map(|c| CrackSpeed::fraction_of(crack.speed, c));
     Some(Fracture {
         c_r: settings.c_r,
         c_r_variant: settings.c_r_variant.clone(),

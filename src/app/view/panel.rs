@@ -13,9 +13,9 @@ use crate::app::message::ViewerCommand as C;
 use crate::app::options::{ColourBy, RangeMode, ViewOptions};
 use crate::app::scene::ViewerScene;
 use crate::app::sim::Simulation;
-use crate::correct::CurvePoint;
 use crate::dem::CrackSpeed;
 use crate::output::colormap::{cool_warm, viridis};
+use crate::studies::correct::CurvePoint;
 use bevy::ecs::system::SystemParam;
 use bevy::prelude::*;
 use bevy_egui::{EguiContexts, egui};
@@ -35,7 +35,7 @@ pub fn report_curves(dir: Option<&std::path::Path>) -> crate::error::Result<Repo
         None if std::path::Path::new("assets/fracture_sphere.csv").is_file() => PathBuf::from("assets"),
         None => return Ok(ReportCurves::default()),
     };
-    let points = crate::correct::read_curves(&dir)?;
+    let points = crate::studies::correct::read_curves(&dir)?;
     Ok(ReportCurves {
         points,
         from: Some(dir.display().to_string()),
@@ -486,7 +486,7 @@ fn ratio_plot(ui: &mut egui::Ui, p: &PanelParams) {
         crate::dem::CrackPath::Meridian { radius, .. } => Some(c.thickness / radius),
         crate::dem::CrackPath::Plane { .. } => None,
     });
-    let report = rt.and_then(|rt| crate::correct::curve_of(&p.curves.points, rt).ok());
+    let report = rt.and_then(|rt| crate::studies::correct::curve_of(&p.curves.points, rt).ok());
     Plot::new("ratios")
         .height(140.0)
         .legend(Legend::default())

@@ -1,10 +1,5 @@
-//! Reports: `report fracture` (the correction ratio against crack speed, plate and spheres)
-//! and `report elastic` (the elastic validations), each a table (Markdown), the raw numbers
-//! (CSV) and plots (PNG, drawn by `plot_png`).
-
-pub mod elastic;
-pub mod fracture;
-pub use fracture::report_fracture;
+//! The reports' PNG plots (plotters, bitmap backend, with an embedded font): a frame with its
+//! axes and legend, and series of lines or points drawn in it.
 
 use plotters::prelude::*;
 use std::path::Path;
@@ -62,7 +57,7 @@ pub fn plot_png(path: &Path, frame: &Frame, series: &[Series]) -> crate::error::
     } = *frame;
     static FONT: std::sync::Once = std::sync::Once::new();
     FONT.call_once(|| {
-        let font: &'static [u8] = include_bytes!("../assets/fonts/DejaVuSans.ttf");
+        let font: &'static [u8] = include_bytes!("../../../assets/fonts/DejaVuSans.ttf");
         // Registration fails only for a malformed font, which the build embeds.
         let _ = plotters::style::register_font("sans-serif", FontStyle::Normal, font);
     });

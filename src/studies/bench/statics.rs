@@ -60,21 +60,6 @@ pub struct StaticBenchRow {
     pub peak_memory_bytes: Option<u64>,
 }
 
-/// The process's peak resident set size (`VmHWM`) [bytes], where /proc tells it.
-pub fn peak_memory() -> Option<u64> {
-    let status = std::fs::read_to_string("/proc/self/status").ok()?;
-    let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
-    let kb: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
-    Some(kb * 1024)
-}
-
-/// Resets the process's peak resident set size to its present size (Linux ≥ 4.0: `5` into
-/// `/proc/self/clear_refs`), so that [`peak_memory`] measures what follows; false where it
-/// cannot.
-pub fn reset_peak_memory() -> bool {
-    std::fs::write("/proc/self/clear_refs", "5").is_ok()
-}
-
 fn timing(w: &mut World) -> SolveTiming {
     let t = Instant::now();
     let s = w.solve_static(TOLERANCE, 10_000_000);
@@ -190,7 +175,7 @@ pub fn bench_scene(
             growth: grown,
             g_i0,
             direct: g.direct_solver_stats().filter(|_| solver == StaticSolver::Direct),
-            peak_memory_bytes: peak_memory(),
+            peak_memory_bytes: crate::memory::peak(),
         });
     }
     Ok(rows)
@@ -234,26 +219,4 @@ pub fn format_static(rows: &[StaticBenchRow]) -> String {
         );
     }
     s
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn the_peak_memory_resets_to_the_present_size() {
-        if !reset_peak_memory() {
-            return; // not Linux: nothing to reset, and the reports say "by then"
-        }
-        let big = vec![1u8; 512 << 20];
-        std::hint::black_box(&big);
-        drop(big);
-        let high = peak_memory().expect("VmHWM where clear_refs works");
-        assert!(reset_peak_memory());
-        let low = peak_memory().unwrap();
-        assert!(
-            low + (256 << 20) < high,
-            "peak {low} B after the reset, {high} B before"
-        );
-    }
 }

@@ -8,6 +8,7 @@
 //! relative to the tests file, of displacement [m] and force [N] columns) with
 //! `crack_area_m2` and `crack_area_sd_m2` [m²], from which `G_I0 = ∫F dδ / area`.
 
+use crate::dem::CrackSpeed;
 use crate::error::{Error, Result};
 use std::collections::HashMap;
 use std::path::Path;
@@ -302,7 +303,7 @@ pub fn correct(tests: &Path, curves: &[CurvePoint]) -> Result<Vec<Corrected>> {
             (Some(s), None) => (s, speed_sd),
             (None, Some(v)) => {
                 let c_r = curve_c_r(curves, rt).map_err(within)?;
-                (v / c_r, speed_sd / c_r)
+                (CrackSpeed::fraction_of(v, c_r), CrackSpeed::fraction_of(speed_sd, c_r))
             }
             _ => {
                 return Err(at(

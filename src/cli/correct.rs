@@ -1,0 +1,27 @@
+//! `shellcrack correct`: fracture tests corrected for crack speed with the simulated curves.
+
+use super::failure::{Failure, unwritable};
+use std::path::PathBuf;
+
+pub fn correct(tests: PathBuf, curves: Vec<PathBuf>, out: Option<PathBuf>, force: bool) -> Result<(), Failure> {
+    if let Some(p) = &out
+        && p.exists()
+        && !force
+    {
+        return Err(Failure::Other(format!(
+            "{} exists; pass --force to overwrite it",
+            p.display()
+        )));
+    }
+    let mut points = Vec::new();
+    for dir in &curves {
+        points.extend(shellcrack::studies::correct::read_curves(dir)?);
+    }
+    let rows = shellcrack::studies::correct::correct(&tests, &points)?;
+    let csv = shellcrack::studies::correct::to_csv(&rows);
+    print!("{csv}");
+    if let Some(p) = out {
+        std::fs::write(&p, &csv).map_err(unwritable(&p))?;
+    }
+    Ok(())
+}

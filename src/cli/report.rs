@@ -1,0 +1,36 @@
+//! `shellcrack report`: the validation reports (`fracture`, `elastic`).
+
+use super::args::ReportKind;
+use super::failure::{Failure, bad};
+use std::path::PathBuf;
+
+pub fn report(which: ReportKind, out: PathBuf, quick: bool, only: Vec<String>, resume: bool) -> Result<(), Failure> {
+    match which {
+        ReportKind::Fracture => {
+            if only.iter().any(|k| k == "list") {
+                for key in shellcrack::studies::report::fracture::series_keys() {
+                    println!("{key}");
+                }
+                return Ok(());
+            }
+            shellcrack::studies::report::fracture::check_only(&only)?;
+            shellcrack::studies::report::report_fracture(&out, quick, &only, resume, &|line| eprintln!("{line}"))?;
+            println!("fracture report in {}", out.join("fracture.md").display());
+        }
+        ReportKind::Elastic => {
+            if !only.is_empty() || resume {
+                return bad("--only and --resume are for `report fracture`; `report elastic` runs whole");
+            }
+            let (_, failed) =
+                shellcrack::studies::report::elastic::report_elastic(&out, quick, &|line| eprintln!("{line}"))?;
+            if !failed.is_empty() {
+                eprintln!(
+                    "warning: {} run(s) did not finish; the report lists them and why",
+                    failed.len()
+                );
+            }
+            println!("elastic report in {}", out.join("elastic.md").display());
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,332 @@
+//! `report elastic` as a whole: the plan of cases at their resolutions, and what the report
+//! folder gets (`elastic.md`, `elastic.csv`, `elastic.png`).
+
+use super::cases::{
+    CaseResult, Method, SPHERE_SCENE, bar_case, plate_case, sphere_case, sphere_of, sphere_platens_case,
+};
+use super::references::Support;
+use super::references::{shell_dimensions, shell_shear_ratio};
+use crate::error::{Error, Result};
+use crate::scene::parse_scene;
+use crate::studies::report::plot::{Frame, Series, Style, plot_png};
+use plotters::style::RGBColor;
+use std::path::Path;
+use std::time::Instant;
+
+/// One planned run of the report.
+#[derive(Clone, Copy, Debug)]
+enum Plan {
+    Plate(Support, f64, Method),
+    Bar(f64, f64),
+    Sphere(f64, Method),
+    SpherePlatens(f64, Method),
+}
+
+impl Plan {
+    fn run(self) -> Result<CaseResult> {
+        match self {
+            Plan::Plate(s, n, m) => plate_case(s, n, m, 1),
+            Plan::Bar(n, safety) => bar_case(n, safety, 1),
+            Plan::Sphere(n, m) => sphere_case(n, m, 1),
+            Plan::SpherePlatens(n, m) => sphere_platens_case(n, m, 1),
+        }
+    }
+
+    fn label(self) -> String {
+        let m = |m: Method| match m {
+            Method::Static => "static".to_string(),
+            Method::Relax(s) => format!("relax, safety {s}"),
+        };
+        match self {
+            Plan::Plate(s, n, me) => format!("plate {s:?}, {n} through, {}", m(me)),
+            Plan::Bar(n, s) => format!("bar, {n} across, safety {s}"),
+            Plan::Sphere(n, me) => format!("sphere Rt 0.08, {n} through, {}", m(me)),
+            Plan::SpherePlatens(n, me) => format!("sphere Rt 0.08 between platens, {n} through, {}", m(me)),
+        }
+    }
+}
+
+/// The runs of the report: the quick one (under 3 minutes here) or the full one.
+fn plans(quick: bool) -> Vec<Plan> {
+    use Method::{Relax, Static};
+    use Support::{Clamped, SimplySupported};
+    let mut p = Vec::new();
+    let through: &[f64] = if quick { &[1.0, 2.0, 3.0] } else { &[1.0, 2.0, 3.0, 4.0] };
+    for &n in through {
+        p.push(Plan::Plate(Clamped, n, Static));
+    }
+    for &n in if quick { &[1.0][..] } else { &[1.0, 2.0][..] } {
+        for s in [0.3, 0.9] {
+            p.push(Plan::Plate(Clamped, n, Relax(s)));
+        }
+    }
+    if !quick {
+        for n in [1.0, 2.0, 3.0] {
+            p.push(Plan::Plate(SimplySupported, n, Static));
+        }
+    }
+    for &n in if quick {
+        &[3.0, 4.0][..]
+    } else {
+        &[2.0, 3.0, 4.0, 6.0, 8.0][..]
+    } {
+        for s in [0.3, 0.9] {
+            p.push(Plan::Bar(n, s));
+        }
+    }
+    for &n in if quick { &[2.0][..] } else { &[1.0, 2.0, 3.0, 4.0][..] } {
+        p.push(Plan::Sphere(n, Static));
+    }
+    // Between platens by relaxation: with one or two elements in contact the static solver
+    // stalls (at 6.5e-5 on the 1-through shell).
+    if !quick {
+        for n in [1.0, 2.0] {
+            for s in [0.3, 0.9] {
+                p.push(Plan::SpherePlatens(n, Relax(s)));
+            }
+        }
+    }
+    p
+}
+
+/// A run that failed: what it was and why.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Failed {
+    /// the run
+    pub label: String,
+    /// why
+    pub reason: String,
+}
+
+/// Runs the elastic report and writes `elastic.md`, `elastic.csv` and `elastic.png` into
+/// `dir`; returns the runs that finished and those that did not.
+pub fn report_elastic(dir: &Path, quick: bool, progress: &dyn Fn(&str)) -> Result<(Vec<CaseResult>, Vec<Failed>)> {
+    std::fs::create_dir_all(dir).map_err(Error::write(dir))?;
+    let t = Instant::now();
+    let plan = plans(quick);
+    let (mut done, mut failed) = (Vec::new(), Vec::new());
+    for (k, p) in plan.iter().enumerate() {
+        match p.run() {
+            Ok(r) => {
+                progress(&format!(
+                    "[{}/{}] {}: error {:+.1} % in {:.1} s",
+                    k + 1,
+                    plan.len(),
+                    p.label(),
+                    100.0 * r.error,
+                    r.wall_time_s
+                ));
+                done.push(r);
+            }
+            Err(reason) => {
+                progress(&format!("[{}/{}] {}: failed: {reason}", k + 1, plan.len(), p.label()));
+                failed.push(Failed {
+                    label: p.label(),
+                    reason: reason.to_string(),
+                });
+            }
+        }
+    }
+    let total = t.elapsed().as_secs_f64();
+    write_csv(&dir.join("elastic.csv"), &done)?;
+    let md = dir.join("elastic.md");
+    std::fs::write(&md, markdown(&done, &failed, quick, total)).map_err(Error::write(&md))?;
+    plot(&dir.join("elastic.png"), &done)?;
+    Ok((done, failed))
+}
+
+fn write_csv(path: &Path, rows: &[CaseResult]) -> Result<()> {
+    let header = "case,quantity,through_1,method,safety_1,elements,beams,dt_s,steps,wall_time_s,young_Pa,poisson_1,analytic,dem,error_1,specimen_young_Pa,specimen_error_1";
+    let opt = |v: Option<f64>| v.map_or(String::new(), |x| format!("{x:.6e}"));
+    let lines = rows.iter().map(|r| {
+        vec![
+            r.case.to_string(),
+            r.quantity.to_string(),
+            r.through.to_string(),
+            r.method.to_string(),
+            opt(r.safety),
+            r.elements.to_string(),
+            r.beams.to_string(),
+            opt(r.dt),
+            r.steps.to_string(),
+            format!("{:.3}", r.wall_time_s),
+            format!("{:.6e}", r.young),
+            format!("{:.6}", r.poisson),
+            format!("{:.6e}", r.analytic),
+            format!("{:.6e}", r.dem),
+            format!("{:.6}", r.error),
+            opt(r.specimen_young),
+            opt(r.specimen_error),
+        ]
+    });
+    let csv = crate::output::csv_text(&header.split(',').collect::<Vec<_>>(), lines);
+    std::fs::write(path, csv).map_err(Error::write(path))
+}
+
+/// What each case compares against, for the Markdown.
+fn reference_of(case: &str) -> &'static str {
+    match case {
+        "plate_clamped" => {
+            "Circular plate, a = 10 mm, h = 0.5 mm (h/a = 0.05), clamped (held annulus outside r = a), central load over radius h/2 (rigid punch of 1 µm). Reference: Kirchhoff `16πD/a²` with Mindlin's shear deflection `P (1/2 + ln(a/c)) / (2π κ G h)` added (κ = 5/6, c = h/2)."
+        }
+        "plate_simply_supported" => {
+            "The same plate, its outer ring of elements held in z only. Reference: Kirchhoff `16πD/a² (1+ν)/(3+ν)` plus the same shear deflection. The ring, one element wide but several deep, also resists some rotation: a support between simple and clamped."
+        }
+        "bar_pulse" => {
+            "Bar 40 × 2 × 2 mm, one end set moving at 0.01 m/s; front speed between stations at L/4 and L/2 (half-step crossing of the mean axial velocity). Reference: `√(E/ρ)`."
+        }
+        "sphere_rt080_platens" => {
+            "The same sphere between two rigid frictionless platens (penalty contact, k = 1e8 N/m), each placed touching it and moved 0.5 µm towards the centre; the platen force over the 1 µm approach. Same reference (Reissner); this one includes the local indentation under the contacts."
+        }
+        "sphere_rt080" => {
+            "Hollow sphere Rt = 0.08 (r_ext = 14.85 mm), poles pushed together 1 µm by rigid caps of radius e/2 (elements held along the axis). Reference: Reissner's point-load stiffness per pole `4 E e² / (r_m √(3(1−ν²)))`, two poles in series."
+        }
+        _ => "",
+    }
+}
+
+fn markdown(rows: &[CaseResult], failed: &[Failed], quick: bool, total: f64) -> String {
+    let mut md = format!(
+        "# Elastic validation report{}\n\nEach case measures the lattice's E and ν by tension tests on its packing recipe (the scenes in `scenes/validation/`, on the crack scenes' recipe: `Calibrated(young: 4.5e9, poisson: 0.25)`, dispersion 0.2, solid fraction 0.6, Delaunay gap 0.2, the beams from its calibration) and compares the DEM value with the analytic one at that E and ν (physics.md §8). `static`: the static solver, assembled tangent and sparse Cholesky (steps = force evaluations, no time step); `relax`: damped explicit dynamics until the largest free force is 1e-4 of the largest reaction (between platens, of the force Reissner expects); `explicit`: the undamped time integration. Wall time includes building the lattice and the tension tests. Total {total:.0} s on this machine.\n",
+        if quick { " (quick mode)" } else { "" }
+    );
+    let mut cases: Vec<&str> = rows.iter().map(|r| r.case.as_str()).collect();
+    cases.dedup();
+    for case in cases {
+        let first = rows.iter().find(|r| r.case == case).expect("listed");
+        let own = rows.iter().any(|r| r.case == case && r.specimen_young.is_some());
+        let extra = if own {
+            " E of this bar [Pa] | error against √(E_bar/ρ) |"
+        } else {
+            ""
+        };
+        let extra_rule = if own { "---|---|" } else { "" };
+        md += &format!(
+            "\n## {case}\n\n{}\n\nE = {:.4e} Pa, ν = {:.4}; compared: {}.\n\n",
+            reference_of(case),
+            first.young,
+            first.poisson,
+            first.quantity
+        );
+        if case == "sphere_rt080" {
+            // The embedded scene parses: every case above was built from it.
+            let sphere = parse_scene(SPHERE_SCENE.1, Path::new(SPHERE_SCENE.0), &[])
+                .map_err(Error::from)
+                .and_then(|l| sphere_of(&l.scene))
+                .expect("the embedded sphere scene");
+            let (r_m, e) = shell_dimensions(sphere.0, sphere.1);
+            md += &format!(
+                "Reissner's thin-shell theory leaves out transverse shear; estimated as for the plate over the shell's bending length, it would add {:.0} % to the compliance at this E and ν (the reference stiffness would be {:.0} % lower).\n\n",
+                100.0 * shell_shear_ratio(first.young, first.poisson, e, r_m, 0.5 * e),
+                100.0 * (1.0 - 1.0 / (1.0 + shell_shear_ratio(first.young, first.poisson, e, r_m, 0.5 * e)))
+            );
+        }
+        md += &format!(
+            "| through | method | safety | elements | beams | dt [s] | steps | wall time [s] | analytic | DEM | error |{extra}\n|---|---|---|---|---|---|---|---|---|---|---|{extra_rule}\n"
+        );
+        for r in rows.iter().filter(|r| r.case == case) {
+            let more = match (own, r.specimen_young, r.specimen_error) {
+                (true, Some(e), Some(x)) => format!(" {e:.4e} | {:+.1} % |", 100.0 * x),
+                (true, ..) => " – | – |".into(),
+                _ => String::new(),
+            };
+            md += &format!(
+                "| {} | {} | {} | {} | {} | {} | {} | {:.1} | {:.4e} | {:.4e} | {:+.1} % |{more}\n",
+                r.through,
+                r.method,
+                r.safety.map_or("–".into(), |s| s.to_string()),
+                r.elements,
+                r.beams,
+                r.dt.map_or("–".into(), |d| format!("{d:.3e}")),
+                r.steps,
+                r.wall_time_s,
+                r.analytic,
+                r.dem,
+                100.0 * r.error
+            );
+        }
+    }
+    if !failed.is_empty() {
+        md += "\n## Runs that did not finish\n\n";
+        for f in failed {
+            md += &format!("- {}: {}\n", f.label, f.reason);
+        }
+    }
+    md += "\n![|error| against wall time](elastic.png)\n";
+    md
+}
+
+/// |error| against wall time, log–log, one line per case and method (points by resolution).
+fn plot(path: &Path, rows: &[CaseResult]) -> Result<()> {
+    // Ten distinguishable colours (matplotlib's tab10).
+    let colours = [
+        RGBColor(31, 119, 180),
+        RGBColor(255, 127, 14),
+        RGBColor(44, 160, 44),
+        RGBColor(214, 39, 40),
+        RGBColor(148, 103, 189),
+        RGBColor(140, 86, 75),
+        RGBColor(227, 119, 194),
+        RGBColor(127, 127, 127),
+        RGBColor(188, 189, 34),
+        RGBColor(23, 190, 207),
+    ];
+    let mut keys: Vec<String> = Vec::new();
+    for r in rows {
+        let k = format!(
+            "{} ({}{})",
+            r.case,
+            r.method,
+            r.safety.map_or(String::new(), |s| format!(" {s}"))
+        );
+        if !keys.contains(&k) {
+            keys.push(k);
+        }
+    }
+    let names: Vec<String> = keys.clone();
+    let series: Vec<Series> = names
+        .iter()
+        .enumerate()
+        .map(|(i, k)| Series {
+            name: k,
+            points: rows
+                .iter()
+                .filter(|r| {
+                    &format!(
+                        "{} ({}{})",
+                        r.case,
+                        r.method,
+                        r.safety.map_or(String::new(), |s| format!(" {s}"))
+                    ) == k
+                })
+                .map(|r| (r.wall_time_s.max(1e-3).log10(), r.error.abs().max(1e-4).log10()))
+                .collect(),
+            style: Style::LineMarkers,
+            colour: colours[i % colours.len()],
+        })
+        .collect();
+    let (tmin, tmax) = series
+        .iter()
+        .flat_map(|s| s.points.iter().map(|p| p.0))
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| (a.min(x), b.max(x)));
+    let (tmin, tmax) = if tmin.is_finite() {
+        (tmin.floor(), tmax.ceil().max(tmin.floor() + 1.0))
+    } else {
+        (-1.0, 3.0)
+    };
+    let emin = series
+        .iter()
+        .flat_map(|s| s.points.iter().map(|p| p.1))
+        .fold(0.0f64, f64::min);
+    // Room below the lowest point for the legend (lower left).
+    let ymin = (emin - 1.2).floor().max(-6.0);
+    let frame = Frame {
+        title: "Elastic validations: error against wall time",
+        x_label: "log10 wall time [s]",
+        y_label: "log10 |relative error|",
+        x: (tmin, tmax),
+        y: (ymin, 0.0),
+        legend_upper_right: false,
+    };
+    plot_png(path, &frame, &series)
+}
