@@ -22,8 +22,8 @@ pub enum Error {
         /// why
         source: std::io::Error,
     },
-    /// an output file or folder that cannot be written
-    #[error("cannot write {}: {source}", path.display())]
+    /// an output file or folder that cannot be written (a full disk says so)
+    #[error("cannot write {}: {}{source}", path.display(), if source.kind() == std::io::ErrorKind::StorageFull { "the disk is full: " } else { "" })]
     Write {
         /// the file or folder
         path: PathBuf,
@@ -171,6 +171,18 @@ mod tests {
             message: "no field x".into(),
         };
         assert_eq!(Error::from(scene).kind(), Kind::Input);
+    }
+
+    #[test]
+    fn a_full_disk_says_so() {
+        let full = std::io::Error::from(std::io::ErrorKind::StorageFull);
+        let e = Error::write("out/checkpoint.bin")(full);
+        assert_eq!(e.kind(), Kind::Other);
+        assert!(
+            e.to_string()
+                .starts_with("cannot write out/checkpoint.bin: the disk is full: "),
+            "{e}"
+        );
     }
 
     #[test]

@@ -10,6 +10,8 @@ pub mod dem;
 pub mod error;
 pub mod fracture;
 pub mod geometry;
+pub mod input;
+pub mod interrupt;
 pub mod material;
 pub mod math;
 pub mod memory;

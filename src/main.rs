@@ -26,6 +26,10 @@ fn dispatch(cli: Cli) -> Result<(), Failure> {
     if !matches!(cli.command, Some(Command::View { .. }) | None) {
         init_logs();
     }
+    if !matches!(cli.command, Some(Command::Run { .. })) {
+        // `run` has its own --threads; every command caps RAYON_NUM_THREADS.
+        start_threads(None)?;
+    }
     if let Some(gib) = cli.memory_limit {
         if !(gib > 0.0 && gib.is_finite()) {
             return bad(format!("--memory-limit {gib}: must be a positive number of GiB"));

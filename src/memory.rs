@@ -12,6 +12,11 @@ use std::sync::OnceLock;
 /// their factor on top (checked when it is known, after the symbolic analysis).
 pub const BYTES_PER_ELEMENT: f64 = 4096.0;
 
+/// Memory a run needs per beam [bytes]: its stiffness, rest frames, release factor, contact
+/// flag, end indices, its slot of loads and its adjacency entries (about 0.5 KiB; the margin
+/// covers the static solver's pattern).
+pub const BYTES_PER_BEAM: f64 = 1024.0;
+
 static LIMIT: OnceLock<f64> = OnceLock::new();
 
 /// Sets the memory limit [bytes] for the rest of the process (the command line's

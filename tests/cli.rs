@@ -388,8 +388,8 @@ fn sweep_runs_the_grid_once_and_resumes() {
     let script = std::fs::read_to_string(apart.join("sweep.slurm")).unwrap();
     assert!(
         script.contains("#SBATCH --array=0-1")
-            && script.contains("RAYON_NUM_THREADS=${SLURM_CPUS_PER_TASK:-1}")
-            && script.contains("--case ${SLURM_ARRAY_TASK_ID}"),
+            && script.contains("RAYON_NUM_THREADS=\"${SLURM_CPUS_PER_TASK:-1}\"")
+            && script.contains("--case \"${SLURM_ARRAY_TASK_ID}\""),
         "{script}"
     );
     // A bad value in a case is bad input: exit 2, naming the case and the override.

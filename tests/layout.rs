@@ -2,7 +2,7 @@
 //! a newcomer finds each idea in one place. No file in `src/` is longer than 800 lines and no
 //! function longer than 120; no two files import each other, directly or round a loop (a
 //! parent `mod.rs` that declares or re-exports its children does not count); and no module
-//! imports a layer above its own: `math`, `error` and `memory` at the bottom, then `dem` and
+//! imports a layer above its own: `math`, `error`, `memory`, `input` and `interrupt` at the bottom, then `dem` and
 //! `geometry` (which import neither each other nor anything above), `material` and `output`,
 //! `fracture`, `scene`, `runner`, the `studies`, `app`, and the command line (`main.rs`,
 //! `cli/`) on top.
@@ -20,7 +20,7 @@ const MAX_FN_LINES: usize = 120;
 /// The layers, bottom first: a module may import its own layer and those below. Two modules
 /// of one layer may import each other unless the pair is listed in [`APART`].
 const LAYERS: &[&[&str]] = &[
-    &["math", "error", "memory"],
+    &["math", "error", "memory", "input", "interrupt"],
     &["dem", "geometry"],
     &["material", "output"],
     &["fracture"],

@@ -262,7 +262,8 @@ fn growth_g_i0(statics: StaticSettings) -> f64 {
     let mut start = run_headless(pre, &HeadlessOptions::default()).sim.world;
     start.params.statics = statics;
     start.solve_static(1e-9, 1_000_000);
-    let g = shellcrack::fracture::quasi_static_growth(&start, &[4e-3, 5e-3], 1e-9, &Default::default(), &|_, _| {});
+    let g = shellcrack::fracture::quasi_static_growth(&start, &[4e-3, 5e-3], 1e-9, &Default::default(), &|_, _| {})
+        .expect("no stop requested");
     assert!(g.iter().all(|p| p.residual <= 1e-9), "{g:?}");
     -(g[1].potential - g[0].potential) / (g[1].area - g[0].area)
 }

@@ -162,9 +162,12 @@ impl RatioRuns {
         let progress = Arc::new(Mutex::new((0, 0)));
         let p = progress.clone();
         let worker = std::thread::spawn(move || {
+            // The viewer's analyses are not stopped by a signal: the result or nothing.
             crate::fracture::analyse(&start, &end, &rows, &settings, &|done, all| {
                 *p.lock().expect("not poisoned") = (done, all)
             })
+            .ok()
+            .flatten()
         });
         self.running.push(Analysis {
             speed,

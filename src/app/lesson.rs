@@ -159,7 +159,7 @@ impl LessonAction {
 
 /// Reads and checks a lesson; returns it and its scene's path.
 pub fn read_lesson(path: &Path) -> Result<(Lesson, PathBuf)> {
-    let text = std::fs::read_to_string(path).map_err(Error::read(path))?;
+    let text = crate::input::read_text(path).map_err(Error::read(path))?;
     let bad = |m: String| Error::Input(format!("lesson {}: {m}", path.display()));
     let lesson: Lesson = ron::from_str(&text).map_err(|e| bad(e.to_string()))?;
     if lesson.version != 1 {

@@ -3,6 +3,7 @@
 
 use super::args::SceneIo;
 use super::failure::{Failure, unwritable, warn};
+use shellcrack::output::lock::{LockMode, lock_folder};
 use shellcrack::output::prepare_output_dir;
 use shellcrack::scene::load_scene;
 use std::io::IsTerminal;
@@ -17,6 +18,7 @@ pub fn build(io: SceneIo) -> Result<(), Failure> {
     } = io;
     let loaded = load_scene(&scene, &set)?;
     warn(&loaded);
+    let _lock = lock_folder(&out, LockMode::Exclusive)?;
     prepare_output_dir(&out, force)?;
     let bar = if !quiet && std::io::stderr().is_terminal() {
         indicatif::ProgressBar::new(100)

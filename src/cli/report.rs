@@ -2,8 +2,11 @@
 
 use super::args::ReportKind;
 use super::failure::{Failure, bad};
+use shellcrack::output::lock::{LockMode, lock_folder};
 use std::path::PathBuf;
 
+/// Runs the report `which` into `out` (`quick`: its small version; `only`, `resume`: see
+/// `report fracture`).
 pub fn report(which: ReportKind, out: PathBuf, quick: bool, only: Vec<String>, resume: bool) -> Result<(), Failure> {
     match which {
         ReportKind::Fracture => {
@@ -14,6 +17,7 @@ pub fn report(which: ReportKind, out: PathBuf, quick: bool, only: Vec<String>, r
                 return Ok(());
             }
             shellcrack::studies::report::fracture::check_only(&only)?;
+            let _lock = lock_folder(&out, LockMode::Exclusive)?;
             shellcrack::studies::report::report_fracture(&out, quick, &only, resume, &|line| eprintln!("{line}"))?;
             println!("fracture report in {}", out.join("fracture.md").display());
         }
@@ -21,6 +25,7 @@ pub fn report(which: ReportKind, out: PathBuf, quick: bool, only: Vec<String>, r
             if !only.is_empty() || resume {
                 return bad("--only and --resume are for `report fracture`; `report elastic` runs whole");
             }
+            let _lock = lock_folder(&out, LockMode::Exclusive)?;
             let (_, failed) =
                 shellcrack::studies::report::elastic::report_elastic(&out, quick, &|line| eprintln!("{line}"))?;
             if !failed.is_empty() {

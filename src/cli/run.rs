@@ -5,6 +5,7 @@ use super::args::SceneIo;
 use super::failure::{Failure, bad, unwritable, warn};
 use super::logging::open_run_log;
 use super::process::catch_interrupts;
+use shellcrack::output::lock::{LockMode, lock_folder};
 use shellcrack::output::prepare_output_dir;
 use shellcrack::runner::{HeadlessOptions, run_headless_from};
 use shellcrack::scene::{build_scene, load_scene};
@@ -22,8 +23,11 @@ pub fn run(io: SceneIo) -> Result<(), Failure> {
     let loaded = load_scene(&scene, &set)?;
     warn(&loaded);
     let built = build_scene(&loaded)?;
+    // The folder is this run's alone from here (a second run on it is refused).
+    let _lock = lock_folder(&out, LockMode::Exclusive)?;
     prepare_output_dir(&out, force)?;
     open_run_log(&out.join("run.log"), false)?;
+    tracing::info!("scene {}: {}", scene.display(), loaded.scene.name);
     for w in &loaded.warnings {
         tracing::info!("warning: {w}");
     }
@@ -51,15 +55,24 @@ pub fn run(io: SceneIo) -> Result<(), Failure> {
 pub fn resume(dir: PathBuf, quiet: bool) -> Result<(), Failure> {
     use shellcrack::runner::recorders::checkpoint;
     let path = dir.join(checkpoint::CHECKPOINT_FILE);
-    if !path.is_file() {
-        return bad(format!(
+    let none_here = || {
+        bad(format!(
             "{}: no checkpoint here (a run writes one as its scene's record.checkpoint says, and when interrupted)",
             path.display()
-        ));
+        ))
+    };
+    if !dir.is_dir() {
+        return none_here();
+    }
+    // A run still writing the folder keeps it (and its checkpoint) to itself.
+    let _lock = lock_folder(&dir, LockMode::Exclusive)?;
+    if !path.exists() {
+        return none_here();
     }
     let (header, state) = checkpoint::read(&path)?;
     let scene_file = PathBuf::from(&header.scene_file);
     let loaded = shellcrack::scene::parse_scene(&header.scene, &scene_file, &[])?;
+    same_scene(&dir, &loaded.scene)?;
     warn(&loaded);
     let built = build_scene(&loaded)?;
     if (built.world.elements.len(), built.world.beams.len()) != (state.world.elements.len(), state.world.beams.len()) {
@@ -112,6 +125,25 @@ pub fn resume(dir: PathBuf, quiet: bool) -> Result<(), Failure> {
     )
 }
 
+/// Refuses to resume into `dir` when its `scene.ron` (the scene the folder says its results
+/// are of) is not the checkpoint's scene `theirs`: the folder would describe another run than
+/// its results. A folder without it is left to the checkpoint.
+fn same_scene(dir: &std::path::Path, theirs: &shellcrack::scene::Scene) -> Result<(), Failure> {
+    let file = dir.join("scene.ron");
+    if !file.exists() {
+        return Ok(());
+    }
+    let ours = shellcrack::scene::load_scene(&file, &[])
+        .map_err(|e| Failure::Input(format!("{e} (the checkpoint's scene is in its header)")))?;
+    match shellcrack::scene::schema::first_difference(&ours.scene, theirs) {
+        None => Ok(()),
+        Some((field, here, there)) => bad(format!(
+            "{}: differs from the scene of the checkpoint in `{field}` ({here} here, {there} in the checkpoint): its results would not be of the scene it names. Put scene.ron back as it was, or start a new run",
+            file.display()
+        )),
+    }
+}
+
 /// Runs `built` (from `resume` when given) into `out`, writes its results and says how it
 /// ended.
 #[allow(clippy::too_many_arguments)]
@@ -139,8 +171,9 @@ pub fn run_to_end(
         },
     );
     outcome.summary.provenance = Some(provenance);
-    outcome.write(out).map_err(unwritable(out))?;
-    let s = &outcome.summary;
+    let summary = outcome.summary.clone();
+    outcome.write(out)?;
+    let s = &summary;
     for w in s.warnings.iter().skip(loaded_warnings) {
         eprintln!("warning: {w}");
     }

@@ -34,7 +34,7 @@ pub fn sweep(
         }
     };
     if combine {
-        let failed = shellcrack::studies::sweep::combine(&spec, &out)?;
+        let failed = shellcrack::studies::sweep::combine(&spec, &sweep, &out)?;
         println!(
             "{}: {n} cases gathered in {}",
             sweep.display(),
@@ -70,7 +70,7 @@ pub fn sweep(
             format!("table in {}", out.join("sweep.csv").display())
         }
     );
-    if shellcrack::runner::interrupted() {
+    if shellcrack::interrupt::requested() {
         return Err(Failure::Interrupted(format!(
             "interrupted: the running cases wrote checkpoints, and the same command goes on from them ({} case(s) not completed)",
             r.failed.len()

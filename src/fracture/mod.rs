@@ -78,23 +78,48 @@ pub struct StaticPoint {
     pub residual: f64,
 }
 
+/// A quasi-static growth stopped by a request to stop (`crate::interrupt`) before it ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Interrupted {
+    /// the equilibria done
+    pub done: usize,
+    /// of all
+    pub of: usize,
+}
+
+impl std::fmt::Display for Interrupted {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "interrupted in the quasi-static growth that gives G_I0, after {} of its {} equilibria",
+            self.done, self.of
+        )
+    }
+}
+
 /// Grows the crack of `start` quasi-statically through `lengths` [m] (increasing): at each,
 /// the path beams are released by the release law and the structure is brought to static
 /// equilibrium, the loading held as `loading` says. `progress(done, all)` is called after
-/// each.
+/// each. A request to stop ends it before the next increment.
 pub fn quasi_static_growth(
     start: &World,
     lengths: &[f64],
     tol: f64,
     loading: &GrowthLoading,
     progress: &dyn Fn(usize, usize),
-) -> Vec<StaticPoint> {
+) -> Result<Vec<StaticPoint>, Interrupted> {
     let mut w = start.clone();
     if let Some(c) = w.crack.as_mut() {
         c.running = false;
     }
     let mut out: Vec<StaticPoint> = Vec::with_capacity(lengths.len());
     for (n, &a) in lengths.iter().enumerate() {
+        if crate::interrupt::requested() {
+            return Err(Interrupted {
+                done: n,
+                of: lengths.len(),
+            });
+        }
         w.set_crack_length(a);
         let s = w.solve_static(tol, 1_000_000);
         let (mut evaluations, mut residual) = (s.counts.evaluations, s.residual);
@@ -125,7 +150,7 @@ pub fn quasi_static_growth(
         });
         progress(n + 1, lengths.len());
     }
-    out
+    Ok(out)
 }
 
 /// The crack lengths of the quasi-static growth: `increments` equal steps from `a_start` to
@@ -201,6 +226,9 @@ pub struct Fracture {
     pub g_i0: f64,
     /// G_ID / G_I0 over the window [-]
     pub ratio: f64,
+    /// why there is no ratio (G_I0 zero, or below the energy balance's error), when there is
+    /// none
+    pub refused: Option<String>,
     /// ΔD/(−ΔΠ) over the whole crack of the run, from its start to its end length: the
     /// definition a test's G_I0 = ∫F dδ over the crack area matches [-]
     pub ratio_whole_crack: f64,
@@ -303,16 +331,18 @@ pub fn analyse(
     rows: &[EnergyRow],
     settings: &AnalysisSettings,
     progress: &dyn Fn(usize, usize),
-) -> Option<Fracture> {
-    let crack = end.crack.as_ref()?;
+) -> Result<Option<Fracture>, Interrupted> {
+    let Some(crack) = end.crack.as_ref() else {
+        return Ok(None);
+    };
     let (window, a_s, a_e) = window_of(crack, settings.window);
     let lengths = growth_lengths(a_s, a_e, settings.increments.max(1), &window);
     let t = std::time::Instant::now();
     let statics = if settings.increments > 0 {
-        quasi_static_growth(start, &lengths, settings.tolerance, &settings.loading, progress)
+        quasi_static_growth(start, &lengths, settings.tolerance, &settings.loading, progress)?
     } else {
         // No G_I0: the lengths only, for the G_ID curve.
-        let c = start.crack.as_ref()?;
+        let Some(c) = start.crack.as_ref() else { return Ok(None) };
         lengths
             .iter()
             .map(|&a| StaticPoint {
@@ -325,7 +355,7 @@ pub fn analyse(
             })
             .collect()
     };
-    combine(start, end, rows, settings, &statics, t.elapsed().as_secs_f64())
+    Ok(combine(start, end, rows, settings, &statics, t.elapsed().as_secs_f64()))
 }
 
 /// The fracture result of the run that ended in `end` (energies `rows`) against a
@@ -381,14 +411,15 @@ pub fn combine(
     let (i1, i2) = (at(window[0])?, at(window[1])?);
     let (r1, r2) = (out[i1], out[i2]);
     let da = r2.area - r1.area;
+    let window_release: f64 = statics[i1 + 1..=i2].iter().map(|p| p.release).sum();
     let (g_id, g_i0) = if da > 0.0 {
-        (
-            (r2.crack_energy - r1.crack_energy) / da,
-            statics[i1 + 1..=i2].iter().map(|p| p.release).sum::<f64>() / da,
-        )
+        ((r2.crack_energy - r1.crack_energy) / da, window_release / da)
     } else {
         (f64::NAN, f64::NAN)
     };
+    let refused = (settings.increments > 0)
+        .then(|| meaningless_release(window_release, rows))
+        .flatten();
     let (first, last) = (out.first()?, out.last()?);
     let released: f64 = statics[1..].iter().map(|p| p.release).sum();
     let ratio_whole_crack = (last.crack_energy - first.crack_energy) / released;
@@ -405,7 +436,8 @@ pub fn combine(
         speed_over_c_r: v_over,
         g_id,
         g_i0,
-        ratio: g_id / g_i0,
+        ratio: if refused.is_some() { f64::NAN } else { g_id / g_i0 },
+        refused,
         ratio_whole_crack,
         d_over_u0: d_run / u0,
         compressive_share,
@@ -434,6 +466,30 @@ pub fn combine(
     })
 }
 
+/// The largest drift of the energy balance `T + U + D + D_damping − W_ext` over `rows` from its
+/// first value [J]: the absolute error of the run's ledger.
+pub fn balance_drift(rows: &[EnergyRow]) -> f64 {
+    let Some(b0) = rows.first().map(|r| r.energies.balance()) else {
+        return 0.0;
+    };
+    rows.iter()
+        .map(|r| (r.energies.balance() - b0).abs())
+        .fold(0.0, f64::max)
+}
+
+/// Why a ratio over a window whose quasi-static growth released `release` [J] means nothing,
+/// if it does not: the loading stored no energy for the crack to release, or less than the
+/// run's ledger is sure of (its balance drift over `rows`).
+pub fn meaningless_release(release: f64, rows: &[EnergyRow]) -> Option<String> {
+    let drift = balance_drift(rows);
+    (!(release > 0.0 && release > drift)).then(|| {
+        format!(
+            "no ratio: the quasi-static growth released {release:.3e} J over the window, {} the energy balance's own error of {drift:.3e} J, so G_I0 is not known (does the loading before the crack store energy?)",
+            if release > 0.0 { "less than" } else { "not more than zero, and" }
+        )
+    })
+}
+
 /// G_I0 once for several runs of one scene that differ only in their crack speed, and so
 /// start their crack stage in the same state `start`: one quasi-static growth through the
 /// union of the runs' crack lengths (`settings.increments` steps up to the longest, plus each
@@ -444,7 +500,7 @@ pub fn analyse_shared(
     runs: &[(&World, &[EnergyRow])],
     settings: &AnalysisSettings,
     progress: &dyn Fn(usize, usize),
-) -> (Vec<Option<Fracture>>, Vec<StaticPoint>) {
+) -> Result<(Vec<Option<Fracture>>, Vec<StaticPoint>), Interrupted> {
     let ends: Vec<([f64; 2], f64, f64)> = runs
         .iter()
         .filter_map(|(w, _)| w.crack.as_ref().map(|c| window_of(c, settings.window)))
@@ -453,19 +509,19 @@ pub fn analyse_shared(
         ends.iter().map(|e| e.1).reduce(f64::min),
         ends.iter().map(|e| e.2).reduce(f64::max),
     ) else {
-        return (runs.iter().map(|_| None).collect(), Vec::new());
+        return Ok((runs.iter().map(|_| None).collect(), Vec::new()));
     };
     let extra: Vec<f64> = ends.iter().flat_map(|(w, _, e)| [w[0], w[1], *e]).collect();
     let lengths = growth_lengths(a_s, a_e, settings.increments.max(1), &extra);
     let t = std::time::Instant::now();
-    let statics = quasi_static_growth(start, &lengths, settings.tolerance, &settings.loading, progress);
+    let statics = quasi_static_growth(start, &lengths, settings.tolerance, &settings.loading, progress)?;
     let wall = t.elapsed().as_secs_f64();
-    (
+    Ok((
         runs.iter()
             .map(|(w, rows)| combine(start, w, rows, settings, &statics, wall))
             .collect(),
         statics,
-    )
+    ))
 }
 
 /// Header of `fracture.csv`; each column's unit follows its last underscore.

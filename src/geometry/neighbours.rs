@@ -10,6 +10,21 @@ pub enum NeighbourError {
     /// two centres closer than 1e-9 of their radii
     #[error("elements {0} and {1} coincide (centres {2:.3e} m apart): remove the duplicate")]
     Coincident(usize, usize, f64),
+    /// more pairs touch than the memory holds beams for (counted until then, and the total
+    /// that rate gives)
+    #[error(
+        "the radii make far more pairs touch than a lattice has ({found} beams among the first {of} elements, about {estimate:.2e} in all): {limit}"
+    )]
+    TooMany {
+        /// beams found when the search stopped
+        found: usize,
+        /// elements searched by then
+        of: usize,
+        /// the total the count so far points to
+        estimate: f64,
+        /// the memory limit they would pass
+        limit: String,
+    },
 }
 
 /// Pairs `(i, j)`, `i < j`, sorted, with `|x_i − x_j| ≤ (R_i + R_j)(1 + gap)`.
@@ -30,8 +45,27 @@ pub fn neighbour_pairs(centres: &[DVec3], radii: &[f64], gap: f64) -> Result<Vec
     for (k, x) in centres.iter().enumerate() {
         grid.entry(key(*x)).or_default().push(k);
     }
+    // The beams the memory can hold: the search stops past them, before it allocates more.
+    let most = crate::memory::limit().map_or(usize::MAX, |(l, _)| (l / crate::memory::BYTES_PER_BEAM) as usize);
+    let n = centres.len() as f64;
     let mut pairs = Vec::new();
     for (i, xi) in centres.iter().enumerate() {
+        if pairs.len() > most {
+            // Pairs (i', j > i') over i' < i: i n − i²/2 of n²/2 if every pair touched.
+            let searched = (i as f64 * n - 0.5 * (i * i) as f64).max(1.0);
+            let estimate = pairs.len() as f64 * 0.5 * n * n / searched;
+            let limit = crate::memory::check(
+                &format!("about {estimate:.2e} beams"),
+                estimate * crate::memory::BYTES_PER_BEAM,
+            )
+            .map_or_else(|e| e.to_string(), |()| "more than the memory holds".into());
+            return Err(NeighbourError::TooMany {
+                found: pairs.len(),
+                of: i,
+                estimate,
+                limit,
+            });
+        }
         let c = key(*xi);
         for dz in -1..=1 {
             for dy in -1..=1 {

@@ -1,6 +1,7 @@
 //! Output files: the energy time series (CSV) and the run summary (JSON); the colour map.
 
 pub mod colormap;
+pub mod lock;
 pub mod vtk;
 
 use crate::dem::Energies;
@@ -82,22 +83,34 @@ pub fn write_platens(path: &Path, rows: &[EnergyRow]) -> std::io::Result<()> {
 /// `energies.csv` (and `platens.csv` with platens) written as the rows are recorded, each
 /// batch flushed to the file: a run stopped or killed keeps what it recorded.
 pub struct RowStream {
-    energies: csv::Writer<std::fs::File>,
-    platens: Option<csv::Writer<std::fs::File>>,
+    energies: (std::path::PathBuf, csv::Writer<std::fs::File>),
+    platens: Option<(std::path::PathBuf, csv::Writer<std::fs::File>)>,
     written: usize,
+}
+
+/// A CSV writer's error as an output that cannot be written at `path`.
+fn csv_write_error(path: &Path) -> impl FnOnce(csv::Error) -> crate::Error {
+    let path = path.to_path_buf();
+    move |e| crate::Error::write(&path)(std::io::Error::from(e))
+}
+
+/// The CSV file `path` created with its `header` written and flushed.
+fn csv_file<S: AsRef<[u8]>>(
+    path: std::path::PathBuf,
+    header: impl IntoIterator<Item = S>,
+) -> crate::error::Result<(std::path::PathBuf, csv::Writer<std::fs::File>)> {
+    let mut w = csv::Writer::from_path(&path).map_err(csv_write_error(&path))?;
+    w.write_record(header).map_err(csv_write_error(&path))?;
+    w.flush().map_err(crate::Error::write(&path))?;
+    Ok((path, w))
 }
 
 impl RowStream {
     /// Creates the files in `dir` with their headers, for `platens` platens.
-    pub fn create(dir: &Path, platens: usize) -> std::io::Result<Self> {
-        let mut energies = csv::Writer::from_path(dir.join("energies.csv"))?;
-        energies.write_record(ENERGY_HEADER.split(','))?;
-        energies.flush()?;
+    pub fn create(dir: &Path, platens: usize) -> crate::error::Result<Self> {
+        let energies = csv_file(dir.join("energies.csv"), ENERGY_HEADER.split(','))?;
         let platens = if platens > 0 {
-            let mut f = csv::Writer::from_path(dir.join("platens.csv"))?;
-            f.write_record(platen_header(platens))?;
-            f.flush()?;
-            Some(f)
+            Some(csv_file(dir.join("platens.csv"), platen_header(platens))?)
         } else {
             None
         };
@@ -109,20 +122,21 @@ impl RowStream {
     }
 
     /// Appends the rows not written yet (`rows` only grows) and flushes them.
-    pub fn append(&mut self, rows: &[EnergyRow]) -> std::io::Result<()> {
+    pub fn append(&mut self, rows: &[EnergyRow]) -> crate::error::Result<()> {
         if rows.len() <= self.written {
             return Ok(());
         }
         let new = &rows[self.written..];
+        let (path, w) = &mut self.energies;
         for r in new {
-            self.energies.write_record(energy_fields(r))?;
+            w.write_record(energy_fields(r)).map_err(csv_write_error(path))?;
         }
-        self.energies.flush()?;
-        if let Some(f) = &mut self.platens {
+        w.flush().map_err(crate::Error::write(&*path))?;
+        if let Some((path, f)) = &mut self.platens {
             for r in new {
-                f.write_record(platen_fields(r))?;
+                f.write_record(platen_fields(r)).map_err(csv_write_error(path))?;
             }
-            f.flush()?;
+            f.flush().map_err(crate::Error::write(&*path))?;
         }
         self.written = rows.len();
         Ok(())
@@ -291,7 +305,8 @@ pub fn write_summary(path: &Path, s: &Summary) -> std::io::Result<()> {
 }
 
 /// Prepares an output folder: refuses a non-empty existing one unless `force`, which removes
-/// this program's own files from it (a user's other files stay).
+/// this program's own files from it (a user's other files stay). Take the folder's lock
+/// ([`lock::lock_folder`]) first, so that `force` never removes a running run's files.
 /// Every failure is an output-folder problem ([`crate::Error::Other`] or `Write`: exit 1),
 /// not bad input.
 pub fn prepare_output_dir(dir: &Path, force: bool) -> crate::error::Result<()> {
@@ -300,7 +315,11 @@ pub fn prepare_output_dir(dir: &Path, force: bool) -> crate::error::Result<()> {
         if !dir.is_dir() {
             return Err(Error::Other(format!("{} exists and is not a directory", dir.display())));
         }
-        let non_empty = std::fs::read_dir(dir).map_err(Error::write(dir))?.next().is_some();
+        // The folder's lock (held by this run, taken first) does not make it a used folder.
+        let non_empty = std::fs::read_dir(dir)
+            .map_err(Error::write(dir))?
+            .flatten()
+            .any(|e| e.file_name() != lock::LOCK_FILE);
         if non_empty && !force {
             return Err(Error::Other(format!(
                 "output directory {} already exists and is not empty; pass --force to overwrite it",

@@ -8,25 +8,12 @@ use super::recorders::checkpoint::CHECKPOINT_FILE;
 use super::recorders::progress::progress_bar;
 use super::run::{Runner, SavedState, When};
 use crate::dem::Status;
+use crate::error::{Error, Result};
 use crate::fracture::{Fracture, analyse, write_fracture};
+use crate::interrupt;
 use crate::output::{Summary, write_energies, write_platens, write_summary};
 use crate::scene::Built;
 use std::path::Path;
-use std::sync::atomic::{AtomicBool, Ordering};
-
-/// Set by [`interrupt`]: runs stop at the end of their current chunk.
-static INTERRUPTED: AtomicBool = AtomicBool::new(false);
-
-/// Asks every batch run of this process to stop at the end of its current chunk (a signal
-/// handler calls it); returns whether it had been asked already.
-pub fn interrupt() -> bool {
-    INTERRUPTED.swap(true, Ordering::SeqCst)
-}
-
-/// Whether [`interrupt`] was called.
-pub fn interrupted() -> bool {
-    INTERRUPTED.load(Ordering::SeqCst)
-}
 
 /// What a headless run produced.
 #[derive(Debug)]
@@ -37,25 +24,45 @@ pub struct RunOutcome {
     pub summary: Summary,
     /// the fracture analysis of a crack scene
     pub fracture: Option<Fracture>,
-    /// the VTK series' first write error
-    pub vtk_error: Option<String>,
+    /// the first output that could not be written as the run went (a recorder's): the run
+    /// stopped there
+    pub failure: Option<Error>,
 }
 
 impl RunOutcome {
-    /// Writes `energies.csv` and `summary.json` into `dir`.
-    pub fn write(&self, dir: &Path) -> std::io::Result<()> {
-        if let Some(e) = &self.vtk_error {
-            return Err(std::io::Error::other(format!("VTK series: {e}")));
-        }
-        write_energies(&dir.join("energies.csv"), &self.sim.rows)?;
+    /// Writes `energies.csv` (and `platens.csv`, `fracture.csv`) and `summary.json` into
+    /// `dir`, each as far as it can be written; then the first failure, the run's own (a
+    /// recorder's) before any of these.
+    pub fn write(self, dir: &Path) -> Result<()> {
+        let mut errors: Vec<Error> = Vec::new();
+        let mut attempt = |path: std::path::PathBuf, write: &dyn Fn(&Path) -> std::io::Result<()>| {
+            if let Err(e) = write(&path) {
+                errors.push(Error::write(&path)(e));
+            }
+        };
+        attempt(dir.join("energies.csv"), &|p| write_energies(p, &self.sim.rows));
         if !self.sim.world.platens.is_empty() {
-            write_platens(&dir.join("platens.csv"), &self.sim.rows)?;
+            attempt(dir.join("platens.csv"), &|p| write_platens(p, &self.sim.rows));
         }
         if let Some(f) = &self.fracture {
-            write_fracture(&dir.join("fracture.csv"), f)?;
+            attempt(dir.join("fracture.csv"), &|p| write_fracture(p, f));
         }
-        write_summary(&dir.join("summary.json"), &self.summary)
+        attempt(dir.join("summary.json"), &|p| write_summary(p, &self.summary));
+        match self.failure.into_iter().chain(errors).next() {
+            Some(e) => Err(e),
+            None => Ok(()),
+        }
     }
+}
+
+/// How the stepping of a batch run ended.
+enum Ending {
+    /// the programme ran to its end
+    Completed,
+    /// stopped early, as asked (a signal, `stop_at_step`)
+    Stopped,
+    /// a recorder could not write: the run stopped there
+    Failed,
 }
 
 /// Runs a built scene to its end.
@@ -74,18 +81,59 @@ pub fn run_headless_from(built: Built, resume: Option<SavedState>, opts: &Headle
         sim.restore(state);
     }
     let mut recorders = Recorders::of(&sim, total, built.vtk_every, built.checkpoint, opts, resumed);
-    let stopped = step_to_end(&mut sim, &mut recorders, beams, opts);
+    let mut ending = step_to_end(&mut sim, &mut recorders, beams, opts);
     recorders.progress.finish();
+    let mut fracture = None;
+    let mut growth_stopped = None;
+    if let (Ending::Completed, Some(f), Some(start)) = (&ending, &built.fracture, &sim.program.crack_start)
+        && sim.world.status() == &Status::Running
+    {
+        let settings = f.analysis_settings(if opts.skip_quasi_static { 0 } else { f.static_increments });
+        let bar = progress_bar(
+            opts.progress,
+            0,
+            "{spinner} [{elapsed_precise}] G_I0: quasi-static growth {pos}/{len} equilibria",
+        );
+        match analyse(start, &sim.world, &sim.rows, &settings, &|done, all| {
+            bar.set_length(all as u64);
+            bar.set_position(done as u64);
+        }) {
+            Ok(r) => fracture = r,
+            Err(stopped) => {
+                // The crack stage ended: a checkpoint of this state runs the growth again.
+                for r in recorders.list().iter_mut() {
+                    r.see(&sim, When::Stop);
+                }
+                growth_stopped = Some(stopped);
+                ending = Ending::Stopped;
+            }
+        }
+        bar.finish_and_clear();
+    }
+    let failure = recorders.take_failure();
+    if failure.is_some() {
+        ending = Ending::Failed;
+    }
     let mut summary = summarise(&built.name, &sim);
-    if stopped {
-        summary.status = "interrupted".into();
-        summary.message = Some(interrupted_message(&sim, total, &recorders));
-    } else if let Some(c) = &opts.checkpoint {
-        // A run that ended (completed, or blown up: it would blow up again) needs none.
-        let _ = std::fs::remove_file(c.dir.join(CHECKPOINT_FILE));
+    match ending {
+        Ending::Stopped => {
+            summary.status = "interrupted".into();
+            let what = growth_stopped.map_or("interrupted".to_string(), |g| g.to_string());
+            summary.message = Some(stopped_message(&what, &sim, total, &recorders));
+        }
+        Ending::Failed => {
+            summary.status = "failed".into();
+            let why = failure.as_ref().map_or(String::new(), |e| e.to_string());
+            summary.message = Some(stopped_message(&why, &sim, total, &recorders));
+        }
+        Ending::Completed => {
+            if let Some(c) = &opts.checkpoint {
+                // A run that ended (completed, or blown up: it would blow up again) needs none.
+                let _ = std::fs::remove_file(c.dir.join(CHECKPOINT_FILE));
+            }
+        }
     }
     summary.warnings = built.warnings.clone();
-    summary.warnings.extend(recorder_warnings(&recorders));
     summary
         .warnings
         .extend(summary.stages.iter().filter(|l| l.contains("NOT converged")).map(|l| {
@@ -95,36 +143,25 @@ pub fn run_headless_from(built: Built, resume: Option<SavedState>, opts: &Headle
         .calibration
         .as_ref()
         .map(|c| serde_json::to_value(c).expect("serialises"));
-    let fracture = match (&built.fracture, &sim.program.crack_start) {
-        (Some(f), Some(start)) if sim.world.status() == &Status::Running && !stopped => {
-            let settings = f.analysis_settings(if opts.skip_quasi_static { 0 } else { f.static_increments });
-            let bar = progress_bar(
-                opts.progress,
-                0,
-                "{spinner} [{elapsed_precise}] G_I0: quasi-static growth {pos}/{len} equilibria",
-            );
-            let r = analyse(start, &sim.world, &sim.rows, &settings, &|done, all| {
-                bar.set_length(all as u64);
-                bar.set_position(done as u64);
-            });
-            bar.finish_and_clear();
-            r
-        }
-        _ => None,
-    };
+    if let Some(why) = fracture.as_ref().and_then(|f| f.refused.clone())
+        && summary.message.is_none()
+    {
+        summary.status = "failed".into();
+        summary.message = Some(why);
+    }
     summary.fracture = fracture.as_ref().map(|f| serde_json::to_value(f).expect("serialises"));
     RunOutcome {
         sim,
         summary,
         fracture,
-        vtk_error: recorders.vtk.and_then(|v| v.error),
+        failure,
     }
 }
 
 /// Steps `sim` in chunks of about 2 million beam-steps (`beams` of them per step) to its end,
-/// showing the state to the recorders; returns whether it was stopped before (interrupted, or
-/// at `opts.stop_at_step`).
-fn step_to_end(sim: &mut Runner, recorders: &mut Recorders, beams: u64, opts: &HeadlessOptions) -> bool {
+/// showing the state to the recorders; stops early when asked to (a signal, or
+/// `opts.stop_at_step`) or when a recorder cannot write.
+fn step_to_end(sim: &mut Runner, recorders: &mut Recorders, beams: u64, opts: &HeadlessOptions) -> Ending {
     // About 2 million beam-steps per chunk keeps the progress bar lively at little overhead.
     let per_chunk = (2_000_000 / beams).clamp(1, 100_000);
     loop {
@@ -138,21 +175,25 @@ fn step_to_end(sim: &mut Runner, recorders: &mut Recorders, beams: u64, opts: &H
         for r in list.iter_mut() {
             r.see(sim, When::Chunk);
         }
-        if sim.finished() {
-            return false;
+        drop(list);
+        if recorders.failed() {
+            return Ending::Failed;
         }
-        if interrupted() || opts.stop_at_step.is_some_and(|s| sim.world.step >= s) {
-            for r in list.iter_mut() {
+        if sim.finished() {
+            return Ending::Completed;
+        }
+        if interrupt::requested() || opts.stop_at_step.is_some_and(|s| sim.world.step >= s) {
+            for r in recorders.list().iter_mut() {
                 r.see(sim, When::Stop);
             }
-            return true;
+            return Ending::Stopped;
         }
     }
 }
 
-/// What the summary says of a run stopped at its present step of `total`: where, and how to
-/// go on from its last checkpoint.
-fn interrupted_message(sim: &Runner, total: u64, recorders: &Recorders) -> String {
+/// What the summary says of a run stopped at its present step of `total` for the reason
+/// `why`: where, and how to go on from its last checkpoint.
+fn stopped_message(why: &str, sim: &Runner, total: u64, recorders: &Recorders) -> String {
     let resume = match recorders
         .checkpoints
         .as_ref()
@@ -163,23 +204,9 @@ fn interrupted_message(sim: &Runner, total: u64, recorders: &Recorders) -> Strin
         None => String::new(),
     };
     format!(
-        "interrupted at step {} (t = {:.4e} s) of {total}; the results are those up to it{resume}",
+        "{why} at step {} (t = {:.4e} s) of {total}; the results are those up to it{resume}",
         sim.world.step, sim.world.time
     )
-}
-
-/// The recorders' failures to write, as the summary's warnings.
-fn recorder_warnings(recorders: &Recorders) -> Vec<String> {
-    let mut out = Vec::new();
-    if let Some(e) = recorders.checkpoints.as_ref().and_then(|c| c.error.as_ref()) {
-        out.push(format!("a checkpoint could not be written: {e}"));
-    }
-    if let Some(e) = recorders.stream.as_ref().and_then(|s| s.error.as_ref()) {
-        out.push(format!(
-            "energies.csv could not be written as the run went ({e}); it is written at the end"
-        ));
-    }
-    out
 }
 
 /// The summary of a simulation's state.

@@ -9,7 +9,7 @@ pub mod options;
 pub mod recorders;
 pub mod run;
 
-pub use batch::{RunOutcome, interrupt, interrupted, run_headless, run_headless_from, summarise};
+pub use batch::{RunOutcome, run_headless, run_headless_from, summarise};
 pub use options::{Checkpointing, HeadlessOptions};
 pub use recorders::vtk::VtkRecorder;
 pub use run::{Recorder, Runner, SavedState, When};

@@ -200,7 +200,9 @@ impl Runner {
             n = n.min(t.saturating_sub(self.world.step));
         }
         let start = std::time::Instant::now();
-        while n > 0 && self.world.status() == &Status::Running {
+        // A request to stop (`crate::interrupt`) ends the loop between two of its pieces: a
+        // static squeeze's increments, too, are pieces.
+        while n > 0 && self.world.status() == &Status::Running && !crate::interrupt::requested() {
             let want = match self.prepare_stage() {
                 Some(k) => k,
                 None if self.program.finished() && self.open_ended => u64::MAX,

@@ -39,7 +39,7 @@ impl LoadedScene {
 
 /// Reads, overrides and validates a scene file.
 pub fn load_scene(file: &Path, overrides: &[String]) -> Result<LoadedScene, SceneError> {
-    let text = std::fs::read_to_string(file).map_err(|source| SceneError::Io {
+    let text = crate::input::read_text(file).map_err(|source| SceneError::Io {
         file: file.to_path_buf(),
         source,
     })?;
@@ -99,7 +99,8 @@ pub fn parse_scene(text: &str, file: &Path, overrides: &[String]) -> Result<Load
 /// The error for a bad value of `field`: a value set on the command line is the override's
 /// fault, not the file's; else the file's, at the field's line when `text` shows it.
 fn field_error(file: &Path, text: Option<&str>, overrides: &[String], field: &str, message: String) -> SceneError {
-    if let Some(spec) = overrides.iter().find(|o| {
+    // The last override of a field is the one that took effect.
+    if let Some(spec) = overrides.iter().rev().find(|o| {
         let path = o.split('=').next().unwrap_or("").trim();
         within(field, path) || within(path, field)
     }) {

@@ -700,3 +700,35 @@ pub enum RayleighVariant {
     /// 3D (half-space)
     ThreeD,
 }
+/// The first field in which two scenes differ, as a path (`crack.speed`, `stages[2]`) with the
+/// two values (RON-like, as serde writes them); None when they are the same.
+pub fn first_difference(a: &Scene, b: &Scene) -> Option<(String, String, String)> {
+    fn walk(path: &str, a: &serde_json::Value, b: &serde_json::Value) -> Option<(String, String, String)> {
+        use serde_json::Value::{Array, Object};
+        match (a, b) {
+            (Object(x), Object(y)) => {
+                let mut keys: Vec<&String> = x.keys().chain(y.keys()).collect();
+                keys.sort();
+                keys.dedup();
+                keys.into_iter().find_map(|k| {
+                    let here = if path.is_empty() {
+                        k.clone()
+                    } else {
+                        format!("{path}.{k}")
+                    };
+                    let null = serde_json::Value::Null;
+                    walk(&here, x.get(k).unwrap_or(&null), y.get(k).unwrap_or(&null))
+                })
+            }
+            (Array(x), Array(y)) if x.len() == y.len() => x
+                .iter()
+                .zip(y)
+                .enumerate()
+                .find_map(|(n, (p, q))| walk(&format!("{path}[{n}]"), p, q)),
+            _ if a == b => None,
+            _ => Some((path.to_string(), a.to_string(), b.to_string())),
+        }
+    }
+    let to = |s: &Scene| serde_json::to_value(s).expect("scenes serialise");
+    walk("", &to(a), &to(b))
+}

@@ -8,6 +8,9 @@ use super::schema::{
 };
 use crate::dem::CrackSpeed;
 
+/// The most increments of a static squeeze: each is a static solve of seconds to minutes.
+pub const MAX_STATIC_INCREMENTS: u32 = 10_000;
+
 pub(crate) type Check = Result<(), (String, String)>;
 
 fn positive(field: &str, v: f64) -> Check {
@@ -144,19 +147,41 @@ fn validate_material(s: &Scene) -> Check {
     Ok(())
 }
 
+/// A regular lattice's box and spacing: positive, and a spacing the box holds whole cells of.
+fn validate_lattice(size: &[f64; 3], spacing: f64, origin: &[f64; 3]) -> Check {
+    positive("geometry.spacing", spacing)?;
+    for (k, c) in size.iter().enumerate() {
+        positive(&format!("geometry.size[{k}]"), *c)?;
+    }
+    finite3("geometry.origin", origin)?;
+    // The lattice fills whole cells: a cell wider than the body would make a body of
+    // its own size, not the one asked for.
+    let cells = size.map(|c| (c / spacing).round());
+    if cells.contains(&0.0) {
+        return Err((
+            "geometry.spacing".into(),
+            format!(
+                "{spacing} m is larger than the body ({:e} × {:e} × {:e} m): it fits {} × {} × {} cells through x, y and z; give a spacing of at most {:e} m",
+                size[0],
+                size[1],
+                size[2],
+                cells[0],
+                cells[1],
+                cells[2],
+                2.0 * size.iter().cloned().fold(f64::INFINITY, f64::min)
+            ),
+        ));
+    }
+    Ok(())
+}
+
 /// The geometry: sizes, the packing's element against its domain, and the scene's size
 /// against the memory it may use.
 fn validate_geometry(s: &Scene) -> Check {
     match &s.geometry {
         Geometry::Lattice {
             size, spacing, origin, ..
-        } => {
-            positive("geometry.spacing", *spacing)?;
-            for (k, c) in size.iter().enumerate() {
-                positive(&format!("geometry.size[{k}]"), *c)?;
-            }
-            finite3("geometry.origin", origin)?;
-        }
+        } => validate_lattice(size, *spacing, origin)?,
         Geometry::Packing {
             domain,
             element,
@@ -410,8 +435,11 @@ fn validate_loading(s: &Scene) -> Result<usize, (String, String)> {
                     return Err((field, "StaticSqueeze needs platens".into()));
                 }
                 positive(&format!("{field}.advance"), *advance)?;
-                if *increments == 0 {
-                    return Err((format!("{field}.increments"), "must be at least 1".into()));
+                if !(1..=MAX_STATIC_INCREMENTS).contains(increments) {
+                    return Err((
+                        format!("{field}.increments"),
+                        format!("must lie in 1..={MAX_STATIC_INCREMENTS} (each is a static solve), got {increments}"),
+                    ));
                 }
                 if !(*tolerance > 0.0 && *tolerance < 1.0) {
                     return Err((

@@ -2,20 +2,31 @@
 //! form, for `--set path=value`: `Fcc` → `"Fcc"`, `Steps(5)` → `{"Steps": 5}`,
 //! `Viscous(rate: 2)` → `{"Viscous": {"rate": 2}}`, `(1, 2, 3)` → `[1, 2, 3]`,
 //! `(a: 1)` → `{"a": 1}`, `Equilibrium()` → `{"Equilibrium": {}}`, `Some(x)` → `x`, `None` →
-//! `null`.
+//! `null`. Strings keep their text as written (any Unicode), with the escapes `\"`, `\\`,
+//! `\n`, `\t` and `\r`; values nest at most [`MAX_DEPTH`] deep, as the scene files' reader
+//! bounds its recursion.
 
 use serde_json::{Map, Value};
+
+/// The deepest a value may nest (brackets, parentheses, variants): far more than any scene
+/// field needs, and far less than the stack holds.
+pub const MAX_DEPTH: usize = 64;
 
 /// Parses one RON value.
 pub(crate) fn ron_to_json(text: &str) -> Result<Value, String> {
     let mut p = Parser {
         s: text.as_bytes(),
         i: 0,
+        depth: 0,
     };
     let v = p.value()?;
     p.ws();
     if p.i != p.s.len() {
-        return Err(format!("unexpected `{}` at column {}", &text[p.i..], p.i + 1));
+        return Err(format!(
+            "unexpected `{}` at column {}",
+            &text[p.i..],
+            text[..p.i].chars().count() + 1
+        ));
     }
     Ok(v)
 }
@@ -23,6 +34,8 @@ pub(crate) fn ron_to_json(text: &str) -> Result<Value, String> {
 struct Parser<'a> {
     s: &'a [u8],
     i: usize,
+    /// values open around the one being read
+    depth: usize,
 }
 
 impl Parser<'_> {
@@ -56,6 +69,16 @@ impl Parser<'_> {
     }
 
     fn value(&mut self) -> Result<Value, String> {
+        if self.depth >= MAX_DEPTH {
+            return Err(format!("nested more than {MAX_DEPTH} deep"));
+        }
+        self.depth += 1;
+        let v = self.value_here();
+        self.depth -= 1;
+        v
+    }
+
+    fn value_here(&mut self) -> Result<Value, String> {
         match self.peek() {
             None => Err("missing value".into()),
             Some(b'"') => self.string(),
@@ -95,7 +118,7 @@ impl Parser<'_> {
                     Ok(Value::String(id))
                 }
             }
-            Some(c) => Err(format!("unexpected `{}`", c as char)),
+            Some(_) => Err(format!("unexpected `{}`", self.rest_char())),
         }
     }
 
@@ -162,19 +185,41 @@ impl Parser<'_> {
             .ok_or_else(|| format!("`{t}` is not a number"))
     }
 
+    /// The character at the read position (the input is UTF-8, and the position always lies
+    /// between characters).
+    fn rest_char(&self) -> char {
+        std::str::from_utf8(&self.s[self.i..])
+            .ok()
+            .and_then(|r| r.chars().next())
+            .unwrap_or('?')
+    }
+
     fn string(&mut self) -> Result<Value, String> {
         self.i += 1;
-        let mut out = String::new();
+        // Bytes, not characters: a multi-byte character passes through whole.
+        let mut out: Vec<u8> = Vec::new();
         while self.i < self.s.len() {
             let c = self.s[self.i];
             self.i += 1;
             match c {
-                b'"' => return Ok(Value::String(out)),
-                b'\\' if self.i < self.s.len() => {
-                    out.push(self.s[self.i] as char);
-                    self.i += 1;
+                b'"' => {
+                    return String::from_utf8(out)
+                        .map(Value::String)
+                        .map_err(|_| "not UTF-8 text".into());
                 }
-                _ => out.push(c as char),
+                b'\\' if self.i < self.s.len() => {
+                    let e = self.s[self.i];
+                    self.i += 1;
+                    out.push(match e {
+                        b'"' | b'\\' => e,
+                        b'n' => b'\n',
+                        b't' => b'\t',
+                        b'r' => b'\r',
+                        _ if e.is_ascii() => return Err(format!("unknown escape `\\{}` in a string", e as char)),
+                        _ => return Err("unknown escape in a string".into()),
+                    });
+                }
+                _ => out.push(c),
             }
         }
         Err("unterminated string".into())
@@ -210,5 +255,24 @@ mod tests {
         );
         assert!(ron_to_json("(1, 2").is_err());
         assert!(ron_to_json("1 2").is_err());
+    }
+
+    #[test]
+    fn strings_keep_their_unicode_and_escapes() {
+        assert_eq!(ron_to_json("\"Rt=0.08 µm Riß ✓\"").unwrap(), json!("Rt=0.08 µm Riß ✓"));
+        assert_eq!(ron_to_json(r#""a \"b\" \\ c\n""#).unwrap(), json!("a \"b\" \\ c\n"));
+        assert!(ron_to_json(r#""\q""#).unwrap_err().contains("unknown escape"));
+        // An error after a multi-byte character names its column in characters.
+        assert!(ron_to_json("\"é\" x").unwrap_err().contains("column 5"));
+    }
+
+    #[test]
+    fn nesting_is_bounded_by_a_named_error() {
+        let deep = "(".repeat(100_000);
+        assert!(ron_to_json(&deep).unwrap_err().contains("nested more than 64 deep"));
+        let variants = "Not(".repeat(100_000) + "All" + &")".repeat(100_000);
+        assert!(ron_to_json(&variants).unwrap_err().contains("nested more than"));
+        let fine = "Not(".repeat(30) + "All" + &")".repeat(30);
+        assert!(ron_to_json(&fine).is_ok());
     }
 }

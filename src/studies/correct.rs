@@ -39,9 +39,10 @@ pub fn read_curves(dir: &Path) -> Result<Vec<CurvePoint>> {
     let entries = std::fs::read_dir(dir).map_err(Error::read(dir))?;
     for e in entries.flatten() {
         let p = e.path().join("summary.json");
-        let Ok(text) = std::fs::read_to_string(&p) else {
+        if !p.exists() {
             continue;
-        };
+        }
+        let text = crate::input::read_text(&p).map_err(Error::read(&p))?;
         let v: serde_json::Value =
             serde_json::from_str(&text).map_err(|e| Error::Input(format!("{}: {e}", p.display())))?;
         let f = &v["fracture"];
@@ -73,9 +74,10 @@ pub fn read_curves(dir: &Path) -> Result<Vec<CurvePoint>> {
 
 /// The rows of a `report fracture` sphere CSV with a thickness ratio and a finite ratio.
 fn read_report_curves(path: &Path) -> Result<Vec<CurvePoint>> {
-    let text = std::fs::read_to_string(path).map_err(Error::read(path))?;
+    let text = crate::input::read_text(path).map_err(Error::read(path))?;
     let mut lines = text.lines();
     let header: Vec<&str> = lines.next().unwrap_or_default().split(',').collect();
+    no_duplicate_columns(path, &header)?;
     let column = |name: &str| {
         header
             .iter()
@@ -189,7 +191,7 @@ pub fn interpolate(curves: &[CurvePoint], rt: f64, s: f64) -> Result<(f64, f64)>
 /// `∫F dδ` by the trapezoid rule over a force–displacement file (two numeric columns,
 /// displacement [m] then force [N]; a header line and `#` comments are skipped) [J].
 pub fn work_from_file(path: &Path) -> Result<f64> {
-    let text = std::fs::read_to_string(path).map_err(Error::read(path))?;
+    let text = crate::input::read_text(path).map_err(Error::read(path))?;
     let mut pts: Vec<(f64, f64)> = Vec::new();
     for (n, line) in text.lines().enumerate() {
         let data = line.split('#').next().unwrap_or("").trim();
@@ -202,6 +204,14 @@ pub fn work_from_file(path: &Path) -> Result<f64> {
             .map(str::parse::<f64>)
             .collect();
         match nums {
+            Ok(v) if v.len() >= 2 && !(v[0].is_finite() && v[1].is_finite()) => {
+                return Err(Error::Input(format!(
+                    "{}:{}: {} is not a finite point of displacement [m] and force [N]",
+                    path.display(),
+                    n + 1,
+                    data
+                )));
+            }
             Ok(v) if v.len() >= 2 => pts.push((v[0], v[1])),
             _ if n == 0 => {} // header
             _ => {
@@ -220,6 +230,20 @@ pub fn work_from_file(path: &Path) -> Result<f64> {
         .windows(2)
         .map(|w| 0.5 * (w[0].1 + w[1].1) * (w[1].0 - w[0].0))
         .sum())
+}
+
+/// Refuses a table whose header names a column twice (which of the two would be read?).
+fn no_duplicate_columns<S: AsRef<str>>(path: &Path, header: &[S]) -> Result<()> {
+    let names: Vec<&str> = header.iter().map(|h| h.as_ref().trim()).collect();
+    for (k, name) in names.iter().enumerate() {
+        if !name.is_empty() && names[..k].contains(name) {
+            return Err(Error::Input(format!(
+                "{}: the column {name} is named twice in the header",
+                path.display()
+            )));
+        }
+    }
+    Ok(())
 }
 
 /// One corrected test.
@@ -241,11 +265,11 @@ pub struct Corrected {
 
 /// Corrects every test of `tests` (the tests CSV file) with `curves`.
 pub fn correct(tests: &Path, curves: &[CurvePoint]) -> Result<Vec<Corrected>> {
-    let bytes = std::fs::read(tests).map_err(Error::read(tests))?;
+    let text = crate::input::read_text(tests).map_err(Error::read(tests))?;
     let mut reader = csv::ReaderBuilder::new()
         .comment(Some(b'#'))
         .trim(csv::Trim::All)
-        .from_reader(bytes.as_slice());
+        .from_reader(text.as_bytes());
     let cols: Vec<String> = reader
         .headers()
         .map_err(|e| csv_error(tests, &e))?
@@ -255,6 +279,7 @@ pub fn correct(tests: &Path, curves: &[CurvePoint]) -> Result<Vec<Corrected>> {
     if cols.iter().all(|c| c.is_empty()) {
         return Err(Error::Input(format!("{}: empty", tests.display())));
     }
+    no_duplicate_columns(tests, &cols)?;
     if cols.len() == 1 && cols[0].contains(';') {
         return Err(Error::Input(format!(
             "{}: the cells are separated by ';', as a spreadsheet with decimal commas writes them: save it with ',' between cells and '.' in numbers",
@@ -275,14 +300,14 @@ pub fn correct(tests: &Path, curves: &[CurvePoint]) -> Result<Vec<Corrected>> {
             .collect();
         let num = |k: &str| -> Result<Option<f64>> {
             row.get(k)
-                .map(|v| {
-                    v.parse::<f64>().map_err(|_| {
-                        if v.replace(',', ".").parse::<f64>().is_ok() {
-                            at(format!("{k}: {v} has a decimal comma: write {}", v.replace(',', ".")))
-                        } else {
-                            at(format!("{k}: not a number: {v}"))
-                        }
-                    })
+                .map(|v| match v.parse::<f64>() {
+                    Ok(x) if x.is_finite() => Ok(x),
+                    Ok(_) => Err(at(format!("{k}: {v} is not a finite number"))),
+                    Err(_) if v.replace(',', ".").parse::<f64>().is_ok() => Err(at(format!(
+                        "{k}: {v} has a decimal comma: write {}",
+                        v.replace(',', ".")
+                    ))),
+                    Err(_) => Err(at(format!("{k}: not a number: {v}"))),
                 })
                 .transpose()
         };

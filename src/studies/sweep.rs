@@ -1,8 +1,11 @@
 //! Parameter sweeps: one scene run over the grid (cartesian product) of `--set`-style overrides,
-//! cases in parallel, one folder per case, resumable (a case with a completed summary.json is
-//! not run again), and a combined `sweep.csv`.
+//! cases in parallel, one folder per case, resumable, and a combined `sweep.csv`. A case that
+//! ran to its end is not run again while its resolved scene is the same: the hash of that
+//! scene is kept in its `case.json` once its results are written, so that a sweep whose
+//! values changed runs the changed cases again and never lists an old result under new values.
 
 use crate::error::{Error, Result};
+use crate::output::lock::{LockMode, lock_folder};
 use crate::runner::SavedState;
 use crate::runner::recorders::checkpoint::{self, CHECKPOINT_FILE};
 use crate::runner::{Checkpointing, HeadlessOptions, run_headless_from};
@@ -68,7 +71,7 @@ pub fn cases(spec: &SweepSpec) -> Vec<Case> {
 
 /// Reads a sweep file.
 pub fn read_sweep(path: &Path) -> Result<SweepSpec> {
-    let text = std::fs::read_to_string(path).map_err(Error::read(path))?;
+    let text = crate::input::read_text(path).map_err(Error::read(path))?;
     let spec: SweepSpec = ron::from_str(&text)
         .map_err(|e| Error::Input(format!("{}:{}: {}", path.display(), e.span.start.line, e.code)))?;
     if spec.parameters.is_empty() || spec.parameters.iter().any(|(_, v)| v.is_empty()) {
@@ -108,15 +111,50 @@ fn resume_point(dir: &Path, resolved: &str) -> (Option<SavedState>, String) {
     }
 }
 
-/// A case's summary, if it has one.
-fn summary_of(dir: &Path) -> Option<serde_json::Value> {
+/// FNV-1a, 64 bits, as 16 hex digits: a hash of `text` that stays the same from build to
+/// build (the standard library's does not promise to).
+fn stable_hash(text: &str) -> String {
+    let h = text.bytes().fold(0xcbf2_9ce4_8422_2325u64, |h, b| {
+        (h ^ b as u64).wrapping_mul(0x0100_0000_01b3)
+    });
+    format!("{h:016x}")
+}
+
+/// The hash of each case's resolved scene (every override applied), in the cases' order.
+fn case_hashes(scene: &Path, all: &[Case]) -> Result<Vec<String>> {
+    all.iter()
+        .map(|c| {
+            let loaded = load_scene(scene, &c.overrides).map_err(|e| Error::from(e).context(&c.name))?;
+            let text = ron::ser::to_string(&loaded.scene)
+                .map_err(|e| Error::Other(format!("{}: cannot write the resolved scene: {e}", c.name)))?;
+            Ok(stable_hash(&text))
+        })
+        .collect()
+}
+
+/// A case's summary, if it has one of the scene whose hash is `hash` (see [`case_hashes`]).
+fn summary_of(dir: &Path, hash: &str) -> Option<serde_json::Value> {
+    let case: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.join("case.json")).ok()?).ok()?;
+    if case["scene_hash"] != hash {
+        return None;
+    }
     serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).ok()?).ok()
 }
 
 /// A case that ran to its end, completed or blown up (a deterministic run would blow up
-/// again): its summary. An interrupted case, or one without a summary, runs again.
-fn finished(dir: &Path) -> Option<serde_json::Value> {
-    summary_of(dir).filter(|v| v["status"] != "interrupted")
+/// again), of the scene whose hash is `hash`: its summary. An interrupted case, one of other
+/// values, or one without a summary, runs again.
+fn finished(dir: &Path, hash: &str) -> Option<serde_json::Value> {
+    summary_of(dir, hash).filter(|v| v["status"] != "interrupted")
+}
+
+/// Writes a case's `case.json`: its overrides, and (once its results are written) the hash
+/// of its resolved scene, which says they are its results.
+fn write_case(dir: &Path, c: &Case, hash: Option<&str>) -> Result<()> {
+    let path = dir.join("case.json");
+    let v = serde_json::json!({ "overrides": c.overrides, "scene_hash": hash });
+    crate::output::write_atomic(&path, &serde_json::to_string_pretty(&v).expect("serialises"))
+        .map_err(Error::write(&path))
 }
 
 /// How a sweep went: cases run now, cases already done, and the cases that did not complete
@@ -158,8 +196,19 @@ pub fn run_sweep(
         all = vec![all.swap_remove(n)];
     }
     validate_cases(spec, sweep_file)?;
-    std::fs::create_dir_all(out).map_err(Error::write(out))?;
-    let todo: Vec<&Case> = all.iter().filter(|c| finished(&out.join(&c.name)).is_none()).collect();
+    // One sweep per folder; the tasks of a job array (`only`) share it, a case each.
+    let mode = if only.is_some() {
+        LockMode::Shared
+    } else {
+        LockMode::Exclusive
+    };
+    let _lock = lock_folder(out, mode)?;
+    let hashes = case_hashes(&scene, &all)?;
+    let todo: Vec<(&Case, &String)> = all
+        .iter()
+        .zip(&hashes)
+        .filter(|(c, h)| finished(&out.join(&c.name), h).is_none())
+        .collect();
     let skipped = all.len() - todo.len();
     let n = all.len();
     // Cases run on plain threads, one per core, each stepping its world on the shared rayon
@@ -175,21 +224,17 @@ pub fn run_sweep(
     std::thread::scope(|s| {
         for _ in 0..workers {
             s.spawn(|| {
-                while let Some(c) = todo.get(next.fetch_add(1, std::sync::atomic::Ordering::Relaxed)) {
-                    if crate::runner::interrupted() {
+                while let Some(&(c, hash)) = todo.get(next.fetch_add(1, std::sync::atomic::Ordering::Relaxed)) {
+                    if crate::interrupt::requested() {
                         break;
                     }
                     let dir: PathBuf = out.join(&c.name);
                     let run = || -> Result<String> {
                         let loaded = load_scene(&scene, &c.overrides)?;
                         let built = build_scene(&loaded)?;
-                        std::fs::create_dir_all(&dir).map_err(Error::write(&dir))?;
-                        let case_file = dir.join("case.json");
-                        std::fs::write(
-                            &case_file,
-                            serde_json::to_string_pretty(&c.overrides).expect("serialises"),
-                        )
-                        .map_err(Error::write(&case_file))?;
+                        let _case = lock_folder(&dir, LockMode::Exclusive)?;
+                        // Until its results are written, the folder says they are not this case's.
+                        write_case(&dir, c, None)?;
                         let checkpointing = Checkpointing::of(&dir, &scene, &loaded)?;
                         let (resume, from) = resume_point(&dir, &checkpointing.scene);
                         let o = run_headless_from(
@@ -202,17 +247,17 @@ pub fn run_sweep(
                                 ..Default::default()
                             },
                         );
-                        o.write(&dir).map_err(Error::write(&dir))?;
+                        let (status, wall) = (o.summary.status.clone(), o.summary.wall_time_s);
                         let ratio = o
                             .fracture
                             .as_ref()
                             .map_or(String::new(), |f| format!(", G_ID/G_I0 = {:.3}", f.ratio));
+                        o.write(&dir)?;
+                        write_case(&dir, c, Some(hash))?;
                         Ok(format!(
-                            "{}: {} ({}) in {:.1} s{ratio}{from}",
+                            "{}: {status} ({}) in {wall:.1} s{ratio}{from}",
                             c.name,
-                            o.summary.status,
                             c.values.join(", "),
-                            o.summary.wall_time_s
                         ))
                     };
                     match run() {
@@ -226,7 +271,7 @@ pub fn run_sweep(
     let mut errors = errors.into_inner().expect("not poisoned");
     errors.sort_by_key(|e| e.to_string());
     if only.is_none() {
-        write_table(spec, &all, out)?;
+        write_table(spec, &all, &hashes, out)?;
     }
     if let Some(first) = errors.first() {
         let all: Vec<String> = errors.iter().map(|e| e.to_string()).collect();
@@ -236,15 +281,16 @@ pub fn run_sweep(
     Ok(SweepRun {
         run: todo.len(),
         skipped,
-        failed: not_completed(&all, out),
+        failed: not_completed(&all, &hashes, out),
     })
 }
 
 /// `case-NNN (status)` of each case of `all` whose summary in `out` does not say completed.
-fn not_completed(all: &[Case], out: &Path) -> Vec<String> {
+fn not_completed(all: &[Case], hashes: &[String], out: &Path) -> Vec<String> {
     all.iter()
-        .filter_map(|c| {
-            let status = summary_of(&out.join(&c.name)).map_or("not run".to_string(), |v| {
+        .zip(hashes)
+        .filter_map(|(c, h)| {
+            let status = summary_of(&out.join(&c.name), h).map_or("not run".to_string(), |v| {
                 v["status"].as_str().unwrap_or("unknown").to_string()
             });
             (status != "completed").then(|| format!("{} ({status})", c.name))
@@ -254,10 +300,13 @@ fn not_completed(all: &[Case], out: &Path) -> Vec<String> {
 
 /// Writes `out/sweep.csv` from the case folders there (after the tasks of a job array);
 /// returns the cases that did not complete.
-pub fn combine(spec: &SweepSpec, out: &Path) -> Result<Vec<String>> {
+pub fn combine(spec: &SweepSpec, sweep_file: &Path, out: &Path) -> Result<Vec<String>> {
+    // Not while tasks still write their cases.
+    let _lock = lock_folder(out, LockMode::Exclusive)?;
     let all = cases(spec);
-    write_table(spec, &all, out)?;
-    Ok(not_completed(&all, out))
+    let hashes = case_hashes(&scene_of(spec, sweep_file), &all)?;
+    write_table(spec, &all, &hashes, out)?;
+    Ok(not_completed(&all, &hashes, out))
 }
 
 /// The cases, one line each: index, folder and overrides.
@@ -269,9 +318,16 @@ pub fn list(spec: &SweepSpec) -> String {
         .collect()
 }
 
-/// A Slurm job-array script that runs each case as one task, with the task's CPUs as its
-/// threads, then (`sbatch --dependency=afterany:<job>` on the same script with `combine`)
-/// gathers the table.
+/// `s` as one word for the shell: in single quotes, each `'` as `'\''`; nothing in it is
+/// expanded (`$(…)`, `$x`, backquotes, spaces).
+pub fn shell_quote(s: &str) -> String {
+    format!("'{}'", s.replace('\'', "'\\''"))
+}
+
+/// A Slurm job-array script that runs each case of the sweep as one task (then `--combine`).
+/// Every path in it is shell-quoted; a task's output goes to `slurm-<job>_<task>.out` in the
+/// sweep folder by the script's own redirection (an `#SBATCH --output` line is not a shell
+/// word, and could not quote a path).
 pub fn slurm_script(spec: &SweepSpec, sweep_file: &Path, out: &Path) -> String {
     let n = cases(spec).len();
     let exe = std::env::current_exe()
@@ -284,24 +340,31 @@ pub fn slurm_script(spec: &SweepSpec, sweep_file: &Path, out: &Path) -> String {
             .to_string()
     };
     let (sweep, out) = (abs(sweep_file), abs(out));
+    let q = shell_quote;
+    let log = q(&format!("{out}/slurm-"));
     format!(
         "#!/bin/bash
-# {n} cases of {sweep}, one per task of a job array.
-# Submit:  sbatch {out}/sweep.slurm
-# Then:    {exe} sweep {sweep} --out {out} --combine   (writes sweep.csv)
+# {n} cases of a sweep, one per task of a job array.
+# Submit:  sbatch {script}
+# Then:    {exe_q} sweep {sweep_q} --out {out_q} --combine   (writes sweep.csv)
 #SBATCH --job-name=shellcrack-sweep
 #SBATCH --array=0-{last}
 #SBATCH --cpus-per-task=2
-#SBATCH --output={out}/slurm-%A_%a.out
-export RAYON_NUM_THREADS=${{SLURM_CPUS_PER_TASK:-1}}
-exec {exe} sweep {sweep} --out {out} --case ${{SLURM_ARRAY_TASK_ID}}
+#SBATCH --output=/dev/null
+export RAYON_NUM_THREADS=\"${{SLURM_CPUS_PER_TASK:-1}}\"
+exec {exe_q} sweep {sweep_q} --out {out_q} --case \"${{SLURM_ARRAY_TASK_ID}}\" \\
+    > {log}\"${{SLURM_ARRAY_JOB_ID:-0}}_${{SLURM_ARRAY_TASK_ID}}\".out 2>&1
 ",
+        script = q(&format!("{out}/sweep.slurm")),
+        exe_q = q(&exe),
+        sweep_q = q(&sweep),
+        out_q = q(&out),
         last = n - 1
     )
 }
 
 /// Writes `sweep.csv`: one row per case with its parameters and the summary's main figures.
-fn write_table(spec: &SweepSpec, all: &[Case], out: &Path) -> Result<()> {
+fn write_table(spec: &SweepSpec, all: &[Case], hashes: &[String], out: &Path) -> Result<()> {
     let path = out.join("sweep.csv");
     let keys = ["speed_over_c_R", "speed_m_s", "G_ID", "G_I0", "ratio"];
     let mut header: Vec<String> = vec!["case".into()];
@@ -311,8 +374,8 @@ fn write_table(spec: &SweepSpec, all: &[Case], out: &Path) -> Result<()> {
             .split(',')
             .map(String::from),
     );
-    let rows = all.iter().map(|c| {
-        let s = summary_of(&out.join(&c.name)).unwrap_or(serde_json::Value::Null);
+    let rows = all.iter().zip(hashes).map(|(c, h)| {
+        let s = summary_of(&out.join(&c.name), h).unwrap_or(serde_json::Value::Null);
         let num = |v: &serde_json::Value| v.as_f64().map_or(String::new(), |x| format!("{x:.6e}"));
         let mut row = vec![c.name.clone()];
         row.extend(c.values.iter().cloned());
@@ -347,5 +410,13 @@ mod tests {
         assert_eq!(c[0].overrides, vec!["record.every=10", "a=1", "b=x"]);
         assert_eq!(c[5].values, vec!["2", "z"]);
         assert_eq!(c[5].name, "case-005");
+    }
+
+    #[test]
+    fn a_quoted_word_expands_nothing() {
+        assert_eq!(shell_quote("a b"), "'a b'");
+        assert_eq!(shell_quote("it's $(rm -rf ~)"), "'it'\\''s $(rm -rf ~)'");
+        assert_eq!(stable_hash(""), "cbf29ce484222325");
+        assert_ne!(stable_hash("crack.speed=0.1"), stable_hash("crack.speed=0.2"));
     }
 }

@@ -95,7 +95,12 @@ impl World {
         }
         let before = self.elastic_energy() + self.kinetic_total();
         let mut it = self.start_newton(mask, tol);
-        while it.res > tol * it.scale && it.counts.evaluations < max_evaluations && it.scale > 0.0 {
+        // A second request to stop ends the solve at its next Newton step (see `crate::interrupt`).
+        while it.res > tol * it.scale
+            && it.counts.evaluations < max_evaluations
+            && it.scale > 0.0
+            && !crate::interrupt::urgent()
+        {
             if let Flow::Stop = self.newton_step(&mut it, tol, max_evaluations) {
                 break;
             }

@@ -5,7 +5,8 @@
 //! its `states.pvd` back.
 //!
 //! The file: [`MAGIC`], then (postcard, serde's compact binary form, f64 as its 8 bytes) a
-//! [`Header`] — the format, the commit, the scene file and the resolved scene — and the state.
+//! [`Header`] — the format, the commit, the scene file and the resolved scene — and the state,
+//! then the CRC-32 of everything before it, checked before any of it is used.
 //! A resumed run builds its scene again from the header and takes everything that moves from
 //! the state; the lattice itself is saved too, and must match the rebuilt one.
 
@@ -28,7 +29,7 @@ pub struct Checkpointer {
     /// the step of the last checkpoint written
     pub written: Option<u64>,
     /// the first write error, if any
-    pub error: Option<String>,
+    pub error: Option<Error>,
 }
 
 impl Checkpointer {
@@ -69,7 +70,7 @@ impl Recorder for Checkpointer {
         let c = &self.target;
         match write(&c.dir, &c.scene_file, &c.scene, r) {
             Ok(()) => self.written = Some(step),
-            Err(e) => self.error = Some(e.to_string()),
+            Err(e) => self.error = Some(e),
         }
         self.last_step = step;
         self.last_time = std::time::Instant::now();
@@ -83,7 +84,7 @@ pub const CHECKPOINT_FILE: &str = "checkpoint.bin";
 pub const MAGIC: &[u8; 22] = b"shellcrack checkpoint\n";
 
 /// The layout of the state this build writes and reads.
-pub const FORMAT: u32 = 2;
+pub const FORMAT: u32 = 3;
 
 /// What a checkpoint says about itself.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -102,8 +103,42 @@ pub struct Header {
     pub time: f64,
 }
 
-/// Writes the checkpoint of `sim` to `dir/checkpoint.bin` (through a temporary file and a
-/// rename: a checkpoint on disk is always whole). `scene_file` and `scene`: see [`Header`].
+/// A writer that keeps the CRC-32 of what passes through it, and its first error (postcard
+/// only says that its writer failed).
+struct Summed<W: Write> {
+    inner: W,
+    crc: crc32fast::Hasher,
+    error: Option<std::io::Error>,
+}
+
+impl<W: Write> Summed<W> {
+    /// `r`, its error kept (the first one) before it goes on.
+    fn kept<T>(&mut self, r: std::io::Result<T>) -> std::io::Result<T> {
+        r.map_err(|e| {
+            let again = std::io::Error::new(e.kind(), e.to_string());
+            self.error.get_or_insert(e);
+            again
+        })
+    }
+}
+
+impl<W: Write> Write for Summed<W> {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        let n = self.inner.write(buf);
+        let n = self.kept(n)?;
+        self.crc.update(&buf[..n]);
+        Ok(n)
+    }
+    fn flush(&mut self) -> std::io::Result<()> {
+        let r = self.inner.flush();
+        self.kept(r)
+    }
+}
+
+/// Writes the checkpoint of `sim` to `dir/checkpoint.bin` (through a temporary file, synced,
+/// and a rename: a checkpoint on disk is always whole; a failed write removes the temporary
+/// file and leaves the previous checkpoint as it was). `scene_file` and `scene`: see
+/// [`Header`].
 pub fn write(dir: &Path, scene_file: &str, scene: &str, sim: &Runner) -> Result<()> {
     let path = dir.join(CHECKPOINT_FILE);
     let tmp = dir.join(format!("{CHECKPOINT_FILE}.tmp"));
@@ -115,29 +150,77 @@ pub fn write(dir: &Path, scene_file: &str, scene: &str, sim: &Runner) -> Result<
         step: sim.world.step,
         time: sim.world.time,
     };
-    let state = sim.saved();
-    let serialise = |e: postcard::Error| Error::Other(format!("{}: cannot serialise the state: {e}", tmp.display()));
-    let file = std::fs::File::create(&tmp).map_err(Error::write(&tmp))?;
-    let mut out = std::io::BufWriter::new(file);
-    out.write_all(MAGIC).map_err(Error::write(&tmp))?;
-    let out = postcard::to_io(&header, out).map_err(serialise)?;
-    let mut out = postcard::to_io(&state, out).map_err(serialise)?;
-    out.flush().map_err(Error::write(&tmp))?;
-    out.get_ref().sync_all().map_err(Error::write(&tmp))?;
-    drop(out);
-    std::fs::rename(&tmp, &path).map_err(Error::write(&path))
+    let written =
+        write_file(&tmp, &header, sim).and_then(|()| std::fs::rename(&tmp, &path).map_err(Error::write(&path)));
+    if written.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    } else if let Ok(d) = std::fs::File::open(dir) {
+        // The rename itself made durable (best effort: not every file system syncs a folder).
+        let _ = d.sync_all();
+    }
+    written
 }
 
-/// Reads a checkpoint written by [`write`]: its header and state. A file that is not one,
-/// or one of another format, is refused with the reason.
+/// The checkpoint's bytes into `tmp`: the magic, the header and the state, then the CRC-32 of
+/// all of them (little-endian), synced to the disk.
+fn write_file(tmp: &Path, header: &Header, sim: &Runner) -> Result<()> {
+    let file = std::fs::File::create(tmp).map_err(Error::write(tmp))?;
+    let mut out = Summed {
+        inner: std::io::BufWriter::new(file),
+        crc: crc32fast::Hasher::new(),
+        error: None,
+    };
+    out.write_all(MAGIC).map_err(Error::write(tmp))?;
+    let serialised = postcard::to_io(header, &mut out).and_then(|o| postcard::to_io(&sim.saved(), o).map(|_| ()));
+    if let Err(e) = serialised {
+        return Err(match out.error.take() {
+            Some(io) => Error::write(tmp)(io),
+            None => Error::Other(format!("{}: cannot serialise the state: {e}", tmp.display())),
+        });
+    }
+    let crc = out.crc.clone().finalize();
+    out.inner.write_all(&crc.to_le_bytes()).map_err(Error::write(tmp))?;
+    out.inner.flush().map_err(Error::write(tmp))?;
+    out.inner.get_ref().sync_all().map_err(Error::write(tmp))
+}
+
+/// Reads a checkpoint written by [`write`]: its header and state. A file that is not one, one
+/// of another format, or one whose checksum does not match its bytes (damaged) is refused
+/// with the reason, before any of it is used.
 pub fn read(path: &Path) -> Result<(Header, SavedState)> {
+    crate::input::check_regular(path, u64::MAX).map_err(Error::read(path))?;
     let bytes = std::fs::read(path).map_err(Error::read(path))?;
     let bad = |why: String| Error::Input(format!("{}: {why}", path.display()));
     let body = bytes
         .strip_prefix(MAGIC.as_slice())
-        .ok_or_else(|| bad("not a shellcrack checkpoint".into()))?;
-    let (header, rest): (Header, &[u8]) =
-        postcard::take_from_bytes(body).map_err(|e| bad(format!("its header cannot be read: {e}")))?;
+        .ok_or_else(|| bad("not a shellcrack checkpoint (its first bytes are not the checkpoint's mark)".into()))?;
+    fn header_of(body: &[u8]) -> Option<(Header, &[u8])> {
+        postcard::take_from_bytes::<Header>(body).ok()
+    }
+    let Some(split) = bytes.len().checked_sub(4).filter(|&n| n >= MAGIC.len()) else {
+        return Err(bad(
+            "the file is cut short or damaged: too short for a checkpoint".into()
+        ));
+    };
+    let (summed, crc) = bytes.split_at(split);
+    let crc = u32::from_le_bytes(crc.try_into().expect("four bytes"));
+    if crc32fast::hash(summed) != crc {
+        // An older format has no checksum where this one has one: say what its header says,
+        // which a damaged byte may have changed too.
+        let other = header_of(body)
+            .filter(|(h, _)| h.format != FORMAT)
+            .map_or(String::new(), |(h, _)| {
+                format!(
+                    ", or it is of another format (its header says format {}; this build reads format {FORMAT})",
+                    h.format
+                )
+            });
+        return Err(bad(format!(
+            "the file is cut short or damaged{other}: its checksum does not match its bytes, so it cannot be resumed"
+        )));
+    }
+    let body = &summed[MAGIC.len()..];
+    let (header, rest) = header_of(body).ok_or_else(|| bad("damaged: its header cannot be read".into()))?;
     if header.format != FORMAT {
         return Err(bad(format!(
             "a checkpoint of format {}; this build reads format {FORMAT}",
@@ -146,7 +229,7 @@ pub fn read(path: &Path) -> Result<(Header, SavedState)> {
     }
     let state: SavedState = postcard::from_bytes(rest).map_err(|e| {
         bad(format!(
-            "its state cannot be read ({e}): the file is cut short or damaged, or written by another build ({})",
+            "its state cannot be read ({e}): written by another build ({})",
             header.git_commit
         ))
     })?;

@@ -8,6 +8,7 @@ pub mod progress;
 pub mod stream;
 pub mod vtk;
 
+use crate::error::Error;
 use crate::runner::options::HeadlessOptions;
 use crate::runner::run::{Recorder, Runner};
 use crate::scene::schema::CheckpointEvery;
@@ -65,6 +66,22 @@ impl Recorders {
             stream,
             checkpoints,
         }
+    }
+
+    /// Whether one of them could not write (the run stops there).
+    pub fn failed(&self) -> bool {
+        self.vtk.as_ref().is_some_and(|v| v.error.is_some())
+            || self.stream.as_ref().is_some_and(|s| s.error.is_some())
+            || self.checkpoints.as_ref().is_some_and(|c| c.error.is_some())
+    }
+
+    /// The first write error of any of them: the checkpoint's, the CSV files', the VTK
+    /// series'.
+    pub fn take_failure(&mut self) -> Option<Error> {
+        let c = self.checkpoints.as_mut().and_then(|c| c.error.take());
+        let s = self.stream.as_mut().and_then(|s| s.error.take());
+        let v = self.vtk.as_mut().and_then(|v| v.error.take());
+        c.or(s).or(v)
     }
 
     /// All of them, for [`Runner::advance_recording`].

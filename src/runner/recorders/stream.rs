@@ -1,6 +1,7 @@
 //! The streamed CSV recorder: `energies.csv` (and `platens.csv`) appended row by row as the
 //! runner records them, so that a run that is stopped has them on disk.
 
+use crate::error::Error;
 use crate::runner::run::{Recorder, Runner, When};
 use std::path::Path;
 
@@ -8,7 +9,7 @@ use std::path::Path;
 pub struct StreamRecorder {
     stream: Option<crate::output::RowStream>,
     /// the first write error, if any
-    pub error: Option<String>,
+    pub error: Option<Error>,
 }
 
 impl StreamRecorder {
@@ -21,7 +22,7 @@ impl StreamRecorder {
             },
             Err(e) => Self {
                 stream: None,
-                error: Some(e.to_string()),
+                error: Some(e),
             },
         }
     }
@@ -35,7 +36,7 @@ impl Recorder for StreamRecorder {
         if let Some(s) = &mut self.stream
             && let Err(e) = s.append(&r.rows)
         {
-            self.error = Some(e.to_string());
+            self.error = Some(e);
             self.stream = None;
         }
     }

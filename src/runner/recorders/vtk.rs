@@ -16,7 +16,7 @@ pub struct VtkRecorder {
     /// frames written: (time [s], file relative to `dir`)
     pub frames: Vec<(f64, String)>,
     /// the first write error, if any
-    pub error: Option<String>,
+    pub error: Option<crate::error::Error>,
     /// the step of the next frame
     next: u64,
 }
@@ -55,14 +55,16 @@ impl VtkRecorder {
         if self.error.is_some() || self.frames.last().is_some_and(|f| f.1 == name) {
             return;
         }
+        let (file, pvd) = (self.dir.join(&name), self.dir.join("states.pvd"));
         let r = std::fs::create_dir_all(self.dir.join("states"))
-            .and_then(|_| crate::output::vtk::write_state_vtu(&self.dir.join(&name), w))
+            .and_then(|_| crate::output::vtk::write_state_vtu(&file, w))
+            .map_err(crate::error::Error::write(&file))
             .and_then(|_| {
                 self.frames.push((w.time, name.clone()));
-                crate::output::vtk::write_pvd(&self.dir.join("states.pvd"), &self.frames)
+                crate::output::vtk::write_pvd(&pvd, &self.frames).map_err(crate::error::Error::write(&pvd))
             });
         if let Err(e) = r {
-            self.error = Some(format!("{}: {e}", self.dir.join(name).display()));
+            self.error = Some(e);
         }
     }
 }

@@ -60,6 +60,15 @@ pub fn build_scene_with(loaded: &LoadedScene, progress: &dyn Fn(f64)) -> Result<
             "the lattice has no beams, so there is no time scale: bring elements closer or raise neighbour_gap".into(),
         ));
     }
+    if world.params.dt <= 0.0 {
+        return Err(loaded.invalid(
+            "platens",
+            format!(
+                "the time step comes out as {:e} s: a contact this stiff cannot be integrated (lower the platens' stiffness)",
+                world.params.dt
+            ),
+        ));
+    }
     let mut fracture = match &s.crack {
         Some(c) => Some(install_crack(
             loaded,

@@ -55,7 +55,7 @@ pub fn read_element_file(path: &std::path::Path) -> Result<Arrangement, SceneErr
     }
     crate::memory::check(&format!("reading its {} bytes", meta.len()), meta.len() as f64)
         .map_err(|e| data(e.to_string()))?;
-    let text = std::fs::read_to_string(path).map_err(io)?;
+    let text = crate::input::read_text(path).map_err(io)?;
     let lines = text
         .lines()
         .filter(|l| !l.split('#').next().unwrap_or("").trim().is_empty())

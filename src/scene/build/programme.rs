@@ -82,7 +82,8 @@ pub fn actions(
     }
     s.stages
         .iter()
-        .map(|st| {
+        .enumerate()
+        .map(|(n, st)| {
             Ok(match st {
                 Stage::Stretch { axis, strain, about } => Action::Stretch {
                     axis: axis.index(),
@@ -90,7 +91,16 @@ pub fn actions(
                     about: *about,
                 },
                 Stage::Squeeze { advance, speed } => {
-                    let steps = (advance / speed / dt).ceil().max(1.0) as u64;
+                    let steps = (advance / speed / dt).ceil().max(1.0);
+                    if steps > MAX_STEPS as f64 {
+                        return Err(loaded.invalid(
+                            &format!("stages[{n}].advance"),
+                            format!(
+                                "{advance:e} m at {speed:e} m/s is {steps:.3e} steps of {dt:.3e} s: more than {MAX_STEPS:.0e}, which would run for years"
+                            ),
+                        ));
+                    }
+                    let steps = steps as u64;
                     // The speed that gives the advance in a whole number of steps.
                     Action::Squeeze {
                         steps,

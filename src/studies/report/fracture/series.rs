@@ -341,7 +341,8 @@ pub fn speed_series(plan: &SeriesPlan, progress: &dyn Fn(&str)) -> Result<SpeedS
     let ends: Vec<_> = runs.iter().map(|r| (&r.3.sim.world, r.3.sim.rows.as_slice())).collect();
     let (results, statics) = analyse_shared(&start, &ends, &settings, &|done, all| {
         progress(&format!("{label}: G_I0, quasi-static growth {done}/{all}"))
-    });
+    })
+    .map_err(|stopped| Error::Run(format!("{label}: {stopped}")))?;
     // What every result shares: the growth's wall time and the crack's release law and
     // thickness ratio.
     let (static_wall_time_s, release_length, release_exponent, thickness_ratio) = results

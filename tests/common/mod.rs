@@ -1,0 +1,67 @@
+//! Helpers the command-line contracts share: the binary, the shipped scenes, fresh folders,
+//! what a process printed, and signals sent to a running one.
+#![allow(dead_code)]
+
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Output, Stdio};
+use std::time::{Duration, Instant};
+
+/// The `shellcrack` binary of this build.
+pub fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_shellcrack"))
+}
+
+/// A shipped scene file.
+pub fn scene(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes").join(name)
+}
+
+/// A fresh folder path (removed if it is there) for the test `name` of the contract `group`.
+pub fn tmp(group: &str, name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("shellcrack-{group}-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+/// stdout and stderr of a finished process.
+pub fn text(o: &Output) -> String {
+    format!(
+        "{}{}",
+        String::from_utf8_lossy(&o.stdout),
+        String::from_utf8_lossy(&o.stderr)
+    )
+}
+
+/// `cmd` started with its output captured.
+pub fn spawn(cmd: &mut Command) -> Child {
+    cmd.stdout(Stdio::piped()).stderr(Stdio::piped()).spawn().unwrap()
+}
+
+/// Waits until `ready()` holds (checked every 10 ms), at most `secs` seconds.
+pub fn wait_for(ready: impl Fn() -> bool, secs: u64, what: &str) {
+    let start = Instant::now();
+    while !ready() {
+        assert!(start.elapsed().as_secs() < secs, "waited {secs} s for {what}");
+        std::thread::sleep(Duration::from_millis(10));
+    }
+}
+
+/// Sends `signal` (`INT`, `TERM`, `KILL`) to the process `child`.
+pub fn signal(child: &Child, signal: &str) {
+    let ok = Command::new("kill")
+        .args([format!("-{signal}"), child.id().to_string()])
+        .status()
+        .unwrap()
+        .success();
+    assert!(ok, "kill -{signal} failed");
+}
+
+/// The file `dir/name` as text ("" when it is not there).
+pub fn read(dir: &Path, name: &str) -> String {
+    std::fs::read_to_string(dir.join(name)).unwrap_or_default()
+}
+
+/// `dir/summary.json`.
+pub fn summary(dir: &Path) -> serde_json::Value {
+    serde_json::from_str(&read(dir, "summary.json")).unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
+}
