@@ -104,6 +104,23 @@ fn devices_pipes_and_folders_are_refused_as_inputs_before_a_byte_is_read() {
         refused(&o, 2, &["not a regular file"]);
     }
     refused(&check(&dir, &[]), 2, &["not a regular file (a folder)"]);
+    // A sweep whose grid would not fit: 10 parameters of 10 values.
+    let grid: Vec<String> = (0..10)
+        .map(|k| format!("(\"p{k}\", [{}])", vec!["\"1\""; 10].join(", ")))
+        .collect();
+    std::fs::write(
+        dir.join("big.ron"),
+        format!("(scene: \"x.ron\", parameters: [{}])", grid.join(", ")),
+    )
+    .unwrap();
+    let o = bin()
+        .arg("sweep")
+        .arg(dir.join("big.ron"))
+        .arg("--out")
+        .arg(dir.join("s"))
+        .output()
+        .unwrap();
+    refused(&o, 2, &["a grid of 1.000e10 cases"]);
     let _ = std::fs::remove_dir_all(&dir);
 }
 

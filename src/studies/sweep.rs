@@ -13,6 +13,9 @@ use crate::scene::{build_scene, load_scene};
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
 
+/// The most cases a sweep's grid may have.
+pub const MAX_CASES: usize = 100_000;
+
 /// A sweep file (RON): the scene, relative to the sweep file, and the parameter grid.
 #[derive(Clone, Debug, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -77,6 +80,14 @@ pub fn read_sweep(path: &Path) -> Result<SweepSpec> {
     if spec.parameters.is_empty() || spec.parameters.iter().any(|(_, v)| v.is_empty()) {
         return Err(Error::Input(format!(
             "{}: parameters: give at least one parameter, each with at least one value",
+            path.display()
+        )));
+    }
+    // The grid is made in memory, a case each: its size is known before.
+    let size = spec.parameters.iter().map(|(_, v)| v.len() as f64).product::<f64>();
+    if size > MAX_CASES as f64 {
+        return Err(Error::Input(format!(
+            "{}: parameters: a grid of {size:.3e} cases, more than the {MAX_CASES} one sweep runs; split it",
             path.display()
         )));
     }
