@@ -106,7 +106,7 @@ fn devices_pipes_and_folders_are_refused_as_inputs_before_a_byte_is_read() {
     refused(&check(&dir, &[]), 2, &["not a regular file (a folder)"]);
     // A sweep whose grid would not fit: 10 parameters of 10 values.
     let grid: Vec<String> = (0..10)
-        .map(|k| format!("(\"p{k}\", [{}])", vec!["\"1\""; 10].join(", ")))
+        .map(|k| format!("(\"p{k}\", [{}])", ["\"1\""; 10].join(", ")))
         .collect();
     std::fs::write(
         dir.join("big.ron"),
