@@ -214,20 +214,12 @@ fn without_tests(code: &str) -> String {
 /// alias cut off), each with whether it is a `pub use` (a re-export).
 fn use_paths(code: &str) -> Vec<(Vec<String>, bool)> {
     let mut out = Vec::new();
-    let bytes = code.as_bytes();
-    let mut from = 0;
-    while let Some(k) = code[from..].find("use ") {
-        let at = from + k;
-        from = at + 4;
-        if at > 0 && (bytes[at - 1].is_ascii_alphanumeric() || bytes[at - 1] == b'_') {
-            continue;
-        }
+    for (at, end) in use_statements(code) {
         let head = code[..at].trim_end();
         let public = head.ends_with("pub")
             || (head.ends_with(')') && head.rsplit("pub").next().is_some_and(|r| r.starts_with('(')));
-        let Some(end) = code[at..].find(';') else { break };
         // Aliases become `@name`, then the whitespace goes.
-        let words: Vec<&str> = code[at + 4..at + end].split_whitespace().collect();
+        let words: Vec<&str> = code[at + 4..end].split_whitespace().collect();
         let mut tree = String::new();
         for (n, w) in words.iter().enumerate() {
             if *w == "as" && n > 0 {
@@ -241,15 +233,14 @@ fn use_paths(code: &str) -> Vec<(Vec<String>, bool)> {
             let segs: Vec<String> = p.split("::").filter(|s| !s.is_empty()).map(String::from).collect();
             out.push((segs, public));
         }
-        from = at + end;
     }
     out
 }
 
-/// The code with its `use` statements blanked (their paths are read by [`use_paths`]).
-fn without_uses(code: &str) -> String {
-    let mut out = code.to_string();
+/// Where each `use` statement of `code` lies: from its `use` to its `;` (excluded).
+fn use_statements(code: &str) -> Vec<(usize, usize)> {
     let bytes = code.as_bytes();
+    let mut out = Vec::new();
     let mut from = 0;
     while let Some(k) = code[from..].find("use ") {
         let at = from + k;
@@ -258,12 +249,21 @@ fn without_uses(code: &str) -> String {
             continue;
         }
         let Some(end) = code[at..].find(';') else { break };
-        let blanked: String = code[at..at + end]
+        out.push((at, at + end));
+        from = at + end;
+    }
+    out
+}
+
+/// The code with its `use` statements blanked (their paths are read by [`use_paths`]).
+fn without_uses(code: &str) -> String {
+    let mut out = code.to_string();
+    for (at, end) in use_statements(code) {
+        let blanked: String = code[at..end]
             .chars()
             .map(|c| if c == '\n' { '\n' } else { ' ' })
             .collect();
-        out.replace_range(at..at + end, &blanked);
-        from = at + end;
+        out.replace_range(at..end, &blanked);
     }
     out
 }
