@@ -3,8 +3,10 @@
 //! Elements (rigid spheres) are linked by cohesive Euler–Bernoulli beams; the solver core
 //! ([`dem`]) knows nothing about bevy or files. Scenes ([`scene`]) describe a run in RON;
 //! [`runner`] steps a scene's world through its programme with recorders (batch runs, no
-//! bevy); [`app`] runs the same runner inside a bevy ECS app, with a window (feature `gui`).
+//! bevy); [`app`] runs the same runner inside a bevy ECS app (feature `app`), with a window (feature
+//! `gui`). Without `app` no bevy is built: the Python module (`python/`) links that core.
 
+#[cfg(feature = "app")]
 pub mod app;
 pub mod dem;
 pub mod error;

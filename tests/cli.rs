@@ -457,7 +457,7 @@ fn run_writes_a_vtk_series_with_release_factors() {
         groups: [(region: Slab(axis: Y, min: -1.0, max: 0.5e-3), motion: Fixed), (region: Slab(axis: Y, min: 5.5e-3, max: 1.0), motion: Fixed)],
         crack: (path: Plane(start: (0.0, 3e-3, 0.0), normal: (0.0, 1.0, 0.0), direction: (1.0, 0.0, 0.0)), speed: MetresPerSecond(300.0), initial_length: 1e-3, static_increments: 0),
         stages: [Stretch(axis: Y, strain: 1e-3), Equilibrium(), Crack(Steps(60))],
-        record: (every: 10, vtk_every: 20))"#,
+        record: (every: 10, vtk_every: 20, vtk_format: Ascii))"#,
     )
     .unwrap();
     let out = dir.join("out");
@@ -480,7 +480,7 @@ fn run_writes_a_vtk_series_with_release_factors() {
             .next()
             .unwrap()
             .lines()
-            .filter(|l| l.trim() == "2e0")
+            .filter(|l| l.trim() == "2")
             .count()
     };
     let first = std::fs::read_to_string(out.join("states/state_00000000.vtu")).unwrap();
@@ -489,6 +489,36 @@ fn run_writes_a_vtk_series_with_release_factors() {
         "{} vs {}",
         released(&last),
         released(&first)
+    );
+    // Without `vtk_format` the frames are appended raw binary with the same arrays, smaller.
+    let source = std::fs::read_to_string(&scene)
+        .unwrap()
+        .replace(", vtk_format: Ascii", "");
+    std::fs::write(&scene, source).unwrap();
+    let binary = dir.join("binary");
+    let o = bin().arg("run").arg(&scene).arg("--out").arg(&binary).output().unwrap();
+    assert!(o.status.success(), "{}", text(&o));
+    let bytes = std::fs::read(binary.join("states/state_00000060.vtu")).unwrap();
+    let head = String::from_utf8_lossy(&bytes[..bytes.windows(15).position(|w| w == b"<AppendedData e").unwrap()]);
+    assert!(
+        head.contains(r#"header_type="UInt64""#) && !head.contains(r#"format="ascii""#),
+        "{head}"
+    );
+    for name in [
+        "rotation",
+        "axial_force",
+        "bending_moment",
+        "axial_stress",
+        "crack_path",
+        "state",
+    ] {
+        assert!(head.contains(&format!(r#"Name="{name}" "#)), "no {name} array");
+    }
+    assert!(
+        bytes.len() < last.len(),
+        "{} bytes binary, {} ASCII",
+        bytes.len(),
+        last.len()
     );
 }
 

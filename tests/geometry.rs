@@ -219,7 +219,7 @@ fn build_command_writes_lattice_files() {
     }
     // e / (2 × the sample's mean radius): 2 up to the sampling of the radii.
     assert!((j["elements_through_thickness"].as_f64().unwrap() - 2.0).abs() < 0.02);
-    let vtu = std::fs::read_to_string(out.join("lattice.vtu")).unwrap();
+    let vtu = String::from_utf8_lossy(&std::fs::read(out.join("lattice.vtu")).unwrap()).into_owned();
     assert!(vtu.contains(&format!(
         "NumberOfPoints=\"{}\" NumberOfCells=\"{}\"",
         j["elements"], j["beams"]

@@ -3,6 +3,7 @@
 //! paused run exactly once; energies are recorded at every `record_every` steps. A crack
 //! stage waits for its start when asked to (the visualiser's button), a change of the crack
 //! speed in the resource reaches the solver, and the simulation resets to the crack start.
+#![cfg(feature = "app")]
 
 use shellcrack::app::Simulation;
 use shellcrack::app::headless::headless_app;

@@ -3,6 +3,7 @@
 //! options, the camera and the lesson is checked here without a renderer, on the built-in
 //! crack scene (`scenes/crack_demo.ron`: squeeze, equilibrium, meridian crack), and both
 //! shipped lessons read and step through.
+#![cfg(feature = "app")]
 
 use bevy::app::App;
 use shellcrack::app::command::{RatioRuns, Requests};

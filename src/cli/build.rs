@@ -38,6 +38,7 @@ pub fn build(io: SceneIo) -> Result<(), Failure> {
             &report.geometry.arrangement.centres,
             &report.geometry.arrangement.radii,
             &report.geometry.pairs,
+            loaded.scene.record.vtk_format,
         )
     })
     .map_err(unwritable(&out))?;

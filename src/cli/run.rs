@@ -2,12 +2,11 @@
 //! checkpoints), or an interrupted run continued from its checkpoint (`--resume`).
 
 use super::args::SceneIo;
-use super::failure::{Failure, bad, unwritable, warn};
+use super::failure::{Failure, bad, warn};
 use super::logging::open_run_log;
 use super::process::catch_interrupts;
 use shellcrack::output::lock::{LockMode, lock_folder};
-use shellcrack::output::prepare_output_dir;
-use shellcrack::runner::{HeadlessOptions, run_headless_from};
+use shellcrack::runner::RunFolder;
 use shellcrack::scene::{build_scene, load_scene};
 use std::io::IsTerminal;
 use std::path::PathBuf;
@@ -23,31 +22,16 @@ pub fn run(io: SceneIo) -> Result<(), Failure> {
     let loaded = load_scene(&scene, &set)?;
     warn(&loaded);
     let built = build_scene(&loaded)?;
-    // The folder is this run's alone from here (a second run on it is refused).
-    let _lock = lock_folder(&out, LockMode::Exclusive)?;
-    prepare_output_dir(&out, force)?;
+    // The folder is this run's alone from here (a second run on it is refused), and holds the
+    // resolved scene beside the results before anything runs.
+    let folder = RunFolder::create(&out, force, &scene, &loaded)?;
     open_run_log(&out.join("run.log"), false)?;
     tracing::info!("scene {}: {}", scene.display(), loaded.scene.name);
     for w in &loaded.warnings {
         tracing::info!("warning: {w}");
     }
-    // What made this folder, before anything runs: the resolved scene beside the results.
-    let provenance = shellcrack::output::Provenance::now(&scene);
-    let checkpointing = shellcrack::runner::Checkpointing::of(&out, &scene, &loaded)?;
-    let resolved_file = out.join("scene.ron");
-    shellcrack::output::write_atomic(&resolved_file, &(checkpointing.scene.clone() + "\n"))
-        .map_err(unwritable(&resolved_file))?;
     let label = scene.display().to_string();
-    run_to_end(
-        built,
-        None,
-        &label,
-        &out,
-        quiet,
-        checkpointing,
-        provenance,
-        loaded.warnings.len(),
-    )
+    run_to_end(built, None, &label, folder, quiet, loaded.warnings.len())
 }
 
 /// `run --resume DIR`: the scene of DIR's checkpoint built again, and run on from the
@@ -65,7 +49,7 @@ pub fn resume(dir: PathBuf, quiet: bool) -> Result<(), Failure> {
         return none_here();
     }
     // A run still writing the folder keeps it (and its checkpoint) to itself.
-    let _lock = lock_folder(&dir, LockMode::Exclusive)?;
+    let lock = lock_folder(&dir, LockMode::Exclusive)?;
     if !path.exists() {
         return none_here();
     }
@@ -113,16 +97,8 @@ pub fn resume(dir: PathBuf, quiet: bool) -> Result<(), Failure> {
         scene: header.scene.clone(),
     };
     let label = header.scene_file.clone();
-    run_to_end(
-        built,
-        Some(state),
-        &label,
-        &dir,
-        quiet,
-        checkpointing,
-        provenance,
-        loaded.warnings.len(),
-    )
+    let folder = RunFolder::held(lock, checkpointing, provenance);
+    run_to_end(built, Some(state), &label, folder, quiet, loaded.warnings.len())
 }
 
 /// Refuses to resume into `dir` when its `scene.ron` (the scene the folder says its results
@@ -144,35 +120,20 @@ fn same_scene(dir: &std::path::Path, theirs: &shellcrack::scene::Scene) -> Resul
     }
 }
 
-/// Runs `built` (from `resume` when given) into `out`, writes its results and says how it
+/// Runs `built` (from `resume` when given) into `folder`, writes its results and says how it
 /// ended.
-#[allow(clippy::too_many_arguments)]
 pub fn run_to_end(
     built: shellcrack::scene::Built,
     resume: Option<shellcrack::runner::SavedState>,
     label: &str,
-    out: &std::path::Path,
+    folder: RunFolder,
     quiet: bool,
-    checkpoint: shellcrack::runner::Checkpointing,
-    provenance: shellcrack::output::Provenance,
     loaded_warnings: usize,
 ) -> Result<(), Failure> {
     catch_interrupts();
     let progress = !quiet && std::io::stderr().is_terminal();
-    let mut outcome = run_headless_from(
-        built,
-        resume,
-        &HeadlessOptions {
-            progress,
-            vtk_dir: Some(out.to_path_buf()),
-            stream_dir: Some(out.to_path_buf()),
-            checkpoint: Some(checkpoint),
-            ..Default::default()
-        },
-    );
-    outcome.summary.provenance = Some(provenance);
-    let summary = outcome.summary.clone();
-    outcome.write(out)?;
+    let summary = folder.run(built, resume, progress)?.summary;
+    let out = &folder.dir;
     let s = &summary;
     for w in s.warnings.iter().skip(loaded_warnings) {
         eprintln!("warning: {w}");

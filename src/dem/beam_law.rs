@@ -279,34 +279,6 @@ where
     }
 }
 
-/// The largest normal stress in a beam of circular section under `load` [Pa]: axial
-/// `|N|/A` plus bending `M r_b / I` at the end with the larger bending moment. `axis` is the
-/// unit chord from i to j; the section follows from the constants alone
-/// (`k_bend/k_axial = r_b²/2`, A = π r_b², I = π r_b⁴/4).
-pub fn max_normal_stress(load: &BeamLoad, axis: DVec3, k: &BeamStiffness) -> f64 {
-    if k.k_axial <= 0.0 {
-        return 0.0;
-    }
-    let r2 = 2.0 * k.k_bend / k.k_axial;
-    let area = std::f64::consts::PI * r2;
-    let inertia = 0.25 * std::f64::consts::PI * r2 * r2;
-    let n = load.force_i.dot(axis);
-    let bending = |t: DVec3| (t - t.dot(axis) * axis).length();
-    let m = bending(load.torque_i).max(bending(load.torque_j));
-    n.abs() / area + m * r2.sqrt() / inertia
-}
-
-/// The axial stress `N/A` of a beam of circular section under `load` [Pa], signed: tension
-/// positive, compression negative. `axis` is the unit chord from i to j (a stretched beam pulls
-/// element i towards j, so `N = F_i · axis`); A = π r_b² with `r_b² = 2 k_bend/k_axial`.
-pub fn axial_stress(load: &BeamLoad, axis: DVec3, k: &BeamStiffness) -> f64 {
-    if k.k_axial <= 0.0 {
-        return 0.0;
-    }
-    let area = std::f64::consts::PI * 2.0 * k.k_bend / k.k_axial;
-    load.force_i.dot(axis) / area
-}
-
 #[cfg(test)]
 #[allow(clippy::needless_range_loop)] // matrix code reads best with indices
 mod tests {
@@ -727,38 +699,5 @@ mod tests {
         let q = DQuat::from_axis_angle(DVec3::Z, 0.01);
         assert!((small_rotation(q).z - 2.0 * (0.005f64).sin()).abs() < 1e-15);
         assert!((small_rotation(-q).z - 2.0 * (0.005f64).sin()).abs() < 1e-15);
-    }
-
-    #[test]
-    fn axial_stress_by_hand_is_signed() {
-        // E = 1 GPa, r_b = 1 mm, L0 = 10 mm: stretched by 1e-5 m, ε = 1e-3, σ = +1 MPa;
-        // shortened by as much, σ = −1 MPa; turning an end alone gives no axial stress.
-        let k = BeamStiffness::circular(1e9, 0.3, 1e-3, 1e-2);
-        let (xi, q) = (DVec3::ZERO, rest_frame(DVec3::X));
-        let stretched = beam_load(xi, DVec3::new(1e-2 + 1e-5, 0.0, 0.0), q, q, &k);
-        assert!((axial_stress(&stretched, DVec3::X, &k) - 1e6).abs() < 1e-3 * 1e6);
-        let shortened = beam_load(xi, DVec3::new(1e-2 - 1e-5, 0.0, 0.0), q, q, &k);
-        assert!((axial_stress(&shortened, DVec3::X, &k) + 1e6).abs() < 1e-3 * 1e6);
-        let turned = beam_load(xi, DVec3::new(1e-2, 0.0, 0.0), q * DQuat::from_rotation_y(1e-3), q, &k);
-        assert!(axial_stress(&turned, DVec3::X, &k).abs() < 1e-6 * 1e6);
-    }
-
-    #[test]
-    fn max_normal_stress_by_hand() {
-        // E = 1 GPa, r_b = 1 mm, L0 = 10 mm.
-        let k = BeamStiffness::circular(1e9, 0.3, 1e-3, 1e-2);
-        let (xi, q) = (DVec3::ZERO, rest_frame(DVec3::X));
-        // Stretched by 1e-5 m: strain 1e-3, σ = E ε = 1 MPa.
-        let l = beam_load(xi, DVec3::new(1e-2 + 1e-5, 0.0, 0.0), q, q, &k);
-        assert!((max_normal_stress(&l, DVec3::X, &k) - 1e6).abs() < 1e-3 * 1e6);
-        // End i turned by θ = 1e-3 about y, j held: M_i = 4 E I θ / L, σ = M r / I = 4 E θ r / L
-        // = 4e5 Pa (no axial force).
-        let qi = DQuat::from_rotation_y(1e-3) * q;
-        let l = beam_load(xi, DVec3::new(1e-2, 0.0, 0.0), qi, q, &k);
-        assert!(
-            (max_normal_stress(&l, DVec3::X, &k) - 4e5).abs() < 1e-3 * 4e5,
-            "{}",
-            max_normal_stress(&l, DVec3::X, &k)
-        );
     }
 }

@@ -2,13 +2,25 @@
 //! (summed in fixed-size chunks, so that they do not depend on the thread count), each beam's
 //! load and stresses, and the snapshot of every energy that the ledger's balance is taken of.
 
-use super::beam_law::{BeamLoad, BeamStiffness, StrainEnergy, axial_stress, max_normal_stress};
+use super::beam_law::{BeamLoad, BeamStiffness, StrainEnergy};
 use super::energy::Energies;
 use super::face_contact::face_contact;
 use super::forces::beam_load_at;
+use super::section::{self, axial_stress, max_normal_stress};
 use super::world::{SUM_CHUNK, World};
 use glam::DVec3;
 use rayon::prelude::*;
+
+/// The loads in one beam's section ([`World::beam_section_loads`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SectionLoad {
+    /// axial force N, tension positive [N]
+    pub axial_force: f64,
+    /// bending moment at the end where it is larger, magnitude [N·m]
+    pub bending_moment: f64,
+    /// axial stress N/A, tension positive [Pa]
+    pub axial_stress: f64,
+}
 
 impl World {
     /// Platen contact energy now [J].
@@ -88,10 +100,28 @@ impl World {
             .collect()
     }
 
-    /// Signed axial stress of each beam, tension positive [Pa] (`beam_law::axial_stress`; a
+    /// Signed axial stress of each beam, tension positive [Pa] (`section::axial_stress`; a
     /// partly released beam carries its share).
     pub fn beam_axial_stresses(&self) -> Vec<f64> {
         self.per_beam_stress(axial_stress)
+    }
+
+    /// The section loads of each beam now, release factors applied: axial force, bending
+    /// moment and axial stress ([`SectionLoad`]).
+    pub fn beam_section_loads(&self) -> Vec<SectionLoad> {
+        let (e, b) = (&self.elements, &self.beams);
+        (0..b.len())
+            .into_par_iter()
+            .map(|k| {
+                let axis = (e.position[b.j[k] as usize] - e.position[b.i[k] as usize]).normalize_or_zero();
+                let load = beam_load_at(e, b, k);
+                SectionLoad {
+                    axial_force: section::axial_force(&load, axis),
+                    bending_moment: section::bending_moment(&load, axis),
+                    axial_stress: axial_stress(&load, axis, &b.stiffness[k]),
+                }
+            })
+            .collect()
     }
 
     /// Energy held by the face contacts of the released path beams, `Σ (1 − λ) U_c` [J]

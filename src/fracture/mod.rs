@@ -528,22 +528,36 @@ pub fn analyse_shared(
 pub const FRACTURE_HEADER: &str = "a_m,t_s,D_J,A_m2,G_ID_J_m2,G_I0_J_m2,ratio_1,kinetic_J,elastic_J,static_potential_J";
 
 impl FractureRow {
+    /// The row's values in the order of `fracture.csv` (a [m], t [s], D [J], A [m²], G_ID
+    /// and G_I0 [J/m²], their ratio [-], kinetic, elastic and static potential energy [J]).
+    pub fn values(&self) -> [f64; 10] {
+        [
+            self.length,
+            self.time,
+            self.crack_energy,
+            self.area,
+            self.g_id,
+            self.g_i0,
+            self.ratio,
+            self.kinetic,
+            self.elastic,
+            self.static_potential,
+        ]
+    }
+
     /// The row's cells in the order of `fracture.csv`.
     pub fn fields(&self) -> Vec<String> {
-        let e9 = |x: f64| format!("{x:.9e}");
-        let e6 = |x: f64| format!("{x:.6e}");
-        vec![
-            e9(self.length),
-            e9(self.time),
-            e9(self.crack_energy),
-            e9(self.area),
-            e6(self.g_id),
-            e6(self.g_i0),
-            e6(self.ratio),
-            e9(self.kinetic),
-            e9(self.elastic),
-            e9(self.static_potential),
-        ]
+        self.values()
+            .iter()
+            .enumerate()
+            .map(|(k, x)| {
+                if (4..7).contains(&k) {
+                    format!("{x:.6e}")
+                } else {
+                    format!("{x:.9e}")
+                }
+            })
+            .collect()
     }
 }
 

@@ -26,25 +26,34 @@ pub struct EnergyRow {
 /// Header of `energies.csv`; each column's unit follows its last underscore.
 pub const ENERGY_HEADER: &str = "step,time_s,kinetic_translational_J,kinetic_rotational_J,strain_axial_J,strain_bending_J,strain_torsion_J,contact_J,external_work_J,damping_J,crack_J,balance_J,balance_error_rel";
 
+/// The values of one row of `energies.csv` after its step, in the header's order (time [s],
+/// energies [J], the relative balance error [-]): what the file prints and what the Python
+/// module hands out.
+pub fn energy_values(r: &EnergyRow) -> [f64; 12] {
+    let e = &r.energies;
+    [
+        r.time,
+        e.kinetic_translational,
+        e.kinetic_rotational,
+        e.strain_axial,
+        e.strain_bending,
+        e.strain_torsion,
+        e.contact,
+        e.external_work,
+        e.damping,
+        e.crack,
+        e.balance(),
+        r.balance_error,
+    ]
+}
+
 /// The cells of one row of `energies.csv`.
 fn energy_fields(r: &EnergyRow) -> Vec<String> {
-    let e = &r.energies;
-    let e9 = |x: f64| format!("{x:.9e}");
-    vec![
-        r.step.to_string(),
-        e9(r.time),
-        e9(e.kinetic_translational),
-        e9(e.kinetic_rotational),
-        e9(e.strain_axial),
-        e9(e.strain_bending),
-        e9(e.strain_torsion),
-        e9(e.contact),
-        e9(e.external_work),
-        e9(e.damping),
-        e9(e.crack),
-        e9(e.balance()),
-        format!("{:.3e}", r.balance_error),
-    ]
+    let v = energy_values(r);
+    let mut cells = vec![r.step.to_string()];
+    cells.extend(v[..11].iter().map(|x| format!("{x:.9e}")));
+    cells.push(format!("{:.3e}", v[11]));
+    cells
 }
 
 /// Header of `platens.csv` for `n` platens.

@@ -32,8 +32,9 @@ pub struct RunOutcome {
 impl RunOutcome {
     /// Writes `energies.csv` (and `platens.csv`, `fracture.csv`) and `summary.json` into
     /// `dir`, each as far as it can be written; then the first failure, the run's own (a
-    /// recorder's) before any of these.
-    pub fn write(self, dir: &Path) -> Result<()> {
+    /// recorder's) before any of these (taken from the outcome: a second write reports only
+    /// its own).
+    pub fn write(&mut self, dir: &Path) -> Result<()> {
         let mut errors: Vec<Error> = Vec::new();
         let mut attempt = |path: std::path::PathBuf, write: &dyn Fn(&Path) -> std::io::Result<()>| {
             if let Err(e) = write(&path) {
@@ -48,7 +49,7 @@ impl RunOutcome {
             attempt(dir.join("fracture.csv"), &|p| write_fracture(p, f));
         }
         attempt(dir.join("summary.json"), &|p| write_summary(p, &self.summary));
-        match self.failure.into_iter().chain(errors).next() {
+        match self.failure.take().into_iter().chain(errors).next() {
             Some(e) => Err(e),
             None => Ok(()),
         }
@@ -80,7 +81,14 @@ pub fn run_headless_from(built: Built, resume: Option<SavedState>, opts: &Headle
     if let Some(state) = resume {
         sim.restore(state);
     }
-    let mut recorders = Recorders::of(&sim, total, built.vtk_every, built.checkpoint, opts, resumed);
+    let mut recorders = Recorders::of(
+        &sim,
+        total,
+        built.vtk_every.map(|every| (every, built.vtk_format)),
+        built.checkpoint,
+        opts,
+        resumed,
+    );
     let mut ending = step_to_end(&mut sim, &mut recorders, beams, opts);
     recorders.progress.finish();
     let mut fracture = None;

@@ -485,6 +485,10 @@ pub struct Record {
     /// many steps (headless runs)
     #[serde(default)]
     pub vtk_every: Option<u64>,
+    /// how the VTK files hold their arrays: `Binary` (appended raw, the default),
+    /// `Compressed` (the same in zlib blocks) or `Ascii`
+    #[serde(default)]
+    pub vtk_format: crate::output::vtk::VtkFormat,
     /// how often a headless `run` writes `checkpoint.bin`, the whole state, from which `run
     /// --resume` continues (an interrupted run writes one as it stops)
     #[serde(default)]
@@ -500,6 +504,7 @@ impl Default for Record {
         Self {
             every: default_every(),
             vtk_every: None,
+            vtk_format: Default::default(),
             checkpoint: CheckpointEvery::default(),
         }
     }

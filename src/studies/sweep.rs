@@ -248,7 +248,7 @@ pub fn run_sweep(
                         write_case(&dir, c, None)?;
                         let checkpointing = Checkpointing::of(&dir, &scene, &loaded)?;
                         let (resume, from) = resume_point(&dir, &checkpointing.scene);
-                        let o = run_headless_from(
+                        let mut o = run_headless_from(
                             built,
                             resume,
                             &HeadlessOptions {

@@ -9,6 +9,7 @@ pub mod stream;
 pub mod vtk;
 
 use crate::error::Error;
+use crate::output::vtk::VtkFormat;
 use crate::runner::options::HeadlessOptions;
 use crate::runner::run::{Recorder, Runner};
 use crate::scene::schema::CheckpointEvery;
@@ -31,22 +32,24 @@ pub struct Recorders {
 
 impl Recorders {
     /// The recorders of a run of `total` steps of the runner `sim` (resumed from a checkpoint
-    /// when `resumed`): a VTK frame every `vtk_every` steps and checkpoints `checkpoint_every`
+    /// when `resumed`): a VTK frame every `vtk.0` steps in the format `vtk.1`, and checkpoints `checkpoint_every`
     /// so often (the scene's `record` section), where `opts` gives them folders. A new VTK
     /// series writes its first frame now; a resumed one reads back the frames it has.
     pub fn of(
         sim: &Runner,
         total: u64,
-        vtk_every: Option<u64>,
+        vtk: Option<(u64, VtkFormat)>,
         checkpoint_every: CheckpointEvery,
         opts: &HeadlessOptions,
         resumed: bool,
     ) -> Self {
         let step = sim.world.step;
-        let vtk = match (vtk_every, &opts.vtk_dir) {
-            (Some(every), Some(dir)) if resumed => Some(VtkRecorder::resume(dir.clone(), every, step)),
-            (Some(every), Some(dir)) => {
-                let mut v = VtkRecorder::new(dir.clone(), every, step);
+        let vtk = match (vtk, &opts.vtk_dir) {
+            (Some((every, format)), Some(dir)) if resumed => {
+                Some(VtkRecorder::resume(dir.clone(), every, format, step))
+            }
+            (Some((every, format)), Some(dir)) => {
+                let mut v = VtkRecorder::new(dir.clone(), every, format, step);
                 v.frame(&sim.world);
                 Some(v)
             }

@@ -3,6 +3,7 @@
 //! frames back from the collection.
 
 use crate::dem::World;
+use crate::output::vtk::VtkFormat;
 use crate::runner::run::{Recorder, Runner, When};
 
 /// Writes the state as a VTK series (`states.pvd` and `states/`) every so many steps and at
@@ -13,6 +14,8 @@ pub struct VtkRecorder {
     pub dir: std::path::PathBuf,
     /// a frame every this many steps
     pub every: u64,
+    /// how the files hold their arrays
+    pub format: VtkFormat,
     /// frames written: (time [s], file relative to `dir`)
     pub frames: Vec<(f64, String)>,
     /// the first write error, if any
@@ -22,12 +25,14 @@ pub struct VtkRecorder {
 }
 
 impl VtkRecorder {
-    /// A recorder writing into `dir` every `every` steps, the next frame after step `step`.
-    pub fn new(dir: std::path::PathBuf, every: u64, step: u64) -> Self {
+    /// A recorder writing into `dir` every `every` steps in `format`, the next frame after
+    /// step `step`.
+    pub fn new(dir: std::path::PathBuf, every: u64, format: VtkFormat, step: u64) -> Self {
         let every = every.max(1);
         Self {
             dir,
             every,
+            format,
             frames: Vec::new(),
             error: None,
             next: (step / every + 1) * every,
@@ -36,8 +41,8 @@ impl VtkRecorder {
 
     /// The recorder of a run resumed at step `step` in `dir`: the frames it wrote up to that
     /// step, read back from its `states.pvd`, and the next after it.
-    pub fn resume(dir: std::path::PathBuf, every: u64, step: u64) -> Self {
-        let mut v = Self::new(dir, every, step);
+    pub fn resume(dir: std::path::PathBuf, every: u64, format: VtkFormat, step: u64) -> Self {
+        let mut v = Self::new(dir, every, format, step);
         let text = std::fs::read_to_string(v.dir.join("states.pvd")).unwrap_or_default();
         v.frames = text
             .lines()
@@ -57,7 +62,7 @@ impl VtkRecorder {
         }
         let (file, pvd) = (self.dir.join(&name), self.dir.join("states.pvd"));
         let r = std::fs::create_dir_all(self.dir.join("states"))
-            .and_then(|_| crate::output::vtk::write_state_vtu(&file, w))
+            .and_then(|_| crate::output::vtk::write_state_vtu(&file, w, self.format))
             .map_err(crate::error::Error::write(&file))
             .and_then(|_| {
                 self.frames.push((w.time, name.clone()));

@@ -21,6 +21,8 @@ pub struct Built {
     pub record_every: u64,
     /// write a VTK state every this many steps
     pub vtk_every: Option<u64>,
+    /// how those files hold their arrays
+    pub vtk_format: crate::output::vtk::VtkFormat,
     /// how often a headless run writes its checkpoint
     pub checkpoint: CheckpointEvery,
     /// scene name
@@ -92,6 +94,7 @@ pub fn build_scene_with(loaded: &LoadedScene, progress: &dyn Fn(f64)) -> Result<
         steps: program.total_steps(),
         record_every: s.record.every,
         vtk_every: s.record.vtk_every,
+        vtk_format: s.record.vtk_format,
         checkpoint: s.record.checkpoint,
         name: s.name.clone(),
         calibration,

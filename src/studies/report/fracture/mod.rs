@@ -22,7 +22,7 @@ pub mod series;
 pub mod tables;
 pub mod waves;
 
-pub use run::{FractureReport, check_only, report_fracture, series_keys};
+pub use run::{FractureReport, check_only, report_fracture, series_keys, series_plan};
 pub use series::{CrackRun, Reference, SeriesPlan, SpeedPoint, SpeedSeries, speed_series};
-pub use tables::{CSV_HEADER, WAVES_HEADER};
+pub use tables::{CSV_HEADER, WAVES_HEADER, csv_rows};
 pub use waves::{WaveRow, wave_rows};

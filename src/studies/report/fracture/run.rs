@@ -130,6 +130,23 @@ pub fn check_only(only: &[String]) -> Result<()> {
 /// What `--only` calls the wave speeds.
 const WAVES: &str = "waves";
 
+/// The plan of the series `key` (one of [`series_keys`] but `waves`), of the quick report
+/// when `quick` (whose plans have the same keys, fewer of them).
+pub fn series_plan(key: &str, quick: bool) -> Result<SeriesPlan<'static>> {
+    kfield_plans(quick)
+        .into_iter()
+        .chain(strip_plans(quick))
+        .chain(sphere_plans(quick))
+        .chain(release_plans(quick))
+        .find(|p| p.key == key)
+        .ok_or_else(|| {
+            Error::Input(format!(
+                "{key}: no series of the {}report has this key (the keys: `report fracture --only list`)",
+                if quick { "quick " } else { "" }
+            ))
+        })
+}
+
 /// Every series key of the full report, and `waves`.
 pub fn series_keys() -> Vec<String> {
     kfield_plans(false)

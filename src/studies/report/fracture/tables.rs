@@ -11,7 +11,8 @@ use crate::material::lattice_waves::WaveKind;
 /// Header of the report's CSV files of series; each column's unit follows its last underscore.
 pub const CSV_HEADER: &str = "series,elements,beams,release_length_m,release_exponent_1,c_R_m_s,thickness_ratio_1,speed_over_c_R_1,ratio_1,reference_1,difference_1,one_minus_v_over_c_R_1,ratio_whole_crack_1,D_over_U0_1,compressive_share_1,axial_compressive_share_1,G_ID_J_m2,G_I0_J_m2,window_start_m,window_end_m,crack_steps,crack_wall_time_s,energy_balance_error_1,series_wall_time_s";
 
-pub(super) fn csv_rows(series: &[SpeedSeries]) -> String {
+/// The CSV text of the series' points (header [`CSV_HEADER`]), as `fracture_*.csv` hold them.
+pub fn csv_rows(series: &[SpeedSeries]) -> String {
     let opt = |x: Option<f64>| x.map_or(String::new(), |x| format!("{x:.6}"));
     let rows = series.iter().flat_map(|s| {
         s.points.iter().map(move |p| {
