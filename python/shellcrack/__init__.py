@@ -15,9 +15,11 @@ from __future__ import annotations
 import csv
 import io
 import os
+import warnings
 from typing import Any, Dict, Iterable, List, Union
 
 from ._shellcrack import (
+    CORRECT_DEFINITION,
     InputError,
     OtherError,
     Run,
@@ -72,7 +74,9 @@ def correct(tests: Path, curves: Union[Path, Iterable[Path]]) -> List[Dict[str, 
     command prints (``G_Idc_J_m2`` [J/m²], ``ratio_1`` [-], …). ``curves``: a report or sweep
     folder, or several."""
     dirs = [os.fspath(curves)] if isinstance(curves, (str, os.PathLike)) else [os.fspath(c) for c in curves]
-    return _rows(correct_csv(os.fspath(tests), dirs))
+    rows = _rows(correct_csv(os.fspath(tests), dirs))
+    warnings.warn(CORRECT_DEFINITION, stacklevel=2)  # what the command line says on stderr
+    return rows
 
 
 def report_series(key: str, quick: bool = False, progress: bool = True) -> List[Dict[str, Any]]:

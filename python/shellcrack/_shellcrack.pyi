@@ -14,6 +14,7 @@ PathLike = Union[str, "os.PathLike[str]"]
 SceneValue = Union[bool, int, float, str, None, tuple, list]
 
 __version__: str
+CORRECT_DEFINITION: str
 
 class ShellcrackError(Exception):
     """A shellcrack error: ``kind`` says whose fault, ``exit_code`` what the command line exits with."""

@@ -27,5 +27,6 @@ fn _shellcrack(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(studies::report_series_csv, m)?)?;
     m.add_function(wrap_pyfunction!(studies::series_keys, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    m.add("CORRECT_DEFINITION", shellcrack::studies::correct::DEFINITION_APPLIED)?;
     errors::add(m)
 }

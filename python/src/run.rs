@@ -71,7 +71,7 @@ impl Run {
         let Some(f) = &self.fracture else { return Ok(None) };
         let d = json_value(py, f)?;
         let curves = PyDict::new(py);
-        let values: Vec<[f64; 10]> = f.rows.iter().map(|r| r.values()).collect();
+        let values: Vec<[f64; 12]> = f.rows.iter().map(|r| r.values()).collect();
         for (k, name) in FRACTURE_HEADER.split(',').enumerate() {
             curves.set_item(name, PyArray1::from_vec(py, values.iter().map(|v| v[k]).collect()))?;
         }

@@ -167,8 +167,11 @@ def test_correct_gives_the_command_lines_rows(cli, tmp_path):
         (case / "summary.json").write_text(json.dumps({"status": "completed", "fracture": fracture}))
     tests = tmp_path / "tests.csv"
     tests.write_text("name,thickness_ratio,speed_m_s,speed_sd,G_I0_J_m2,G_I0_sd_J_m2\nt1,0.08,270,9,200,10\n")
-    rows = shellcrack.correct(tests, tmp_path)
-    printed = list(csv.DictReader(cli("correct", tests, "--curves", tmp_path).stdout.splitlines()))
+    with pytest.warns(UserWarning, match="eta_test"):
+        rows = shellcrack.correct(tests, tmp_path)
+    p = cli("correct", tests, "--curves", tmp_path)
+    printed = list(csv.DictReader(p.stdout.splitlines()))
+    assert p.stderr.strip() == f"warning: {shellcrack.CORRECT_DEFINITION}"
     assert len(rows) == len(printed) == 1
     assert rows[0]["name"] == "t1" and abs(rows[0]["G_Idc_J_m2"] - 130.0) < 1e-6
     for k, v in printed[0].items():

@@ -18,6 +18,7 @@ pub fn correct(tests: PathBuf, curves: Vec<PathBuf>, out: Option<PathBuf>, force
         points.extend(shellcrack::studies::correct::read_curves(dir)?);
     }
     let rows = shellcrack::studies::correct::correct(&tests, &points)?;
+    eprintln!("warning: {}", shellcrack::studies::correct::DEFINITION_APPLIED);
     let csv = shellcrack::studies::correct::to_csv(&rows);
     print!("{csv}");
     if let Some(p) = out {

@@ -202,6 +202,11 @@ pub struct FractureRow {
     pub elastic: f64,
     /// potential energy of the quasi-static equilibrium at this length [J]
     pub static_potential: f64,
+    /// external work done on the body from the start of the run up to then (the platens'
+    /// work of the squeeze, and any during the crack) [J]
+    pub work: f64,
+    /// η_test = D/W: the crack energy released so far over that work [-] ([`eta_test`])
+    pub eta_test: f64,
 }
 
 /// The fracture result of a run (the `fracture` object of summary.json).
@@ -229,8 +234,10 @@ pub struct Fracture {
     /// why there is no ratio (G_I0 zero, or below the energy balance's error), when there is
     /// none
     pub refused: Option<String>,
-    /// ΔD/(−ΔΠ) over the whole crack of the run, from its start to its end length: the
-    /// definition a test's G_I0 = ∫F dδ over the crack area matches [-]
+    /// ΔD/(−ΔΠ) over the whole crack of the run, from its start to its end length, against the
+    /// quasi-static release −ΔΠ: crack-tip physics, to compare with Freund; not what a test's
+    /// G_I0 = W/A needs, which is [`Fracture::eta_test`] (−ΔΠ over a partial extent is only a
+    /// part of W) [-]
     pub ratio_whole_crack: f64,
     /// the crack energy released in the run over the strain (and contact) energy at its start,
     /// D/U_0 [-]
@@ -273,26 +280,46 @@ pub struct Fracture {
     pub static_evaluations: usize,
     /// largest residual of its equilibria [-]
     pub static_max_residual: f64,
+    /// η_test = D/W at the run's full extent: the crack energy released in the crack stage
+    /// over the external work done on the body from its start to the stage's end, the factor
+    /// that turns a test's G_I0 = W/A into G_Idc (`G_Idc = η_test · G_I0`; [`eta_test`]) [-]
+    pub eta_test: f64,
+    /// the external work done up to the crack's start, W_0 (the squeeze's) [J]
+    pub work_at_crack_start: f64,
+    /// η_test against the crack area grown: `[A [m²], D(A)/W(A) [-]]` at each length of the
+    /// curve, so that a test's measured crack area picks its point
+    pub eta_test_curve: Vec<[f64; 2]>,
     /// the curve over crack length
     #[serde(skip)]
     pub rows: Vec<FractureRow>,
 }
 
 /// Energies of the dynamic run at time `t`, linearly between recorded rows (the last row at
-/// exactly `t` when there are several): (kinetic, elastic).
-fn energies_at(rows: &[EnergyRow], t: f64) -> (f64, f64) {
-    let pick = |r: &EnergyRow| (r.energies.kinetic(), r.energies.strain() + r.energies.contact);
+/// exactly `t` when there are several): (kinetic, elastic, external work) [J].
+fn energies_at(rows: &[EnergyRow], t: f64) -> [f64; 3] {
+    let pick = |r: &EnergyRow| {
+        let e = &r.energies;
+        [e.kinetic(), e.strain() + e.contact, e.external_work]
+    };
     let k = rows.partition_point(|r| r.time <= t);
     match (k.checked_sub(1).map(|i| &rows[i]), rows.get(k)) {
         (Some(p), Some(q)) if p.time < t => {
             let s = (t - p.time) / (q.time - p.time);
             let (a, b) = (pick(p), pick(q));
-            (a.0 + s * (b.0 - a.0), a.1 + s * (b.1 - a.1))
+            std::array::from_fn(|i| a[i] + s * (b[i] - a[i]))
         }
         (Some(p), _) => pick(p),
         (None, Some(q)) => pick(q),
-        (None, None) => (f64::NAN, f64::NAN),
+        (None, None) => [f64::NAN; 3],
     }
+}
+
+/// The test-consistent ratio η_test = D/W [-]: the crack energy `d` [J] that reached the crack
+/// over the external work `w` [J] done on the body (the platens' ∫F dδ) up to the same moment.
+/// A test measures G_I0 = W/A over the crack area A it left; the energy that reached the crack
+/// is G_Idc·A = D, so G_Idc = (D/W)·G_I0. NaN when no work was done.
+pub fn eta_test(d: f64, w: f64) -> f64 {
+    if w > 0.0 { d / w } else { f64::NAN }
 }
 
 /// Settings of the analysis.
@@ -383,7 +410,7 @@ pub fn combine(
     let mut out: Vec<FractureRow> = Vec::new();
     for (n, p) in statics.iter().enumerate() {
         let (time, d) = history_at(history, p.length).unwrap_or((f64::NAN, f64::NAN));
-        let (kinetic, elastic) = energies_at(rows, time);
+        let [kinetic, elastic, work] = energies_at(rows, time);
         let mut row = FractureRow {
             length: p.length,
             time,
@@ -395,6 +422,8 @@ pub fn combine(
             kinetic,
             elastic,
             static_potential: p.potential,
+            work,
+            eta_test: eta_test(d - d0, work),
         };
         if n > 0 {
             let (q, prev) = (&statics[n - 1], out[n - 1]);
@@ -426,6 +455,7 @@ pub fn combine(
     let (l0, l1) = (&start.ledger, &end.ledger);
     let d_run = l1.crack() - l0.crack();
     let u0 = start.elastic_energy();
+    let eta_test_curve = out.iter().map(|r| [r.area, r.eta_test]).collect();
     let compressive_share = (l1.crack_compressive() - l0.crack_compressive()) / d_run;
     let axial_compressive_share = (l1.crack_axial_compressive() - l0.crack_axial_compressive()) / d_run;
     let v_over = settings.c_r.map(|c| CrackSpeed::fraction_of(crack.speed, c));
@@ -440,6 +470,9 @@ pub fn combine(
         refused,
         ratio_whole_crack,
         d_over_u0: d_run / u0,
+        eta_test: eta_test(d_run, l1.external_work()),
+        work_at_crack_start: l0.external_work(),
+        eta_test_curve,
         compressive_share,
         axial_compressive_share,
         face_contact: crack.face_contact,
@@ -525,12 +558,14 @@ pub fn analyse_shared(
 }
 
 /// Header of `fracture.csv`; each column's unit follows its last underscore.
-pub const FRACTURE_HEADER: &str = "a_m,t_s,D_J,A_m2,G_ID_J_m2,G_I0_J_m2,ratio_1,kinetic_J,elastic_J,static_potential_J";
+pub const FRACTURE_HEADER: &str =
+    "a_m,t_s,D_J,A_m2,G_ID_J_m2,G_I0_J_m2,ratio_1,kinetic_J,elastic_J,static_potential_J,W_J,eta_test_1";
 
 impl FractureRow {
     /// The row's values in the order of `fracture.csv` (a [m], t [s], D [J], A [m²], G_ID
-    /// and G_I0 [J/m²], their ratio [-], kinetic, elastic and static potential energy [J]).
-    pub fn values(&self) -> [f64; 10] {
+    /// and G_I0 [J/m²], their ratio [-], kinetic, elastic and static potential energy, the
+    /// external work W [J], η_test = D/W [-]).
+    pub fn values(&self) -> [f64; 12] {
         [
             self.length,
             self.time,
@@ -542,6 +577,8 @@ impl FractureRow {
             self.kinetic,
             self.elastic,
             self.static_potential,
+            self.work,
+            self.eta_test,
         ]
     }
 
@@ -551,7 +588,7 @@ impl FractureRow {
             .iter()
             .enumerate()
             .map(|(k, x)| {
-                if (4..7).contains(&k) {
+                if (4..7).contains(&k) || k == 11 {
                     format!("{x:.6e}")
                 } else {
                     format!("{x:.9e}")

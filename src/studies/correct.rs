@@ -13,6 +13,10 @@ use crate::error::{Error, Result};
 use std::collections::HashMap;
 use std::path::Path;
 
+/// What [`correct`] multiplies G_I0 by, said with every answer: not yet the ratio a test's
+/// G_I0 needs.
+pub const DEFINITION_APPLIED: &str = "the ratio applied is G_ID/G_I0 over the window (the curves' ratio_1), the crack-tip ratio against the quasi-static release; a test's G_I0 = W/A needs eta_test = D/W (the crack energy over the platens' work, summary.json's eta_test), which these curves do not carry yet, so these G_Idc are not the tests' (issue 28)";
+
 /// One point of a simulated ratio curve.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct CurvePoint {

@@ -83,6 +83,10 @@ pub struct SpeedPoint {
     pub ratio_whole_crack: f64,
     /// D/U_0 [-]
     pub d_over_u0: f64,
+    /// η_test = D/W at the run's full extent [-] (None in series saved before it was
+    /// computed)
+    #[serde(default)]
+    pub eta_test: Option<f64>,
     /// the share of D from path beams in compression [-]
     pub compressive_share: f64,
     /// the share of D that was those beams' axial energy [-]
@@ -379,6 +383,7 @@ pub fn speed_series(plan: &SeriesPlan, progress: &dyn Fn(&str)) -> Result<SpeedS
             one_minus: 1.0 - v,
             ratio_whole_crack: f.ratio_whole_crack,
             d_over_u0: f.d_over_u0,
+            eta_test: Some(f.eta_test),
             compressive_share: f.compressive_share,
             axial_compressive_share: f.axial_compressive_share,
             g_id: f.g_id,

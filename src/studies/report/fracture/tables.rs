@@ -9,7 +9,7 @@ use crate::fracture::reference::freund_g;
 use crate::material::lattice_waves::WaveKind;
 
 /// Header of the report's CSV files of series; each column's unit follows its last underscore.
-pub const CSV_HEADER: &str = "series,elements,beams,release_length_m,release_exponent_1,c_R_m_s,thickness_ratio_1,speed_over_c_R_1,ratio_1,reference_1,difference_1,one_minus_v_over_c_R_1,ratio_whole_crack_1,D_over_U0_1,compressive_share_1,axial_compressive_share_1,G_ID_J_m2,G_I0_J_m2,window_start_m,window_end_m,crack_steps,crack_wall_time_s,energy_balance_error_1,series_wall_time_s";
+pub const CSV_HEADER: &str = "series,elements,beams,release_length_m,release_exponent_1,c_R_m_s,thickness_ratio_1,speed_over_c_R_1,ratio_1,reference_1,difference_1,one_minus_v_over_c_R_1,ratio_whole_crack_1,D_over_U0_1,eta_test_1,compressive_share_1,axial_compressive_share_1,G_ID_J_m2,G_I0_J_m2,window_start_m,window_end_m,crack_steps,crack_wall_time_s,energy_balance_error_1,series_wall_time_s";
 
 /// The CSV text of the series' points (header [`CSV_HEADER`]), as `fracture_*.csv` hold them.
 pub fn csv_rows(series: &[SpeedSeries]) -> String {
@@ -31,6 +31,7 @@ pub fn csv_rows(series: &[SpeedSeries]) -> String {
                 format!("{:.6}", p.one_minus),
                 format!("{:.6}", p.ratio_whole_crack),
                 format!("{:.6}", p.d_over_u0),
+                opt(p.eta_test),
                 format!("{:.6}", p.compressive_share),
                 format!("{:.6}", p.axial_compressive_share),
                 format!("{:.6e}", p.g_id),
@@ -121,15 +122,19 @@ pub(super) fn md_table(s: &SpeedSeries) -> String {
     );
     let sphere = s.thickness_ratio.is_some();
     if sphere {
-        md += "| v/c_R | G_ID/G_I0 (window) | ΔD/(−ΔΠ), whole crack | D/U_0 | D from compressed beams | of it axial | G_ID [J/m²] | G_I0 [J/m²] | window [mm] | crack steps | wall time [s] | ledger error |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+        md += "| v/c_R | G_ID/G_I0 (window) | ΔD/(−ΔΠ), whole crack | D/U_0 | η_test = D/W | D from compressed beams | of it axial | G_ID [J/m²] | G_I0 [J/m²] | window [mm] | crack steps | wall time [s] | ledger error |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     } else {
         md += "| v/c_R | G_ID/G_I0 | reference | difference | 1 − v/c_R | G_ID [J/m²] | G_I0 [J/m²] | window [mm] | crack steps | wall time [s] | ledger error |\n|---|---|---|---|---|---|---|---|---|---|---|\n";
     }
     for p in &s.points {
         let middle = if sphere {
             format!(
-                "{:.3} | {:.4} | {:.3} | {:.3} |",
-                p.ratio_whole_crack, p.d_over_u0, p.compressive_share, p.axial_compressive_share
+                "{:.3} | {:.4} | {} | {:.3} | {:.3} |",
+                p.ratio_whole_crack,
+                p.d_over_u0,
+                p.eta_test.map_or("–".into(), |e| format!("{e:.4}")),
+                p.compressive_share,
+                p.axial_compressive_share
             )
         } else {
             format!(
