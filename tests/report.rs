@@ -140,7 +140,7 @@ fn speed_series_matches_separate_runs() {
         run: CrackRun::AsScene,
         reference: Reference::None,
     };
-    let series = speed_series(&plan, &|_| {}).unwrap();
+    let series = speed_series(&plan, None, &|_| {}).unwrap();
     assert_eq!(series.points.len(), 2);
     for p in &series.points {
         let mut o = small.clone();
@@ -171,4 +171,79 @@ fn speed_series_matches_separate_runs() {
         );
     }
     assert!(series.points[1].ratio < series.points[0].ratio);
+}
+
+/// The rows of a report CSV file without its wall-time columns.
+fn rows_without_wall_times(path: &std::path::Path) -> Vec<Vec<String>> {
+    let text = std::fs::read_to_string(path).unwrap();
+    let mut lines = text
+        .lines()
+        .map(|l| l.split(',').map(str::to_string).collect::<Vec<_>>());
+    let header = lines.next().unwrap();
+    lines
+        .map(|row| {
+            row.into_iter()
+                .zip(&header)
+                .filter(|(_, h)| !h.ends_with("wall_time_s"))
+                .map(|(c, _)| c)
+                .collect()
+        })
+        .collect()
+}
+
+#[test]
+fn a_series_cut_off_goes_on_where_it_stopped_to_the_same_rows() {
+    let root = std::env::temp_dir().join(format!("shellcrack-report-resume-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&root);
+    let report = |out: &std::path::Path, resume: bool| {
+        let mut c = Command::new(env!("CARGO_BIN_EXE_shellcrack"));
+        c.args(["report", "fracture", "--quick", "--only", "kfield_2_through", "--out"])
+            .arg(out);
+        if resume {
+            c.arg("--resume");
+        }
+        c
+    };
+    let whole = root.join("whole");
+    let o = report(&whole, false).output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(
+        !whole.join("series/kfield_2_through").exists(),
+        "the kept states go with the series saved"
+    );
+    // Cut off by a signal once its first speed has ended: a state at the crack's start and that
+    // speed's end are kept, and the run stops with exit code 130.
+    let cut = root.join("cut");
+    let child = report(&cut, false)
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let first = cut.join("series/kfield_2_through/v0.3/done.bin");
+    let t = std::time::Instant::now();
+    while !first.exists() && t.elapsed().as_secs() < 300 {
+        std::thread::sleep(std::time::Duration::from_millis(10));
+    }
+    let _ = Command::new("kill").args(["-INT", &child.id().to_string()]).status();
+    let o = child.wait_with_output().unwrap();
+    let said = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(130), "{said}");
+    assert!(said.contains("--resume"), "{said}");
+    assert!(cut.join("series/kfield_2_through/preload/checkpoint.bin").exists());
+    assert!(
+        !cut.join("fracture_plate.csv").exists() || rows_without_wall_times(&cut.join("fracture_plate.csv")).is_empty()
+    );
+    // Resumed, it takes up what it kept and ends with the rows of the run never stopped.
+    let o = report(&cut, true).output().unwrap();
+    let said = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{said}");
+    assert!(
+        said.contains("state at the crack's start taken from the run cut off"),
+        "{said}"
+    );
+    assert!(said.contains("v/c_R = 0.3: taken from the run cut off"), "{said}");
+    assert_eq!(
+        rows_without_wall_times(&cut.join("fracture_plate.csv")),
+        rows_without_wall_times(&whole.join("fracture_plate.csv"))
+    );
+    std::fs::remove_dir_all(&root).unwrap();
 }

@@ -34,7 +34,7 @@ pub fn report_series_csv(py: Python<'_>, key: &str, quick: bool, progress: bool)
                 eprintln!("{line}");
             }
         };
-        speed_series(&plan, &say).map(|s| csv_rows(&[s]))
+        speed_series(&plan, None, &say).map(|s| csv_rows(&[s]))
     });
     if let Some(e) = take_interrupt() {
         return Err(e);

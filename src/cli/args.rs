@@ -153,7 +153,9 @@ pub enum Command {
         #[arg(long, value_name = "KEY")]
         only: Vec<String>,
         /// `report fracture` only: take each series finished earlier in --out with the same
-        /// plan from its `series/<key>.ron` instead of running it again
+        /// plan from its `series/<key>.ron` instead of running it again, and go on with a
+        /// series cut off from what it kept in `series/<key>/` (the state at the crack's
+        /// start, each speed's crack run as it ended or its last checkpoint)
         #[arg(long)]
         resume: bool,
     },

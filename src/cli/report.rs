@@ -2,6 +2,7 @@
 
 use super::args::ReportKind;
 use super::failure::{Failure, bad};
+use super::process::catch_interrupts;
 use shellcrack::output::lock::{LockMode, lock_folder};
 use std::path::PathBuf;
 
@@ -18,7 +19,13 @@ pub fn report(which: ReportKind, out: PathBuf, quick: bool, only: Vec<String>, r
             }
             shellcrack::studies::report::fracture::check_only(&only)?;
             let _lock = lock_folder(&out, LockMode::Exclusive)?;
-            shellcrack::studies::report::report_fracture(&out, quick, &only, resume, &|line| eprintln!("{line}"))?;
+            // A signal stops a series at its next safe point; what it kept lets --resume go on.
+            catch_interrupts();
+            shellcrack::studies::report::report_fracture(&out, quick, &only, resume, &|line| eprintln!("{line}"))
+                .map_err(|e| match Failure::from(e) {
+                    f if shellcrack::interrupt::requested() => Failure::Interrupted(f.message().to_string()),
+                    f => f,
+                })?;
             println!("fracture report in {}", out.join("fracture.md").display());
         }
         ReportKind::Elastic => {

@@ -15,6 +15,7 @@
 //! Which series run is [`plans`]'s; the report as a whole [`run`]'s, its tables [`tables`]' and
 //! its plots [`plots`]'.
 
+pub mod kept;
 pub mod plans;
 pub mod plots;
 pub mod run;
@@ -22,6 +23,7 @@ pub mod series;
 pub mod tables;
 pub mod waves;
 
+pub use kept::Keep;
 pub use run::{FractureReport, check_only, report_fracture, series_keys, series_plan};
 pub use series::{CrackRun, Reference, SeriesPlan, SpeedPoint, SpeedSeries, speed_series};
 pub use tables::{CSV_HEADER, WAVES_HEADER, csv_rows};

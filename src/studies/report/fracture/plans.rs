@@ -236,20 +236,18 @@ pub(super) fn strip_plans(quick: bool) -> Vec<SeriesPlan<'static>> {
     ]
 }
 
-/// The fronts of a sphere run grow by this much each: 40 % of the way from the top pole to
-/// the bottom one on the mean radius of the thicker shell (r_m = 14.26 mm).
-const SPHERE_EXTENSION: f64 = 0.4 * std::f64::consts::PI * 14.26e-3;
-
 /// The suffix of the sphere series whose released faces pass through each other.
 pub(super) const WITHOUT_CONTACT: &str = "_without_contact";
 
 /// The sphere series: Rt = 0.08 at 2, 3 and 4 through, Rt = 0.043 at 2 and 3 through, with
-/// the face contact; both at 2 through without it.
+/// the face contact; both at 2 through without it. Each crack runs along the whole meridian,
+/// both fronts to the bottom pole, as the tests' cracks split the sphere (issue 28).
 pub(super) fn sphere_plans(quick: bool) -> Vec<SeriesPlan<'static>> {
     if quick {
         return Vec::new();
     }
-    let speeds = vec![0.1, 0.2, 0.3, 0.5, 0.7];
+    // The tests' speeds (0.08–0.14 c_R) and their brackets, then the fast ones.
+    let speeds = vec![0.05, 0.08, 0.10, 0.12, 0.14, 0.17, 0.20, 0.3, 0.5, 0.7];
     let sphere = |key: &str, label: &str, scene: &'static str, file: &'static str, through: u32| SeriesPlan {
         key: key.into(),
         label: label.into(),
@@ -257,7 +255,7 @@ pub(super) fn sphere_plans(quick: bool) -> Vec<SeriesPlan<'static>> {
         file,
         overrides: vec![format!("geometry.element=ThroughThickness({through}.0)")],
         speeds: speeds.clone(),
-        run: CrackRun::Extension(SPHERE_EXTENSION),
+        run: CrackRun::PathEnd,
         reference: Reference::None,
     };
     let without_contact = |mut p: SeriesPlan<'static>| {

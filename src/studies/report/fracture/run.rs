@@ -1,6 +1,7 @@
 //! `report fracture` as a whole: which series run (`--only`, `--resume`), in what order, and
 //! what the report folder gets (`fracture.md`, the CSV files and the plots).
 
+use super::kept::Keep;
 use super::plans::{kfield_plans, release_plans, sphere_plans, strip_plans};
 use super::plots::{plot, plot_speed_error, plot_spheres, speed_error};
 use super::series::{SeriesPlan, SpeedSeries, load_series, save_series, saved_path, speed_series};
@@ -96,8 +97,10 @@ pub fn report_fracture(
             }
             None => {
                 progress(&format!("series {}/{all}: {}", n + 1, p.label));
-                let s = speed_series(&p, progress)?;
+                let keep = Keep::of(dir, &p.key, resume);
+                let s = speed_series(&p, Some(&keep), progress)?;
                 save_series(dir, &p, &s)?;
+                keep.remove()?;
                 s
             }
         };
@@ -239,7 +242,7 @@ fn write_report(dir: &Path, quick: bool, r: &FractureReport, total: f64, partial
         )?;
     }
     if !r.spheres.is_empty() {
-        md += "## Hollow spheres\n\nSqueezed quasi-statically between frictionless platens, then cracked along a meridian from the top pole both ways; every speed runs until each front has grown by the same length (40 % of the way to the bottom pole on the thicker shell's mean radius). Three definitions of the ratio: over the window (a_0 + 2Δ to the end), ΔD/(−ΔΠ) over the whole crack (both crack-tip physics, against the quasi-static release), and D/U_0 (crack energy over the strain energy at the crack start); and η_test = D/W, the crack energy over the platens' work, the factor a test's G_I0 = W/A needs (G_Idc = η_test · G_I0). The released faces keep a frictionless contact (a released path beam keeps its axial force while its elements are pressed closer than its rest length); the series marked *without face contact* let them pass through each other, as every sphere run did before the contact existed.\n\n![G_ID/G_I0 against v/c_R, spheres](fracture_sphere.png)\n\n";
+        md += "## Hollow spheres\n\nSqueezed quasi-statically between frictionless platens, then cracked along a meridian from the top pole both ways; every speed runs until both fronts reach the bottom pole (the path's end: every path beam released), the whole meridian a test's crack splits. Three definitions of the ratio: over the window (a_0 + 2Δ to the end), ΔD/(−ΔΠ) over the whole crack (both crack-tip physics, against the quasi-static release), and D/U_0 (crack energy over the strain energy at the crack start); and η_test = D/W, the crack energy over the platens' work, the factor a test's G_I0 = W/A needs (G_Idc = η_test · G_I0). The released faces keep a frictionless contact (a released path beam keeps its axial force while its elements are pressed closer than its rest length); the series marked *without face contact* let them pass through each other, as every sphere run did before the contact existed.\n\n![G_ID/G_I0 against v/c_R, spheres](fracture_sphere.png)\n\n";
         md += &shell_speed_md(&r.waves);
         for s in &r.spheres {
             md += &md_table(s);

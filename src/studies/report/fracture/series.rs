@@ -3,11 +3,13 @@
 //! from that state at every speed, and one quasi-static growth for all of them (G_I0 does not
 //! depend on the speed). A finished series is kept in `DIR/series/<key>.ron` for `--resume`.
 
+use super::kept::{CHECKPOINT_MINUTES, Identity, Keep, Kept};
 use crate::dem::{Action, CrackSpeed, Program, Status, World};
 use crate::error::{Error, Result};
 use crate::fracture::reference::{freund_g, plane_strain_equivalent};
 use crate::fracture::{FractureRow, analyse_shared};
-use crate::runner::{HeadlessOptions, RunOutcome, run_headless};
+use crate::runner::{HeadlessOptions, RunOutcome, run_headless, run_headless_from};
+use crate::scene::schema::CheckpointEvery;
 use crate::scene::schema::RayleighVariant;
 use crate::scene::{Built, build_scene, parse_scene};
 use std::path::Path;
@@ -21,6 +23,9 @@ pub enum CrackRun {
     AsScene,
     /// until each front has grown by this much [m] (the same crack, and window, at every speed)
     Extension(f64),
+    /// until the fronts reach the path's end, every path beam released (a sphere's meridian:
+    /// both fronts at the bottom pole)
+    PathEnd,
 }
 
 /// What a series' ratios are compared with.
@@ -229,8 +234,9 @@ struct Preloaded {
     wall_s: f64,
 }
 
-/// Builds the plan's scene and runs the stages before its crack stage, once.
-fn preload(plan: &SeriesPlan, progress: &dyn Fn(&str)) -> Result<Preloaded> {
+/// Builds the plan's scene and runs the stages before its crack stage, once (or takes up the
+/// state `keep` has of them).
+fn preload(plan: &SeriesPlan, keep: Option<&Keep>, progress: &dyn Fn(&str)) -> Result<Preloaded> {
     let (label, file) = (&plan.label, plan.file);
     let t0 = Instant::now();
     let loaded = parse_scene(plan.scene, Path::new(file), &plan.overrides)?;
@@ -254,6 +260,20 @@ fn preload(plan: &SeriesPlan, progress: &dyn Fn(&str)) -> Result<Preloaded> {
     let Action::Crack { steps: scene_steps } = built.program.actions[k] else {
         unreachable!("crack_stage finds a Crack")
     };
+    if let Some(saved) = keep.and_then(|k| k.preload(&preload_identity(plan))) {
+        progress(&format!(
+            "{label}: the state at the crack's start taken from the run cut off"
+        ));
+        return Ok(Preloaded {
+            built,
+            state: saved.world,
+            scene_steps,
+            c_r,
+            poisson,
+            plane_strain,
+            wall_s: t0.elapsed().as_secs_f64() + saved.step_wall_s,
+        });
+    }
     let mut pre = built.clone();
     pre.program = Program::new(built.program.actions[..k].to_vec(), built.program.damping);
     pre.steps = pre.program.total_steps();
@@ -264,6 +284,9 @@ fn preload(plan: &SeriesPlan, progress: &dyn Fn(&str)) -> Result<Preloaded> {
             ..Default::default()
         },
     );
+    if pre_run.summary.status == "interrupted" {
+        return Err(interrupted(label, "in the stages before the crack"));
+    }
     if pre_run.sim.world.status() != &Status::Running {
         return Err(Error::Run(format!(
             "{label}: the stages before the crack stopped: {:?}",
@@ -272,6 +295,9 @@ fn preload(plan: &SeriesPlan, progress: &dyn Fn(&str)) -> Result<Preloaded> {
     }
     for line in &pre_run.sim.program.log {
         progress(&format!("{label}: {line}"));
+    }
+    if let Some(k) = keep {
+        k.keep_preload(&preload_identity(plan), &pre_run.sim)?;
     }
     Ok(Preloaded {
         built,
@@ -287,8 +313,38 @@ fn preload(plan: &SeriesPlan, progress: &dyn Fn(&str)) -> Result<Preloaded> {
 /// One speed's crack run: v/c_R, its steps, its wall time [s] and the run.
 type SpeedRun = (f64, u64, f64, RunOutcome);
 
-/// The crack stage from the preloaded state at each of the plan's speeds.
-fn crack_runs(plan: &SeriesPlan, pre: &Preloaded, progress: &dyn Fn(&str)) -> Result<Vec<SpeedRun>> {
+/// What the state at the crack's start depends on: the scene and its overrides.
+fn preload_identity(plan: &SeriesPlan) -> Identity {
+    Identity {
+        file: plan.file.to_string(),
+        text: format!("{:?}", (plan.scene, plan.file, &plan.overrides)),
+    }
+}
+
+/// What a crack run depends on: that, how long its crack runs, and its speed `v` (not the
+/// other speeds of the plan: a changed speed list keeps the speeds it still has).
+fn speed_identity(plan: &SeriesPlan, v: f64) -> Identity {
+    Identity {
+        file: plan.file.to_string(),
+        text: format!("{:?}", (preload_identity(plan).text, &plan.run, v)),
+    }
+}
+
+/// A series stopped by a request to stop (`crate::interrupt`), `where`.
+fn interrupted(label: &str, at: &str) -> Error {
+    Error::Run(format!(
+        "{label}: interrupted {at}; `report fracture --resume` goes on from what it kept"
+    ))
+}
+
+/// The crack stage from the preloaded state at each of the plan's speeds, each kept as it
+/// runs and once it ended when there is a `keep` (and taken up from it when resuming).
+fn crack_runs(
+    plan: &SeriesPlan,
+    pre: &Preloaded,
+    keep: Option<&Keep>,
+    progress: &dyn Fn(&str),
+) -> Result<Vec<SpeedRun>> {
     let label = &plan.label;
     let damping = pre.built.program.damping;
     let mut runs = Vec::new();
@@ -304,38 +360,80 @@ fn crack_runs(plan: &SeriesPlan, pre: &Preloaded, progress: &dyn Fn(&str)) -> Re
         let steps = match plan.run {
             CrackRun::AsScene => pre.scene_steps,
             CrackRun::Extension(x) => (x / (speed * w.params.dt)).ceil().max(1.0) as u64,
+            CrackRun::PathEnd => {
+                ((crack.path_length() - crack.length) / (speed * w.params.dt))
+                    .ceil()
+                    .max(1.0) as u64
+                    + 1
+            }
         };
         let mut b = pre.built.clone();
         b.world = w;
         b.program = Program::new(vec![Action::Crack { steps }], damping);
         b.steps = steps;
-        let r = run_headless(
+        b.checkpoint = CheckpointEvery::Minutes(CHECKPOINT_MINUTES);
+        let id = speed_identity(plan, v);
+        let (kept, checkpoint) = match keep {
+            Some(k) => (k.speed(v, &id), Some(k.checkpointing(v, &id)?)),
+            None => (None, None),
+        };
+        let done = matches!(kept, Some(Kept::Done(_)));
+        let from = kept.map(|k| match k {
+            Kept::Done(s) => s,
+            Kept::Running(s) => {
+                progress(&format!(
+                    "{label}: v/c_R = {v}: on from step {} of its last checkpoint",
+                    s.world.step
+                ));
+                s
+            }
+        });
+        let r = run_headless_from(
             b,
+            from,
             &HeadlessOptions {
                 skip_quasi_static: true,
+                checkpoint,
                 ..Default::default()
             },
         );
+        if r.summary.status == "interrupted" {
+            return Err(interrupted(label, &format!("at v/c_R = {v}")));
+        }
         if r.sim.world.status() != &Status::Running {
             return Err(Error::Run(format!(
                 "{label}, v/c_R = {v}: the crack stage stopped: {:?}",
                 r.sim.world.status()
             )));
         }
-        let wall = t.elapsed().as_secs_f64();
-        progress(&format!("{label}: v/c_R = {v}: {steps} crack steps in {wall:.1} s"));
+        let wall = r.sim.step_wall_s;
+        if done {
+            progress(&format!(
+                "{label}: v/c_R = {v}: taken from the run cut off ({steps} crack steps in {wall:.1} s)"
+            ));
+        } else {
+            if let Some(k) = keep {
+                k.keep_done(v, &id, &r.sim)?;
+            }
+            progress(&format!(
+                "{label}: v/c_R = {v}: {steps} crack steps in {wall:.1} s ({:.1} s in all)",
+                t.elapsed().as_secs_f64()
+            ));
+        }
         runs.push((v, steps, wall, r));
     }
     Ok(runs)
 }
 
 /// Runs the plan's scene once up to its crack stage, then its crack stage at each of the
-/// plan's speeds, and one quasi-static growth for all; `progress` gets a line per step.
-pub fn speed_series(plan: &SeriesPlan, progress: &dyn Fn(&str)) -> Result<SpeedSeries> {
+/// plan's speeds, and one quasi-static growth for all; `progress` gets a line per step. With
+/// a `keep`, the states on the way are kept there (and taken up from it when resuming), so
+/// that a series cut off goes on where it stopped.
+pub fn speed_series(plan: &SeriesPlan, keep: Option<&Keep>, progress: &dyn Fn(&str)) -> Result<SpeedSeries> {
     let label = &plan.label;
     let peak_memory_own = crate::memory::reset_peak();
-    let pre = preload(plan, progress)?;
-    let runs = crack_runs(plan, &pre, progress)?;
+    let pre = preload(plan, keep, progress)?;
+    let runs = crack_runs(plan, &pre, keep, progress)?;
     let setup = pre.built.fracture.as_ref().expect("a crack scene: checked by preload");
     let start = runs
         .first()
@@ -346,7 +444,7 @@ pub fn speed_series(plan: &SeriesPlan, progress: &dyn Fn(&str)) -> Result<SpeedS
     let (results, statics) = analyse_shared(&start, &ends, &settings, &|done, all| {
         progress(&format!("{label}: G_I0, quasi-static growth {done}/{all}"))
     })
-    .map_err(|stopped| Error::Run(format!("{label}: {stopped}")))?;
+    .map_err(|_| interrupted(label, "in the quasi-static growth"))?;
     // What every result shares: the growth's wall time and the crack's release law and
     // thickness ratio.
     let (static_wall_time_s, release_length, release_exponent, thickness_ratio) = results
