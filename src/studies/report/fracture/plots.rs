@@ -102,9 +102,12 @@ pub(super) fn plot_spheres(path: &Path, all: &[SpeedSeries]) -> Result<()> {
         if let Some(finest) = mine.iter().max_by_key(|s| s.elements) {
             names.push(format!("{name}: {}", finest.label.split(", ").nth(1).unwrap_or("")));
             names.push(format!("{name}: band of {} resolutions", mine.len()));
+            names.push(format!(
+                "{name}: η_test = D/W, {}",
+                finest.label.split(", ").nth(1).unwrap_or("")
+            ));
         } else {
-            names.push(String::new());
-            names.push(String::new());
+            names.extend([String::new(), String::new(), String::new()]);
         }
     }
     for (k, (prefix, _, strong, light)) in groups.iter().enumerate() {
@@ -113,11 +116,25 @@ pub(super) fn plot_spheres(path: &Path, all: &[SpeedSeries]) -> Result<()> {
             continue;
         };
         lines.push(Series {
-            name: &names[2 * k],
+            name: &names[3 * k],
             points: finest.points.iter().map(|p| (p.speed_over_c_r, p.ratio)).collect(),
             style: Style::LineMarkers,
             colour: *strong,
         });
+        // The ratio a test's G_I0 needs, where the series has it.
+        let eta: Vec<(f64, f64)> = finest
+            .points
+            .iter()
+            .filter_map(|p| Some((p.speed_over_c_r, p.eta_test?)))
+            .collect();
+        if !eta.is_empty() {
+            lines.push(Series {
+                name: &names[3 * k + 2],
+                points: eta,
+                style: Style::Line,
+                colour: *strong,
+            });
+        }
         if mine.len() > 1 {
             let edge = |pick: fn(f64, f64) -> f64| -> Vec<(f64, f64)> {
                 finest
@@ -133,7 +150,7 @@ pub(super) fn plot_spheres(path: &Path, all: &[SpeedSeries]) -> Result<()> {
                     .collect()
             };
             lines.push(Series {
-                name: &names[2 * k + 1],
+                name: &names[3 * k + 1],
                 points: edge(f64::min),
                 style: Style::Line,
                 colour: *light,
@@ -164,7 +181,7 @@ pub(super) fn plot_spheres(path: &Path, all: &[SpeedSeries]) -> Result<()> {
         &Frame {
             title: "Hollow spheres: dynamic correction ratio",
             x_label: "v / c_R",
-            y_label: "G_ID / G_I0",
+            y_label: "G_ID / G_I0 (window); η_test = D/W",
             x: (0.0, 1.0),
             y: (0.0, 1.1),
             legend_upper_right: true,
