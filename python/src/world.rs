@@ -10,10 +10,6 @@ use shellcrack::dem::Status;
 use shellcrack::output::{ENERGY_HEADER, EnergyRow, energy_values};
 use shellcrack::runner::Runner;
 
-/// Steps between two looks at Ctrl-C when stepping by hand, at most: about 2 million
-/// beam-steps, as a batch run's chunk.
-const BEAM_STEPS_PER_CHUNK: u64 = 2_000_000;
-
 /// A world stepped by hand through its scene's programme.
 #[pyclass(module = "shellcrack")]
 pub struct World {
@@ -39,7 +35,8 @@ impl World {
     #[pyo3(signature = (n = 1))]
     fn step(&mut self, py: Python<'_>, n: u64) -> PyResult<u64> {
         let start = self.runner.world.step;
-        let chunk = (BEAM_STEPS_PER_CHUNK / self.runner.world.beams.len().max(1) as u64).clamp(1, 100_000);
+        // Between two looks at Ctrl-C, a batch run's chunk.
+        let chunk = shellcrack::runner::chunk_steps(self.runner.world.beams.len() as u64);
         start_work();
         let runner = &mut self.runner;
         py.detach(|| {

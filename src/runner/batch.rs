@@ -170,8 +170,7 @@ pub fn run_headless_from(built: Built, resume: Option<SavedState>, opts: &Headle
 /// showing the state to the recorders; stops early when asked to (a signal, or
 /// `opts.stop_at_step`) or when a recorder cannot write.
 fn step_to_end(sim: &mut Runner, recorders: &mut Recorders, beams: u64, opts: &HeadlessOptions) -> Ending {
-    // About 2 million beam-steps per chunk keeps the progress bar lively at little overhead.
-    let per_chunk = (2_000_000 / beams).clamp(1, 100_000);
+    let per_chunk = chunk_steps(beams);
     loop {
         let mut list = recorders.list();
         // A chunk ends where the stop is due, so that it falls on its step.
@@ -197,6 +196,12 @@ fn step_to_end(sim: &mut Runner, recorders: &mut Recorders, beams: u64, opts: &H
             return Ending::Stopped;
         }
     }
+}
+
+/// The steps of a chunk of a world of `beams` beams: about 2 million beam-steps, which keeps a
+/// progress bar lively and a stop request answered soon, at little overhead.
+pub fn chunk_steps(beams: u64) -> u64 {
+    (2_000_000 / beams.max(1)).clamp(1, 100_000)
 }
 
 /// What the summary says of a run stopped at its present step of `total` for the reason

@@ -11,7 +11,7 @@ pub mod options;
 pub mod recorders;
 pub mod run;
 
-pub use batch::{RunOutcome, run_headless, run_headless_from, summarise};
+pub use batch::{RunOutcome, chunk_steps, run_headless, run_headless_from, summarise};
 pub use folder::RunFolder;
 pub use options::{Checkpointing, HeadlessOptions};
 pub use recorders::vtk::VtkRecorder;
