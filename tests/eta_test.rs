@@ -64,8 +64,14 @@ fn a_chain_cut_once_gives_one_over_its_beams() {
         );
         assert!(curve.iter().all(|p| p[1] <= expected * (1.0 + 1e-9)), "{curve:?}");
         assert!(curve.last().unwrap()[1] > 0.0, "{curve:?}");
-        // Not the ratio of the energy left in the body: most of it is still there.
-        assert!(f.d_over_u0 < 0.2);
+        // Loaded statically and held during the crack, W is the energy stored at the crack's
+        // start (Clapeyron): η_test is D/U_0 here.
+        assert!(
+            (f.eta_test - f.d_over_u0).abs() < 1e-12,
+            "{} against D/U_0 {}",
+            f.eta_test,
+            f.d_over_u0
+        );
     }
 }
 

@@ -71,10 +71,9 @@ def test_overrides_take_python_values(root):
     assert len(s.run(progress=False).energies["step"]) == 3
 
 
-def test_a_bad_scene_raises_the_command_lines_message(cli, tmp_path):
+def test_a_bad_scene_raises_the_command_lines_message(root, cli, tmp_path):
     bad = tmp_path / "bad.ron"
-    text = (shellcrack.Scene.load(os.path.join(os.path.dirname(__file__), "..", "..", BAR)).text)
-    bad.write_text(text.replace("safety: 0.3", "safety: -1.0"))
+    bad.write_text(shellcrack.Scene.load(root / BAR).text.replace("safety: 0.3", "safety: -1.0"))
     p = cli("run", bad, "--out", tmp_path / "out", check=False)
     assert p.returncode == 2
     with pytest.raises(shellcrack.InputError) as e:
@@ -82,8 +81,7 @@ def test_a_bad_scene_raises_the_command_lines_message(cli, tmp_path):
     assert p.stderr.strip() == f"error: {e.value}"
     assert e.value.kind == "input" and e.value.exit_code == 2
     assert isinstance(e.value, shellcrack.ShellcrackError)
-    with pytest.raises(shellcrack.InputError, match="time_step.safety"):
-        shellcrack.Scene.load(tmp_path / ".." / os.path.basename(str(tmp_path)) / "bad.ron")
+    assert "time_step.safety" in str(e.value)
     with pytest.raises(shellcrack.InputError) as e:
         shellcrack.Scene.from_text("(version: 1, name: 3)")
     assert "<text>" in str(e.value)
