@@ -173,3 +173,88 @@ fn a_resumed_run_goes_on_with_its_vtk_series() {
     let _ = std::fs::remove_dir_all(&whole);
     let _ = std::fs::remove_dir_all(&stopped);
 }
+
+/// The 5 mm sphere of the Rt = 0.08 recipe at 1.5 elements through, squeezed in three static
+/// steps to 2e-5 m, then a short free run.
+fn squeezed_sphere() -> shellcrack::scene::Built {
+    let scene = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/sphere_squeeze.ron");
+    let set: Vec<String> = [
+        "geometry.domain.outer_radius=5e-3",
+        "geometry.element=ThroughThickness(1.5)",
+        "platens.0.point=(0.0, 0.0, 5e-3)",
+        "platens.1.point=(0.0, 0.0, -5e-3)",
+        "platens.0.velocity=(0.0, 0.0, 0.0)",
+        "platens.1.velocity=(0.0, 0.0, 0.0)",
+        "run=None",
+        "stages=[StaticSqueeze(advance: 2e-5, increments: 3), Run(Steps(20))]",
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .collect();
+    build_scene(&shellcrack::scene::load_scene(&scene, &set).unwrap()).unwrap()
+}
+
+/// The checkpointer, and a copy of the checkpoint it wrote after the first step of the static
+/// squeeze.
+struct AfterFirstSqueezeStep(checkpoint::Checkpointer, PathBuf);
+
+impl shellcrack::runner::Recorder for AfterFirstSqueezeStep {
+    fn at_stage_ends(&self) -> bool {
+        self.0.at_stage_ends()
+    }
+    fn see(&mut self, r: &shellcrack::runner::Runner, when: shellcrack::runner::When) {
+        let before = self.0.written;
+        self.0.see(r, when);
+        if self.0.written != before && r.program.position().1 == 1 {
+            std::fs::copy(self.0.target.dir.join(CHECKPOINT_FILE), &self.1).unwrap();
+        }
+    }
+}
+
+#[test]
+fn a_static_squeeze_cut_off_between_its_steps_resumes_to_the_bits_of_one_never_stopped() {
+    use shellcrack::runner::{Recorder, Runner};
+    use shellcrack::scene::schema::CheckpointEvery;
+    let whole = run_headless(squeezed_sphere(), &HeadlessOptions::default());
+    assert_eq!(whole.summary.status, "completed", "{:?}", whole.summary.message);
+    // A checkpoint is due at every chance: the runner shows the checkpointer the state
+    // between two steps of the squeeze (one world step: 0), where it writes one.
+    let dir = tmp("squeeze");
+    let target = Checkpointing {
+        dir: dir.clone(),
+        scene_file: "sphere_squeeze.ron".into(),
+        scene: "the 5 mm sphere".into(),
+    };
+    let first = dir.join("first.bin");
+    let mut rec = AfterFirstSqueezeStep(
+        checkpoint::Checkpointer::new(target, CheckpointEvery::Minutes(0.0), 0),
+        first.clone(),
+    );
+    let b = squeezed_sphere();
+    let mut sim = Runner::new(b.world, b.record_every, Some(b.program));
+    sim.advance_recording(u64::MAX, &mut [&mut rec as &mut dyn Recorder]);
+    assert!(first.is_file(), "no checkpoint between the squeeze's steps");
+    let (header, state) = checkpoint::read(&first).unwrap();
+    assert_eq!((header.step, state.program.position()), (0, (0, 1)));
+    let resumed = run_headless_from(squeezed_sphere(), Some(state), &HeadlessOptions::default());
+    assert_eq!(resumed.summary.status, "completed");
+    let text = |o: &RunOutcome| {
+        let w = &o.sim.world;
+        let log: Vec<_> = o
+            .sim
+            .program
+            .log
+            .iter()
+            .map(|l| l.split(", residual").next().unwrap())
+            .collect();
+        format!(
+            "{:?}\n{:?}\n{:?}\n{:?}\n{log:?}",
+            o.sim.rows, w.elements.position, w.elements.orientation, w.ledger
+        )
+    };
+    assert!(
+        text(&resumed) == text(&whole),
+        "the resumed squeeze differs from the whole one"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -228,7 +228,7 @@ fn a_series_cut_off_goes_on_where_it_stopped_to_the_same_rows() {
     let said = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(130), "{said}");
     assert!(said.contains("--resume"), "{said}");
-    assert!(cut.join("series/kfield_2_through/preload/checkpoint.bin").exists());
+    assert!(cut.join("series/kfield_2_through/preload/done.bin").exists());
     assert!(
         !cut.join("fracture_plate.csv").exists() || rows_without_wall_times(&cut.join("fracture_plate.csv")).is_empty()
     );

@@ -27,6 +27,7 @@ pub mod platens;
 pub mod program;
 pub mod real;
 pub mod section;
+mod squeeze;
 pub mod statics;
 pub mod timestep;
 pub mod world;

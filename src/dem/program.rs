@@ -4,6 +4,7 @@
 //! current stage still wants and performs the stage changes, keeping the energy ledger whole.
 
 use super::params::{MAX_STATIC_EVALUATIONS, ViscousDamping};
+use super::squeeze::{Reached, move_platens, squeeze_to_force};
 use super::world::World;
 use glam::DVec3;
 
@@ -132,126 +133,6 @@ fn set_platen_speed(w: &mut World, speed: f64) {
     }
 }
 
-/// Every platen of `w` stopped and moved along its normal by `by` [m], the forces updated.
-fn move_platens(w: &mut World, by: f64) {
-    for p in w.platens.iter_mut() {
-        p.velocity = DVec3::ZERO;
-        p.origin += by * p.normal;
-    }
-    w.compute_forces();
-}
-
-/// The largest gap between a platen of `w` and the surface of the elements joined by a beam
-/// that still carries load [m] (0 where every platen touches them).
-fn contact_gap(w: &World) -> f64 {
-    let e = &w.elements;
-    let bonded = w.beams.bonded(e.len());
-    w.platens
-        .iter()
-        .map(|p| {
-            let point = p.point(w.time);
-            (0..e.len())
-                .filter(|&k| bonded[k])
-                .map(|k| (e.position[k] - point).dot(p.normal) - e.radius[k])
-                .fold(f64::INFINITY, f64::min)
-        })
-        .filter(|g| g.is_finite())
-        .fold(0.0, f64::max)
-}
-
-/// The most equilibria one step of a squeeze to a force may take.
-const FORCE_ITERATIONS: usize = 30;
-
-/// The relative tolerance on the force a step of a squeeze to a force reaches [-].
-const FORCE_TOLERANCE: f64 = 1e-3;
-
-/// Advances `w`'s platens from one equilibrium until their mean force is `target` [N] within
-/// [`FORCE_TOLERANCE`], through static equilibria: secant steps on the force–advance curve
-/// (`stiffness`: the secant of the last step [N/m], the first guess, updated), and once a step
-/// overshoots, regula falsi between the last equilibrium below the target and that one. A step
-/// always starts from an equilibrium below the target (the elements put back where it had
-/// them), since platens drawn back from a pressed body would leave it untouched. Returns the
-/// last solve and the number of equilibria; an error where the force stops rising with the
-/// advance (a limit point: the cap buckles or snaps) or a solve is refused.
-fn squeeze_to_force(
-    w: &mut World,
-    target: f64,
-    tolerance: f64,
-    stiffness: &mut Option<f64>,
-) -> Result<(super::StaticSolve, usize), String> {
-    let advance = |w: &World| w.platens.first().map_or(0.0, |p| p.advance(w.time));
-    let force = |w: &World| w.mean_platen_force().unwrap_or(0.0);
-    // The last equilibrium below the target: its advance, force and elements.
-    let (mut lo_x, mut lo_f, mut lo_state) = (advance(w), force(w), w.elements.clone());
-    let mut hi: Option<(f64, f64)> = None;
-    let mut last_side: Option<bool> = None;
-    // Without a secant yet: a probe that closes every platen's gap to the body (rattlers,
-    // elements without a beam, do not hold it) and goes on by a twentieth of the mean element
-    // radius, which brings a curved specimen into contact over more than one element (a
-    // single frictionless point contact leaves it free to slide).
-    let probe = contact_gap(w) + 0.05 * w.elements.radius.iter().sum::<f64>() / w.elements.len().max(1) as f64;
-    let mut next = lo_x + stiffness.map_or(probe, |k| (target - lo_f) / k);
-    tracing::debug!(
-        target: "shellcrack::stage",
-        "squeeze to {target:.4e} N from advance {lo_x:.4e} m, force {lo_f:.4e} N: first trial {next:.4e} m"
-    );
-    let mut peak = lo_f;
-    for n in 1..=FORCE_ITERATIONS {
-        if advance(w) != lo_x {
-            w.elements = lo_state.clone();
-            move_platens(w, lo_x - advance(w));
-        }
-        move_platens(w, next - lo_x);
-        let s = w.solve_static(tolerance, MAX_STATIC_EVALUATIONS);
-        if let Some(why) = &s.refused {
-            return Err(why.clone());
-        }
-        let (x, f) = (advance(w), force(w));
-        tracing::debug!(
-            target: "shellcrack::stage",
-            "squeeze to {target:.4e} N: equilibrium {n} at advance {x:.4e} m, force {f:.4e} N"
-        );
-        peak = peak.max(f);
-        if (f - target).abs() <= FORCE_TOLERANCE * target {
-            return Ok((s, n));
-        }
-        if f <= lo_f {
-            return Err(format!(
-                "the platens' force stopped rising at {peak:.4e} N (advance {x:.4e} m, force {f:.4e} N) short of {target:.4e} N: a limit point of the squeeze (the cap flattens and buckles); displacement control past it would need an arc-length solver"
-            ));
-        }
-        // The secant from the last equilibrium below the target, before it moves.
-        let k = (f - lo_f) / (x - lo_x);
-        *stiffness = Some(k);
-        let side = f < target;
-        if side {
-            (lo_x, lo_f, lo_state) = (x, f, w.elements.clone());
-        } else {
-            hi = Some((x, f));
-        }
-        // Illinois: an end kept twice in a row has its force gap halved, so that regula falsi
-        // does not creep towards the target from one side.
-        if let (Some(last), Some(h)) = (last_side, hi.as_mut())
-            && last == side
-            && side
-        {
-            h.1 = target + 0.5 * (h.1 - target);
-        }
-        last_side = Some(side);
-        next = match hi {
-            Some((hx, hf)) => lo_x + (target - lo_f) * (hx - lo_x) / (hf - lo_f),
-            // The secant step, at most doubling the advance (the first guess was a probe,
-            // whose secant is the stiffness of first contact; a thin shell's equilibrium far
-            // from the last one is a hard solve).
-            None => lo_x + ((target - lo_f) / k).min(lo_x.max(probe)),
-        };
-    }
-    Err(format!(
-        "the platens' force did not reach {target:.4e} N within {FORCE_TOLERANCE:e} in {FORCE_ITERATIONS} equilibria (last {:.4e} N)",
-        force(w)
-    ))
-}
-
 impl Program {
     /// Records what a stage did: in the programme's log (summary.json's `stages`) and the
     /// run's log at `info`.
@@ -290,11 +171,18 @@ impl Program {
         self.actions.get(self.current)
     }
 
-    /// True inside a dynamic stage (or after the last stage): between two of its steps, where
-    /// the state is the world, the programme and nothing else (no static solve half done, no
-    /// factorisation kept), so that a checkpoint taken here resumes exactly.
+    /// True inside a dynamic stage, between two steps of a static squeeze, or after the last
+    /// stage: where the state is the world, the programme and nothing else (no static solve
+    /// half done, no factorisation a later solve would use: each squeeze step starts from a
+    /// new one), so that a checkpoint taken here resumes exactly.
     pub fn at_step_boundary(&self) -> bool {
-        self.stage_end.is_some() || self.finished()
+        self.stage_end.is_some() || self.finished() || self.squeeze_done > 0
+    }
+
+    /// Where the programme is: its stage and the steps of a static squeeze done in it (two
+    /// states at the same world step differ here).
+    pub fn position(&self) -> (usize, u32) {
+        (self.current, self.squeeze_done)
     }
 
     /// True while held at the start of the crack stage.
@@ -406,16 +294,23 @@ impl Program {
         tolerance: f64,
     ) -> Option<u64> {
         let t = std::time::Instant::now();
+        // Every step starts from a new factorisation, so that one resumed from a checkpoint
+        // taken between two steps (which keeps none) solves as one never stopped.
+        w.forget_factorisation();
         let (stored, kinetic, mark) = (w.elastic_energy(), w.kinetic_total(), w.ledger.damping_mark());
-        let (s, solves) = match force {
+        let (s, solves, limit) = match force {
             None => {
                 move_platens(w, advance / increments as f64);
-                (w.solve_static(tolerance, MAX_STATIC_EVALUATIONS), 1)
+                (w.solve_static(tolerance, MAX_STATIC_EVALUATIONS), 1, None)
             }
             Some(f) => {
                 let target = f * (self.squeeze_done + 1) as f64 / increments as f64;
                 match squeeze_to_force(w, target, tolerance, &mut self.squeeze_stiffness) {
-                    Ok(done) => done,
+                    Ok(Reached {
+                        solve,
+                        equilibria,
+                        limit,
+                    }) => (solve, equilibria, limit),
                     Err(why) => {
                         self.note(format!("static squeeze to {f:e} N: {why}"));
                         w.fail(why);
@@ -424,6 +319,11 @@ impl Program {
                 }
             }
         };
+        if let Some((x, f)) = limit {
+            self.note(format!(
+                "static squeeze: past a limit point, the force fell from {f:.4e} N at advance {x:.4e} m (the cap buckles); followed on in displacement"
+            ));
+        }
         // Quasi-static loading: the platens' work is what the body stores.
         let added = w.elastic_energy() - stored;
         w.ledger.book_quasi_static_step(mark, kinetic, added);

@@ -230,8 +230,9 @@ impl Runner {
                 }
             }
         }
-        // Instantaneous stages at the end of the programme.
-        if self.world.status() == &Status::Running && !self.program.finished() {
+        // Instantaneous stages at the end of the programme (not once a stop is asked for: the
+        // next step of a static squeeze may take minutes).
+        if self.world.status() == &Status::Running && !self.program.finished() && !crate::interrupt::requested() {
             self.prepare_stage();
         }
         self.step_wall_s += start.elapsed().as_secs_f64();

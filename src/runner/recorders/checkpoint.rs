@@ -19,7 +19,8 @@ use std::io::Write;
 use std::path::Path;
 
 /// Writes the checkpoint every so many steps or minutes after the last one, and when the run
-/// is stopped; only between two steps of a dynamic stage (see `Program::at_step_boundary`).
+/// is stopped; only between two steps of a dynamic stage or of a static squeeze (see
+/// `Program::at_step_boundary`).
 pub struct Checkpointer {
     /// where, and of what scene
     pub target: Checkpointing,
@@ -28,6 +29,8 @@ pub struct Checkpointer {
     last_time: std::time::Instant,
     /// the step of the last checkpoint written
     pub written: Option<u64>,
+    /// the programme's position at it (the steps of a static squeeze share a world step)
+    written_at: Option<(usize, u32)>,
     /// the first write error, if any
     pub error: Option<Error>,
 }
@@ -41,6 +44,7 @@ impl Checkpointer {
             last_step: step,
             last_time: std::time::Instant::now(),
             written: None,
+            written_at: None,
             error: None,
         }
     }
@@ -62,14 +66,23 @@ impl Recorder for Checkpointer {
         }
     }
 
+    /// The ends of stages and the steps of a static squeeze too: a squeeze's steps may take
+    /// minutes each, and share one world step.
+    fn at_stage_ends(&self) -> bool {
+        !matches!(self.every, CheckpointEvery::Never)
+    }
+
     fn see(&mut self, r: &Runner, when: When) {
         let step = r.world.step;
-        if !(r.program.at_step_boundary() && (when == When::Stop || self.due(step))) || self.written == Some(step) {
+        let here = Some(r.program.position());
+        if !(r.program.at_step_boundary() && (when == When::Stop || self.due(step)))
+            || (self.written == Some(step) && self.written_at == here)
+        {
             return;
         }
         let c = &self.target;
         match write(&c.dir, &c.scene_file, &c.scene, r) {
-            Ok(()) => self.written = Some(step),
+            Ok(()) => (self.written, self.written_at) = (Some(step), here),
             Err(e) => self.error = Some(e),
         }
         self.last_step = step;

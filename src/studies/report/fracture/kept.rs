@@ -1,8 +1,10 @@
 //! What a series keeps as it goes, so that a report cut off (a signal, a kill, a crash)
-//! resumes where it stopped (`report fracture --resume`): in `DIR/series/<key>/`, the state
-//! at the crack's start (`preload/checkpoint.bin`), each speed's crack run as it runs (its
-//! runner's checkpoints, `v<speed>/checkpoint.bin`, every few minutes and when stopped) and
-//! once it has ended (`v<speed>/done.bin`), all in the checkpoints' checksummed format. A
+//! resumes where it stopped (`report fracture --resume`): in `DIR/series/<key>/`, the stages
+//! before the crack as they run (`preload/checkpoint.bin`: between two steps of a static
+//! squeeze too, which may take minutes each) and the state at the crack's start once they
+//! have (`preload/done.bin`), each speed's crack run as it runs (its runner's checkpoints,
+//! `v<speed>/checkpoint.bin`, every few minutes and when stopped) and once it has ended
+//! (`v<speed>/done.bin`), all in the checkpoints' checksummed format. A
 //! state is taken up only by the plan that made it: the scene, its overrides and, for a
 //! speed, how long its crack runs and the speed itself, so that a changed speed list keeps
 //! the speeds it still has. The folder goes once the series is saved whole.
@@ -47,24 +49,31 @@ impl Keep {
         self.dir.join(format!("v{v}"))
     }
 
-    /// The state at the crack's start kept by a run whose plan had the same `id`, if any.
-    pub(super) fn preload(&self, id: &Identity) -> Option<SavedState> {
-        self.take(&self.preload_dir().join(CHECKPOINT_FILE), &id.text)
+    /// The stages before the crack as a run of the plan `id` kept them: done (`Done`, the
+    /// state at the crack's start) or as far as they got (`Running`).
+    pub(super) fn preload(&self, id: &Identity) -> Option<Kept> {
+        self.kept_in(&self.preload_dir(), id)
     }
 
     /// Keeps the state at the crack's start.
     pub(super) fn keep_preload(&self, id: &Identity, sim: &Runner) -> Result<()> {
-        let dir = self.preload_dir();
-        std::fs::create_dir_all(&dir).map_err(Error::write(&dir))?;
-        checkpoint::write(&dir, &id.file, &id.text, sim)
+        self.keep_done_in(&self.preload_dir(), id, sim)
+    }
+
+    /// Where the stages before the crack (of the plan `id`) write their checkpoints.
+    pub(super) fn preload_checkpointing(&self, id: &Identity) -> Result<Checkpointing> {
+        Self::checkpointing_in(&self.preload_dir(), id)
     }
 
     /// Where the crack run at `v` (of the plan `id`) writes its checkpoints.
     pub(super) fn checkpointing(&self, v: f64, id: &Identity) -> Result<Checkpointing> {
-        let dir = self.speed_dir(v);
-        std::fs::create_dir_all(&dir).map_err(Error::write(&dir))?;
+        Self::checkpointing_in(&self.speed_dir(v), id)
+    }
+
+    fn checkpointing_in(dir: &Path, id: &Identity) -> Result<Checkpointing> {
+        std::fs::create_dir_all(dir).map_err(Error::write(dir))?;
         Ok(Checkpointing {
-            dir,
+            dir: dir.to_path_buf(),
             scene_file: id.file.clone(),
             scene: id.text.clone(),
         })
@@ -73,18 +82,27 @@ impl Keep {
     /// The crack run at `v` of the plan `id` as it ended (`Done`), or as far as it got
     /// (`Running`).
     pub(super) fn speed(&self, v: f64, id: &Identity) -> Option<Kept> {
-        let dir = self.speed_dir(v);
+        self.kept_in(&self.speed_dir(v), id)
+    }
+
+    /// Keeps the crack run at `v` of the plan `id` once it ended.
+    pub(super) fn keep_done(&self, v: f64, id: &Identity, sim: &Runner) -> Result<()> {
+        self.keep_done_in(&self.speed_dir(v), id, sim)
+    }
+
+    /// What `dir` keeps of a run of the plan `id`: its end, else its last checkpoint.
+    fn kept_in(&self, dir: &Path, id: &Identity) -> Option<Kept> {
         if let Some(s) = self.take(&dir.join(DONE_FILE), &id.text) {
             return Some(Kept::Done(s));
         }
         self.take(&dir.join(CHECKPOINT_FILE), &id.text).map(Kept::Running)
     }
 
-    /// Keeps the crack run at `v` of the plan `id` once it ended.
-    pub(super) fn keep_done(&self, v: f64, id: &Identity, sim: &Runner) -> Result<()> {
-        let dir = self.speed_dir(v);
-        std::fs::create_dir_all(&dir).map_err(Error::write(&dir))?;
-        checkpoint::write(&dir, &id.file, &id.text, sim)?;
+    /// Keeps in `dir` the end of a run of the plan `id` (written as a checkpoint, then renamed,
+    /// so that a run cut off while writing leaves the last checkpoint whole).
+    fn keep_done_in(&self, dir: &Path, id: &Identity, sim: &Runner) -> Result<()> {
+        std::fs::create_dir_all(dir).map_err(Error::write(dir))?;
+        checkpoint::write(dir, &id.file, &id.text, sim)?;
         let (from, to) = (dir.join(CHECKPOINT_FILE), dir.join(DONE_FILE));
         std::fs::rename(&from, &to).map_err(Error::write(&to))
     }

@@ -8,7 +8,7 @@ use crate::dem::{Action, CrackSpeed, Program, Status, World};
 use crate::error::{Error, Result};
 use crate::fracture::reference::{freund_g, plane_strain_equivalent};
 use crate::fracture::{FractureRow, analyse_shared};
-use crate::runner::{HeadlessOptions, RunOutcome, run_headless, run_headless_from};
+use crate::runner::{HeadlessOptions, RunOutcome, run_headless_from};
 use crate::scene::schema::CheckpointEvery;
 use crate::scene::schema::RayleighVariant;
 use crate::scene::{Built, build_scene, parse_scene};
@@ -273,28 +273,43 @@ fn preload(plan: &SeriesPlan, keep: Option<&Keep>, progress: &dyn Fn(&str)) -> R
     else {
         unreachable!("crack_stage finds a Crack")
     };
-    if let Some(saved) = keep.and_then(|k| k.preload(&preload_identity(plan))) {
-        progress(&format!(
-            "{label}: the state at the crack's start taken from the run cut off"
-        ));
-        return Ok(Preloaded {
-            built,
-            state: saved.world,
-            scene_steps,
-            platen_speed,
-            c_r,
-            poisson,
-            plane_strain,
-            wall_s: t0.elapsed().as_secs_f64() + saved.step_wall_s,
-        });
-    }
+    let id = preload_identity(plan);
+    let from = match keep.and_then(|k| k.preload(&id)) {
+        Some(Kept::Done(saved)) => {
+            progress(&format!(
+                "{label}: the state at the crack's start taken from the run cut off"
+            ));
+            return Ok(Preloaded {
+                built,
+                state: saved.world,
+                scene_steps,
+                platen_speed,
+                c_r,
+                poisson,
+                plane_strain,
+                wall_s: t0.elapsed().as_secs_f64() + saved.step_wall_s,
+            });
+        }
+        Some(Kept::Running(saved)) => {
+            let (stage, steps) = saved.program.position();
+            progress(&format!(
+                "{label}: the stages before the crack on from their last checkpoint (stage {}, {steps} squeeze steps done)",
+                stage + 1
+            ));
+            Some(saved)
+        }
+        None => None,
+    };
     let mut pre = built.clone();
     pre.program = Program::new(built.program.actions[..k].to_vec(), built.program.damping);
     pre.steps = pre.program.total_steps();
-    let pre_run = run_headless(
+    pre.checkpoint = CheckpointEvery::Minutes(CHECKPOINT_MINUTES);
+    let pre_run = run_headless_from(
         pre,
+        from,
         &HeadlessOptions {
             skip_quasi_static: true,
+            checkpoint: keep.map(|k| k.preload_checkpointing(&id)).transpose()?,
             ..Default::default()
         },
     );
@@ -311,7 +326,7 @@ fn preload(plan: &SeriesPlan, keep: Option<&Keep>, progress: &dyn Fn(&str)) -> R
         progress(&format!("{label}: {line}"));
     }
     if let Some(k) = keep {
-        k.keep_preload(&preload_identity(plan), &pre_run.sim)?;
+        k.keep_preload(&id, &pre_run.sim)?;
     }
     Ok(Preloaded {
         built,
