@@ -153,7 +153,7 @@ fn static_squeeze_matches_a_damped_squeeze_and_its_equilibrium() {
 }
 
 #[test]
-fn a_squeeze_to_a_force_reaches_it_by_shares_and_matches_the_squeeze_by_that_advance() {
+fn a_squeeze_to_a_force_or_a_work_reaches_it_by_shares_and_matches_the_squeeze_by_that_advance() {
     use shellcrack::runner::{HeadlessOptions, run_headless};
     // First the force a 2e-5 m squeeze gives, then a squeeze to that force in four steps.
     let by_advance = run_headless(
@@ -200,6 +200,25 @@ fn a_squeeze_to_a_force_reaches_it_by_shares_and_matches_the_squeeze_by_that_adv
         "{:?}",
         o.sim.program.log
     );
+    // To the platens' work the squeeze by the advance did: each step at its share of it, the
+    // same advance at the end (the work grows as the advance squared: half the tolerance).
+    let work = by_advance.sim.world.energies().external_work;
+    let o = run_headless(
+        small_sphere(&format!("[StaticSqueeze(work: Some({work:e}), increments: 4)]")),
+        &HeadlessOptions::default(),
+    );
+    assert_eq!(o.summary.status, "completed", "{:?}", o.summary.message);
+    let rows = &o.sim.rows;
+    assert_eq!(rows.len(), 5);
+    for (k, r) in rows.iter().enumerate().skip(1) {
+        let (done, share) = (r.energies.external_work, work * k as f64 / 4.0);
+        assert!(
+            (done - share).abs() <= 1.01e-3 * share,
+            "step {k}: {done} J against {share} J"
+        );
+    }
+    let advance = rows.last().unwrap().platens[0].0;
+    assert!((advance - 2e-5).abs() < 2.5e-3 * 2e-5, "advance {advance} m");
     // Both, or neither: refused with the reason.
     let scene = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/sphere_squeeze.ron");
     for (stages, says) in [
@@ -208,6 +227,15 @@ fn a_squeeze_to_a_force_reaches_it_by_shares_and_matches_the_squeeze_by_that_adv
             "either advance or force",
         ),
         ("[StaticSqueeze(force: Some(-5.0))]", "force"),
+        (
+            "[StaticSqueeze(force: Some(5.0), work: Some(1e-3))]",
+            "either force or work",
+        ),
+        ("[StaticSqueeze(work: Some(0.0))]", "work"),
+        (
+            "[StaticSqueeze(advance: 1e-5, work: Some(1e-3))]",
+            "either advance or work",
+        ),
         ("[StaticSqueeze(increments: 3)]", "advance"),
     ] {
         let e = shellcrack::scene::load_scene(&scene, &["run=None".into(), format!("stages={stages}")])

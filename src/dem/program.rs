@@ -4,7 +4,7 @@
 //! current stage still wants and performs the stage changes, keeping the energy ledger whole.
 
 use super::params::{MAX_STATIC_EVALUATIONS, ViscousDamping};
-use super::squeeze::{Reached, move_platens, squeeze_to_force};
+use super::squeeze::{Measure, Reached, move_platens, squeeze_to};
 use super::world::World;
 use glam::DVec3;
 
@@ -40,12 +40,14 @@ pub enum Action {
     /// platens advance by `advance` [m] in `increments` steps, a static equilibrium after each;
     /// the platens' work is the elastic energy the body stores (quasi-static: ∫F·dδ)
     StaticSqueeze {
-        /// advance of each platen [m] (unused with `force`)
+        /// advance of each platen [m] (unused with `force` or `work`)
         advance: f64,
         /// the platens' mean force to reach instead [N]: each step advances them until it
         /// reaches its share of it
-        #[serde(default)]
         force: Option<f64>,
+        /// the platens' work since the start to reach instead [J], all together: each step
+        /// to its share of it
+        work: Option<f64>,
         /// steps
         increments: u32,
         /// relative residual of each equilibrium [-]
@@ -252,9 +254,13 @@ impl Program {
                 Action::StaticSqueeze {
                     advance,
                     force,
+                    work,
                     increments,
                     tolerance,
-                } => return self.static_squeeze_step(w, advance, force, increments, tolerance),
+                } => {
+                    let target = force.map(|f| (Measure::Force, f)).or(work.map(|j| (Measure::Work, j)));
+                    return self.static_squeeze_step(w, advance, target, increments, tolerance);
+                }
                 Action::Squeeze { steps, speed } => {
                     set_platen_speed(w, speed);
                     w.params.damping = self.damping;
@@ -282,14 +288,14 @@ impl Program {
         }
     }
 
-    /// One step of a static squeeze (by `advance` [m] in `increments` steps, or to the mean
-    /// platen force `force` [N]): the platens moved, an equilibrium, the work booked as the
-    /// energy stored; Some(0) to record a row, None where it failed.
+    /// One step of a static squeeze (by `advance` [m] in `increments` steps, or to a `target`:
+    /// the platens' mean force [N] or their work [J]): the platens moved, an equilibrium, the
+    /// work booked as the energy stored; Some(0) to record a row, None where it failed.
     fn static_squeeze_step(
         &mut self,
         w: &mut World,
         advance: f64,
-        force: Option<f64>,
+        target: Option<(Measure, f64)>,
         increments: u32,
         tolerance: f64,
     ) -> Option<u64> {
@@ -298,21 +304,22 @@ impl Program {
         // taken between two steps (which keeps none) solves as one never stopped.
         w.forget_factorisation();
         let (stored, kinetic, mark) = (w.elastic_energy(), w.kinetic_total(), w.ledger.damping_mark());
-        let (s, solves, limit) = match force {
+        let (s, solves, limit) = match target {
             None => {
                 move_platens(w, advance / increments as f64);
                 (w.solve_static(tolerance, MAX_STATIC_EVALUATIONS), 1, None)
             }
-            Some(f) => {
-                let target = f * (self.squeeze_done + 1) as f64 / increments as f64;
-                match squeeze_to_force(w, target, tolerance, &mut self.squeeze_stiffness) {
+            Some((measure, all)) => {
+                let share = all * (self.squeeze_done + 1) as f64 / increments as f64;
+                match squeeze_to(w, (measure, share), tolerance, &mut self.squeeze_stiffness) {
                     Ok(Reached {
                         solve,
                         equilibria,
                         limit,
                     }) => (solve, equilibria, limit),
                     Err(why) => {
-                        self.note(format!("static squeeze to {f:e} N: {why}"));
+                        let unit = measure.words().1;
+                        self.note(format!("static squeeze to {all:e} {unit}: {why}"));
                         w.fail(why);
                         return None;
                     }
@@ -335,8 +342,8 @@ impl Program {
             "static squeeze {done}/{of}: platens advanced {:.4e} m, forces {} N{};",
             loads.first().map_or(0.0, |l| l.0),
             forces.join(", "),
-            if force.is_some() {
-                format!(" ({solves} equilibria to reach the step's force)")
+            if let Some((m, _)) = target {
+                format!(" ({solves} equilibria to reach the step's {})", m.words().0)
             } else {
                 String::new()
             }

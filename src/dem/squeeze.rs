@@ -68,6 +68,26 @@ trait Squeezed {
     fn keep(&mut self);
 }
 
+/// What a squeeze to a target measures.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(super) enum Measure {
+    /// the platens' mean force along their normals [N]
+    Force,
+    /// the platens' work since the run's start [J], all together: quasi-static, the work
+    /// booked so far plus what the body stored since (see `Ledger::book_quasi_static_step`)
+    Work,
+}
+
+impl Measure {
+    /// Its name and unit, for messages.
+    pub(super) fn words(self) -> (&'static str, &'static str) {
+        match self {
+            Self::Force => ("force", "N"),
+            Self::Work => ("work", "J"),
+        }
+    }
+}
+
 /// The world squeezed: the last equilibrium kept is its elements at `lo_x`.
 struct WorldSqueeze<'a> {
     w: &'a mut World,
@@ -75,11 +95,21 @@ struct WorldSqueeze<'a> {
     lo_x: f64,
     lo_state: super::ElementSet,
     solve: Option<StaticSolve>,
+    measure: Measure,
+    /// the work booked and the energy stored at the start [J]
+    base: (f64, f64),
 }
 
 impl WorldSqueeze<'_> {
     fn advance(&self) -> f64 {
         self.w.platens.first().map_or(0.0, |p| p.advance(self.w.time))
+    }
+
+    fn measured(&self) -> f64 {
+        match self.measure {
+            Measure::Force => self.w.mean_platen_force().unwrap_or(0.0),
+            Measure::Work => self.base.0 + self.w.elastic_energy() - self.base.1,
+        }
     }
 }
 
@@ -95,7 +125,7 @@ impl Squeezed for WorldSqueeze<'_> {
             return Err(why.clone());
         }
         self.solve = Some(solve);
-        Ok(self.w.mean_platen_force().unwrap_or(0.0))
+        Ok(self.measured())
     }
 
     fn keep(&mut self) {
@@ -103,34 +133,41 @@ impl Squeezed for WorldSqueeze<'_> {
     }
 }
 
-/// Advances `w`'s platens from one equilibrium until their mean force is `target` [N] within
-/// [`FORCE_TOLERANCE`] (see [`follow_to_force`]), with steps of at most [`MAX_STEP_RADII`]
-/// mean element radii. The first step, without a secant (`stiffness` [N/m], the last
+/// Advances `w`'s platens from one equilibrium until what they do (`measure`: their mean
+/// force [N] or their work [J]) is `target` within [`FORCE_TOLERANCE`] (see
+/// [`follow_to_target`]), with steps of at most [`MAX_STEP_RADII`] mean element radii. The first step, without a secant (`stiffness` [N/m], the last
 /// step's, updated), is a probe that closes every platen's gap to the body (rattlers,
 /// elements without a beam, do not hold it) and goes on by a twentieth of the mean element
 /// radius, which brings a curved specimen into contact over more than one element (a single
 /// frictionless point contact leaves it free to slide). An error where a solve is refused or
 /// the force is not reached.
-pub(super) fn squeeze_to_force(
+pub(super) fn squeeze_to(
     w: &mut World,
-    target: f64,
+    (measure, target): (Measure, f64),
     tolerance: f64,
     stiffness: &mut Option<f64>,
 ) -> Result<Reached, String> {
     let r_mean = w.elements.radius.iter().sum::<f64>() / w.elements.len().max(1) as f64;
     let probe = contact_gap(w) + 0.05 * r_mean;
-    let from = (
-        w.platens.first().map_or(0.0, |p| p.advance(w.time)),
-        w.mean_platen_force().unwrap_or(0.0),
-    );
+    let base = (w.ledger.external_work(), w.elastic_energy());
+    let lo_x = w.platens.first().map_or(0.0, |p| p.advance(w.time));
     let mut body = WorldSqueeze {
-        lo_x: from.0,
+        lo_x,
         lo_state: w.elements.clone(),
         w,
         tolerance,
         solve: None,
+        measure,
+        base,
     };
-    let (equilibria, limit) = follow_to_force(&mut body, from, target, probe, MAX_STEP_RADII * r_mean, stiffness)?;
+    let from = (lo_x, body.measured());
+    let (equilibria, limit) = follow_to_target(
+        &mut body,
+        (from, measure.words()),
+        target,
+        (probe, MAX_STEP_RADII * r_mean),
+        stiffness,
+    )?;
     Ok(Reached {
         solve: body.solve.expect("at least one equilibrium"),
         equilibria,
@@ -138,9 +175,10 @@ pub(super) fn squeeze_to_force(
     })
 }
 
-/// Follows a body's force–advance curve from the equilibrium `from` (advance [m], force [N])
-/// until the force is `target` within [`FORCE_TOLERANCE`], through equilibria no more than
-/// `max_step` [m] apart: secant steps (`stiffness`: the secant of the last step [N/m], the
+/// Follows a body's force–advance curve (or another measure's, named with its unit in `what`)
+/// from the equilibrium `from` (advance [m], force [N]) until the force is `target` within
+/// [`FORCE_TOLERANCE`], through equilibria no more than `max_step` [m] apart: secant steps
+/// (`stiffness`: the secant of the last step [N/m], the
 /// first guess, updated; without one, a step of `probe` [m]), at most doubling the advance,
 /// and once a step overshoots, regula falsi (Illinois) between the last equilibrium below the
 /// target and that one. A step always starts from an equilibrium below the target, since
@@ -148,12 +186,11 @@ pub(super) fn squeeze_to_force(
 /// the platens advance (a limit point: the cap buckles), it goes on in displacement, as a
 /// test's machine does, until the force rises to the target again. Returns the equilibria it
 /// took and the peak before the force first fell, if it did.
-fn follow_to_force(
+fn follow_to_target(
     body: &mut impl Squeezed,
-    from: (f64, f64),
+    (from, (what, unit)): ((f64, f64), (&str, &str)),
     target: f64,
-    probe: f64,
-    max_step: f64,
+    (probe, max_step): (f64, f64),
     stiffness: &mut Option<f64>,
 ) -> Result<(usize, Option<(f64, f64)>), String> {
     // The last equilibrium below the target.
@@ -163,7 +200,7 @@ fn follow_to_force(
     let mut next = lo_x + stiffness.map_or(probe, |k| ((target - lo_f) / k).min(max_step));
     tracing::debug!(
         target: "shellcrack::stage",
-        "squeeze to {target:.4e} N from advance {lo_x:.4e} m, force {lo_f:.4e} N: first trial {next:.4e} m"
+        "squeeze to {what} {target:.4e} {unit} from advance {lo_x:.4e} m, {what} {lo_f:.4e} {unit}: first trial {next:.4e} m"
     );
     let (mut peak, mut limit) = (from, None);
     let mut last = from;
@@ -173,7 +210,7 @@ fn follow_to_force(
         last = (x, f);
         tracing::debug!(
             target: "shellcrack::stage",
-            "squeeze to {target:.4e} N: equilibrium {n} at advance {x:.4e} m, force {f:.4e} N"
+            "squeeze to {what} {target:.4e} {unit}: equilibrium {n} at advance {x:.4e} m, {what} {f:.4e} {unit}"
         );
         if f > peak.1 {
             peak = (x, f);
@@ -209,10 +246,10 @@ fn follow_to_force(
         };
     }
     let fell = limit.map_or(String::new(), |(x, f)| {
-        format!(" (past a limit point: the force fell from {f:.4e} N at advance {x:.4e} m)")
+        format!(" (past a limit point: the {what} fell from {f:.4e} {unit} at advance {x:.4e} m)")
     });
     Err(format!(
-        "the platens' force did not reach {target:.4e} N within {FORCE_TOLERANCE:e} in {FORCE_ITERATIONS} equilibria (last {:.4e} N at advance {:.4e} m){fell}",
+        "the platens' {what} did not reach {target:.4e} {unit} within {FORCE_TOLERANCE:e} in {FORCE_ITERATIONS} equilibria (last {:.4e} {unit} at advance {:.4e} m){fell}",
         last.1, last.0
     ))
 }
@@ -220,6 +257,9 @@ fn follow_to_force(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The words of a force.
+    const F: (&str, &str) = ("force", "N");
 
     /// A force–advance curve [N] of advance x [m]: rises to 100 N at 1 m, falls to 80 N at
     /// 1.5 m (the buckled cap), then rises at 200 N/m; a solve more than `reach` from the last
@@ -272,7 +312,7 @@ mod tests {
     fn a_squeeze_to_a_force_follows_the_curve_past_a_limit_point() {
         let mut body = curve(0.3);
         let mut k = None;
-        let (n, limit) = follow_to_force(&mut body, (0.0, 0.0), 150.0, 0.1, 0.25, &mut k).unwrap();
+        let (n, limit) = follow_to_target(&mut body, ((0.0, 0.0), F), 150.0, (0.1, 0.25), &mut k).unwrap();
         // 150 N on the branch that rises again: 1.5 + 70/200 = 1.85 m.
         assert!((buckling(body.now) - 150.0).abs() <= FORCE_TOLERANCE * 150.0);
         assert!((body.now - 1.85).abs() < 0.01, "{}", body.now);
@@ -288,12 +328,12 @@ mod tests {
         // 100 N/m, known stiffness: one step to 50 N at 0.5 m.
         let mut body = curve(f64::INFINITY);
         let mut k = Some(100.0);
-        let (n, limit) = follow_to_force(&mut body, (0.0, 0.0), 50.0, 0.1, 1.0, &mut k).unwrap();
+        let (n, limit) = follow_to_target(&mut body, ((0.0, 0.0), F), 50.0, (0.1, 1.0), &mut k).unwrap();
         assert_eq!((n, limit), (1, None));
         assert!((body.now - 0.5).abs() < 1e-12);
         // Capped by the step: 0.2 m steps, then the last one exact.
         let mut body = curve(f64::INFINITY);
-        let (n, _) = follow_to_force(&mut body, (0.0, 0.0), 50.0, 0.1, 0.2, &mut Some(100.0)).unwrap();
+        let (n, _) = follow_to_target(&mut body, ((0.0, 0.0), F), 50.0, (0.1, 0.2), &mut Some(100.0)).unwrap();
         assert_eq!(n, 3);
     }
 
@@ -308,9 +348,9 @@ mod tests {
             }
             fn keep(&mut self) {}
         }
-        let e = follow_to_force(&mut Falling(0.0), (0.0, 0.0), 150.0, 0.1, 0.1, &mut None).unwrap_err();
+        let e = follow_to_target(&mut Falling(0.0), ((0.0, 0.0), F), 150.0, (0.1, 0.1), &mut None).unwrap_err();
         assert!(
-            e.contains("did not reach 1.5000e2 N") && e.contains("past a limit point"),
+            e.contains("force did not reach 1.5000e2 N") && e.contains("past a limit point"),
             "{e}"
         );
     }

@@ -574,14 +574,18 @@ pub enum Stage {
     /// along the path of equilibria: nothing is dissipated). Each step records a row
     /// (energies.csv, platens.csv). With `force` instead of `advance`, the platens advance
     /// until their mean force along the normals reaches it, each step to its share of it
-    /// (the loading of a test to its measured force)
+    /// (the loading of a test to its measured force); with `work`, until the platens' work
+    /// since the run's start reaches it (a test's ∫F·dδ, G_I0 times its crack area)
     StaticSqueeze {
-        /// advance of each platen [m] (0 with `force`)
+        /// advance of each platen [m] (0 with `force` or `work`)
         #[serde(default)]
         advance: f64,
         /// the platens' mean force to reach [N] (instead of `advance`)
         #[serde(default)]
         force: Option<f64>,
+        /// the platens' work to reach [J], all platens together (instead of `advance`)
+        #[serde(default)]
+        work: Option<f64>,
         /// equal steps
         #[serde(default = "default_squeeze_increments")]
         increments: u32,

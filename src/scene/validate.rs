@@ -429,9 +429,10 @@ fn validate_loading(s: &Scene) -> Result<usize, (String, String)> {
             Stage::StaticSqueeze {
                 advance,
                 force,
+                work,
                 increments,
                 tolerance,
-            } => validate_static_squeeze(s, &field, *advance, *force, *increments, *tolerance)?,
+            } => validate_static_squeeze(s, &field, *advance, (*force, *work), *increments, *tolerance)?,
             Stage::Equilibrium { tolerance } => {
                 if !(*tolerance > 0.0 && *tolerance < 1.0) {
                     return Err((
@@ -465,21 +466,25 @@ fn validate_static_squeeze(
     s: &Scene,
     field: &str,
     advance: f64,
-    force: Option<f64>,
+    (force, work): (Option<f64>, Option<f64>),
     increments: u32,
     tolerance: f64,
 ) -> Check {
     if s.platens.is_empty() {
         return Err((field.into(), "StaticSqueeze needs platens".into()));
     }
-    match force {
-        None => positive(&format!("{field}.advance"), advance)?,
-        Some(f) => {
-            positive(&format!("{field}.force"), f)?;
+    match (force, work) {
+        (None, None) => positive(&format!("{field}.advance"), advance)?,
+        (Some(_), Some(_)) => {
+            return Err((format!("{field}.work"), "give either force or work, not both".into()));
+        }
+        (Some(target), None) | (None, Some(target)) => {
+            let what = if force.is_some() { "force" } else { "work" };
+            positive(&format!("{field}.{what}"), target)?;
             if advance != 0.0 {
                 return Err((
                     format!("{field}.advance"),
-                    "give either advance or force, not both: with a force the advance is what reaches it".into(),
+                    format!("give either advance or {what}, not both: with a {what} the advance is what reaches it"),
                 ));
             }
         }

@@ -119,11 +119,13 @@ pub fn actions(
                 Stage::StaticSqueeze {
                     advance,
                     force,
+                    work,
                     increments,
                     tolerance,
                 } => Action::StaticSqueeze {
                     advance: *advance,
                     force: *force,
+                    work: *work,
                     increments: *increments,
                     tolerance: *tolerance,
                 },

@@ -27,8 +27,11 @@ pub struct CurvePoint {
     pub thickness_ratio: f64,
     /// the platens' speed during the crack [m/s] (0: held, a static test)
     pub platen_speed: f64,
-    /// the platens' mean force when the crack started [N]: the loading (None where not known)
+    /// the platens' mean force when the crack started [N] (None where not known)
     pub start_force: Option<f64>,
+    /// the platens' work up to the crack's start, W_0 [J]: the loading, in the measure of a
+    /// test's G_I0 = W/A (None where not known)
+    pub start_work: Option<f64>,
     /// v/c_R [-]
     pub speed_over_c_r: f64,
     /// c_R of the run [m/s]
@@ -93,6 +96,7 @@ pub fn read_curves(dir: &Path) -> Result<Vec<CurvePoint>> {
             thickness_ratio: rt,
             platen_speed: f["platen_speed_m_s"].as_f64().unwrap_or(0.0),
             start_force: f["crack_start_force_N"].as_f64(),
+            start_work: f["work_at_crack_start"].as_f64(),
             speed_over_c_r: s,
             c_r: cr,
             eta_test: eta,
@@ -179,11 +183,12 @@ fn read_report_curves(path: &Path) -> Result<Vec<CurvePoint>> {
         t.column(path, "eta_test_1", NO_ETA)?,
     );
     let optional = |name: &str| t.header.iter().position(|h| h == name);
-    let (series, elements, platens, force, ratio) = (
+    let (series, elements, platens, force, work, ratio) = (
         optional("series"),
         optional("elements"),
         optional("platen_speed_m_s"),
         optional("crack_start_force_N"),
+        optional("crack_start_work_J"),
         optional("ratio_1"),
     );
     let mut out: Vec<CurvePoint> = Vec::new();
@@ -206,6 +211,7 @@ fn read_report_curves(path: &Path) -> Result<Vec<CurvePoint>> {
                 thickness_ratio: rt,
                 platen_speed: opt(platens)?.unwrap_or(0.0),
                 start_force: opt(force)?,
+                start_work: opt(work)?,
                 speed_over_c_r: s,
                 c_r: cr,
                 eta_test: eta,
@@ -262,12 +268,34 @@ pub struct Curves {
     pub by_resolution: Vec<Vec<CurvePoint>>,
 }
 
+/// What a test says of its loading: its G_I0 [J/m²] and crack area [m²] (None: the full
+/// extent a curve ran to), whose product is its platens' work W, and its peak force [N].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TestLoad {
+    /// G_I0 = W/A [J/m²]
+    pub g_i0: f64,
+    /// the crack area [m²]
+    pub area: Option<f64>,
+    /// the peak force [N]
+    pub peak_force: Option<f64>,
+}
+
+impl TestLoad {
+    /// The test's work W = G_I0 · A [J], A its crack area or else the full extent of the
+    /// curve point `p` (None where `p` has no extent).
+    pub fn work(&self, p: &CurvePoint) -> Option<f64> {
+        Some(self.g_i0 * self.area.or_else(|| p.extent.last().map(|e| e[0]))?)
+    }
+}
+
 /// The curves for a test of thickness ratio `rt` (within 0.5 %) whose platens moved at
-/// `platen_speed` [m/s] (None: not given, a static test) and peaked at `force` [N] (None: not
-/// given): of the loadings simulated (the platens' force at the crack's start), the one
-/// nearest to `force`, or else the largest; an error names what the curves have when none
-/// fits.
-pub fn curves_for(curves: &[CurvePoint], rt: f64, platen_speed: Option<f64>, force: Option<f64>) -> Result<Curves> {
+/// `platen_speed` [m/s] (None: not given, a static test), loaded as `load` says: of the
+/// loadings simulated, the one whose platens' work at the crack's start is nearest (in ratio)
+/// to the test's work W = G_I0 · A, since η_test = D/W belongs to the state the test was in by
+/// its own measure; where a curve lacks its work or extent, the one whose force at the
+/// crack's start is nearest to the test's peak force, or else the largest. An error names
+/// what the curves have when none fits.
+pub fn curves_for(curves: &[CurvePoint], rt: f64, platen_speed: Option<f64>, load: &TestLoad) -> Result<Curves> {
     let same_shell = |p: &CurvePoint| (p.thickness_ratio - rt).abs() <= 5e-3 * rt;
     let moving = platen_speed.filter(|v| *v > QUASI_STATIC_PLATENS);
     let same_platens = |p: &CurvePoint| match moving {
@@ -275,11 +303,18 @@ pub fn curves_for(curves: &[CurvePoint], rt: f64, platen_speed: Option<f64>, for
         Some(v) => (p.platen_speed - v).abs() <= PLATEN_SPEED_MATCH * v,
     };
     let fitting: Vec<&CurvePoint> = curves.iter().filter(|p| same_shell(p) && same_platens(p)).collect();
+    // How far a point's loading lies from the test's: by the work where every point has it.
+    let by_work = fitting.iter().all(|p| p.start_work.is_some() && load.work(p).is_some());
+    let distance = |p: &CurvePoint| match (by_work, load.peak_force) {
+        (true, _) => (p.start_work.unwrap_or(0.0) / load.work(p).unwrap_or(1.0)).ln().abs(),
+        (false, Some(f)) => (p.start_force.unwrap_or(0.0) - f).abs(),
+        (false, None) => -p.start_force.unwrap_or(0.0),
+    };
     let loading = |p: &CurvePoint| p.start_force.unwrap_or(0.0);
-    let chosen = fitting.iter().map(|p| loading(p)).max_by(|a, b| match force {
-        Some(f) => (b - f).abs().total_cmp(&(a - f).abs()),
-        None => a.total_cmp(b),
-    });
+    let chosen = fitting
+        .iter()
+        .min_by(|a, b| distance(a).total_cmp(&distance(b)))
+        .map(|p| loading(p));
     let same_loading = |p: &CurvePoint| chosen.is_some_and(|c| (loading(p) - c).abs() <= LOADING_MATCH * c);
     let mut merged: Vec<Vec<CurvePoint>> = Vec::new();
     for p in fitting.into_iter().filter(|p| same_loading(p)) {

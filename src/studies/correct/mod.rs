@@ -15,14 +15,16 @@
 //! extent; without it, the full extent the simulations ran to); `platen_speed_m_s` [m/s]
 //! (optional: above [`QUASI_STATIC_PLATENS`] it picks the curve whose platens kept moving
 //! at about that speed through the crack; without it, or below, the static curve);
-//! `peak_force_N` [N] (optional: the test's peak force, which picks the simulated loading
-//! nearest to it, the platens' force at the crack's start; without it, the largest).
+//! `peak_force_N` [N] (optional: the test's peak force). The simulated loading is the one
+//! whose platens' work at the crack's start is nearest to the test's W = G_I0 · A (A the crack
+//! area, or else the curve's full extent); where a curve does not know its work, the one whose
+//! force at the crack's start is nearest to `peak_force_N`, or else the largest.
 
 mod curves;
 #[cfg(test)]
 mod tests;
 
-pub use curves::{CurvePoint, Curves, QUASI_STATIC_PLATENS, curves_for, interpolate, read_curves};
+pub use curves::{CurvePoint, Curves, QUASI_STATIC_PLATENS, TestLoad, curves_for, interpolate, read_curves};
 use curves::{mean_c_r, no_duplicate_columns, window_ratio_at};
 
 use crate::dem::CrackSpeed;
@@ -59,8 +61,11 @@ pub struct Corrected {
     pub g_idc: (f64, f64),
     /// the series of the finest resolution, and of the next finest
     pub curves: (String, Option<String>),
-    /// the platens' force at the crack's start in those curves [N]: the loading simulated
+    /// the platens' force at the crack's start in those curves [N]
     pub curve_force: Option<f64>,
+    /// the test's work G_I0 · A and the curves' platens' work at the crack's start [J]: the
+    /// loading (None where not known)
+    pub work: (Option<f64>, Option<f64>),
     /// the window ratio at the test's speed on the finest curve, and G_I0 times it [-], [J/m²]
     pub window: (f64, f64),
     /// what the answer lacks, said on stderr and in the `notes` column
@@ -85,6 +90,7 @@ impl Corrected {
             g_idc: nan,
             curves: (String::new(), None),
             curve_force: None,
+            work: (None, None),
             window: nan,
             notes: Vec::new(),
             refused: Some(why.to_string()),
@@ -217,22 +223,6 @@ fn answer(tests: &Path, line: u64, name: &str, row: &HashMap<&str, &str>, curves
         v => v,
     };
     let peak_force = positive("peak_force_N")?;
-    let found = curves_for(curves, rt, platen_speed, peak_force).map_err(within)?;
-    let finest = &found.by_resolution[0];
-    let speed_sd = sd("speed_sd")?;
-    // The speed as v/c_R; a speed in m/s takes the finest curve's c_R.
-    let (s, s_sd) = match (num("speed_over_c_R")?, num("speed_m_s")?) {
-        (Some(s), None) => (s, speed_sd),
-        (None, Some(v)) => {
-            let c_r = mean_c_r(finest);
-            (CrackSpeed::fraction_of(v, c_r), CrackSpeed::fraction_of(speed_sd, c_r))
-        }
-        _ => {
-            return Err(at(
-                "give the speed as exactly one of speed_m_s and speed_over_c_R".into()
-            ));
-        }
-    };
     let area = positive("crack_area_m2")?;
     let area_sd = sd("crack_area_sd_m2")?;
     // G_I0, and whether it was W/A from this area (then A enters G_I0 too).
@@ -254,15 +244,45 @@ fn answer(tests: &Path, line: u64, name: &str, row: &HashMap<&str, &str>, curves
             ));
         }
     };
+    let load = TestLoad {
+        g_i0: g_i0.0,
+        area,
+        peak_force,
+    };
+    let found = curves_for(curves, rt, platen_speed, &load).map_err(within)?;
+    let finest = &found.by_resolution[0];
+    let speed_sd = sd("speed_sd")?;
+    // The speed as v/c_R; a speed in m/s takes the finest curve's c_R.
+    let (s, s_sd) = match (num("speed_over_c_R")?, num("speed_m_s")?) {
+        (Some(s), None) => (s, speed_sd),
+        (None, Some(v)) => {
+            let c_r = mean_c_r(finest);
+            (CrackSpeed::fraction_of(v, c_r), CrackSpeed::fraction_of(speed_sd, c_r))
+        }
+        _ => {
+            return Err(at(
+                "give the speed as exactly one of speed_m_s and speed_over_c_R".into()
+            ));
+        }
+    };
     let (eta, d_ds, d_da) = interpolate(finest, s, area).map_err(within)?;
     let mut notes = Vec::new();
-    let simulated = finest[0].start_force;
+    let (simulated, simulated_work) = (finest[0].start_force, finest[0].start_work);
+    let test_work = load.work(&finest[0]);
+    if let (Some(w), Some(c)) = (test_work, simulated_work)
+        && (c - w).abs() > LOADING_NOTE * w
+    {
+        notes.push(format!(
+            "the simulated loading's work at the crack's start, {c:.4} J, is not the test's G_I0 · A = {w:.4} J: eta_test may depend on it (README)"
+        ));
+    }
     if let Some(f) = peak_force
         && simulated.is_none_or(|s| (s - f).abs() > LOADING_NOTE * f)
     {
         notes.push(format!(
-            "the simulated loading ({} at the crack's start) is not the test's {f} N: eta_test may depend on it (README)",
-            simulated.map_or("unknown".into(), |s| format!("{s:.4} N"))
+            "the test peaked at {f} N; the simulated loading{} starts its crack at {}: eta_test may depend on it (README)",
+            if simulated_work.is_some() && test_work.is_some() { ", chosen by the work," } else { "" },
+            simulated.map_or("an unknown force".into(), |s| format!("{s:.4} N"))
         ));
     }
     let next = found.by_resolution.get(1);
@@ -299,6 +319,7 @@ fn answer(tests: &Path, line: u64, name: &str, row: &HashMap<&str, &str>, curves
         g_idc: (g, g_sd),
         curves: (finest[0].series.clone(), next.map(|n| n[0].series.clone())),
         curve_force: simulated,
+        work: (test_work, simulated_work),
         window: (window, window * g_i0.0),
         notes,
     })
@@ -380,7 +401,7 @@ pub fn refusals(rows: &[Corrected]) -> Option<Error> {
 }
 
 /// Header of the corrected table; units after the last underscore.
-pub const CORRECTED_HEADER: &str = "name,thickness_ratio_1,platen_speed_m_s,speed_over_c_R_1,speed_over_c_R_sd_1,crack_area_m2,G_I0_J_m2,G_I0_sd_J_m2,eta_test_1,eta_test_sd_1,eta_test_band_1,G_Idc_J_m2,G_Idc_sd_J_m2,curve,band_curve,curve_force_N,window_ratio_1,G_Idc_window_J_m2,notes,refused";
+pub const CORRECTED_HEADER: &str = "name,thickness_ratio_1,platen_speed_m_s,speed_over_c_R_1,speed_over_c_R_sd_1,crack_area_m2,G_I0_J_m2,G_I0_sd_J_m2,eta_test_1,eta_test_sd_1,eta_test_band_1,G_Idc_J_m2,G_Idc_sd_J_m2,curve,band_curve,curve_force_N,test_work_J,curve_work_J,window_ratio_1,G_Idc_window_J_m2,notes,refused";
 
 /// The corrected table as CSV text.
 pub fn to_csv(rows: &[Corrected]) -> String {
@@ -412,6 +433,8 @@ pub fn to_csv(rows: &[Corrected]) -> String {
                 r.curves.0.clone(),
                 r.curves.1.clone().unwrap_or_default(),
                 opt(r.curve_force, |f| format!("{f:.4e}")),
+                opt(r.work.0, |w| format!("{w:.4e}")),
+                opt(r.work.1, |w| format!("{w:.4e}")),
                 format!("{:.6}", r.window.0),
                 format!("{:.6e}", r.window.1),
                 r.notes.join("; "),

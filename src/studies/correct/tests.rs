@@ -10,12 +10,22 @@ fn point(series: &str, elements: usize, platens: f64, s: f64, eta: f64, window: 
         thickness_ratio: 0.08,
         platen_speed: platens,
         start_force: Some(800.0),
+        start_work: None,
         speed_over_c_r: s,
         c_r: 800.0,
         eta_test: eta,
         // η_test grows linearly with the area to its full-extent value at 1e-4 m².
         extent: vec![[0.0, 0.0], [1e-4, eta]],
         window_ratio: window,
+    }
+}
+
+/// A test of G_I0 1 kJ/m² that peaked at `force` [N], its crack area not given.
+fn by_force(force: Option<f64>) -> TestLoad {
+    TestLoad {
+        g_i0: 1000.0,
+        area: None,
+        peak_force: force,
     }
 }
 
@@ -80,7 +90,7 @@ fn reads_a_reports_curves_with_their_extents_and_refuses_one_without_eta_test() 
 
 #[test]
 fn interpolation_in_speed_and_area_by_hand() {
-    let found = curves_for(&curves(), 0.08, None, None).unwrap();
+    let found = curves_for(&curves(), 0.08, None, &by_force(None)).unwrap();
     // Finest first, then the next finest; the moving-platen curve is not a static one.
     let names: Vec<&str> = found.by_resolution.iter().map(|g| g[0].series.as_str()).collect();
     assert_eq!(names, ["fine", "coarse"]);
@@ -96,16 +106,21 @@ fn interpolation_in_speed_and_area_by_hand() {
     let e = interpolate(fine, 0.6, None).unwrap_err().to_string();
     assert!(e.contains("outside the simulated range"), "{e}");
     // A moving test takes the moving curve; one far from every curve's speed is refused.
-    let m = curves_for(&curves(), 0.08, Some(1.3), None).unwrap();
+    let m = curves_for(&curves(), 0.08, Some(1.3), &by_force(None)).unwrap();
     assert_eq!(m.by_resolution.len(), 1);
     assert_eq!(m.by_resolution[0][0].series, "moving");
-    let e = curves_for(&curves(), 0.08, Some(5.0), None).unwrap_err().to_string();
+    let e = curves_for(&curves(), 0.08, Some(5.0), &by_force(None))
+        .unwrap_err()
+        .to_string();
     assert!(
         e.contains("platens moving at 5 m/s") && e.contains("--only dynamic"),
         "{e}"
     );
     // A test at 8.3e-5 m/s is quasi-static.
-    assert_eq!(curves_for(&curves(), 0.08, Some(8.3e-5), None).unwrap(), found);
+    assert_eq!(
+        curves_for(&curves(), 0.08, Some(8.3e-5), &by_force(None)).unwrap(),
+        found
+    );
     // A loading of its own (a small squeeze, 50 N at the crack's start): the largest is
     // taken unless the test's peak force is nearer to another.
     let mut with_small = curves();
@@ -114,12 +129,40 @@ fn interpolation_in_speed_and_area_by_hand() {
         p.start_force = Some(50.0);
         with_small.push(p);
     }
-    assert_eq!(curves_for(&with_small, 0.08, None, None).unwrap(), found);
-    assert_eq!(curves_for(&with_small, 0.08, None, Some(900.0)).unwrap(), found);
-    let small = curves_for(&with_small, 0.08, None, Some(60.0)).unwrap();
+    assert_eq!(curves_for(&with_small, 0.08, None, &by_force(None)).unwrap(), found);
+    assert_eq!(
+        curves_for(&with_small, 0.08, None, &by_force(Some(900.0))).unwrap(),
+        found
+    );
+    let small = curves_for(&with_small, 0.08, None, &by_force(Some(60.0))).unwrap();
     assert_eq!(small.by_resolution.len(), 1);
     assert_eq!(small.by_resolution[0][0].series, "small");
-    let e = curves_for(&curves(), 0.043, None, None).unwrap_err().to_string();
+    // Where every curve knows its work at the crack's start, the test's work G_I0 · A picks
+    // (A: the full extent, 1e-4 m²): the 800 N curves did 1 J, the small squeeze 1 mJ.
+    for p in with_small.iter_mut() {
+        p.start_work = Some(if p.series == "small" { 1e-3 } else { 1.0 });
+    }
+    let at = |g_i0: f64, area: Option<f64>| TestLoad {
+        g_i0,
+        area,
+        peak_force: Some(800.0),
+    };
+    // 4 kJ/m² · 1e-4 m² = 0.4 J: 1 J is 2.5 times it, 1 mJ 400 times less.
+    let mut fine_and_coarse = curves_for(&with_small, 0.08, None, &at(4000.0, None)).unwrap();
+    for g in fine_and_coarse.by_resolution.iter_mut().flatten() {
+        g.start_work = None;
+    }
+    assert_eq!(fine_and_coarse, found);
+    // 20 J/m² · 1e-4 m² = 2 mJ, and 1e4 J/m² over a crack of 2e-7 m² the same: the small
+    // squeeze, whatever the peak force says.
+    for (g, a) in [(20.0, None), (1e4, Some(2e-7))] {
+        let small = curves_for(&with_small, 0.08, None, &at(g, a)).unwrap();
+        assert_eq!(small.by_resolution[0][0].series, "small", "{g} {a:?}");
+    }
+    assert!((at(20.0, None).work(&with_small[0]).unwrap() - 2e-3).abs() < 1e-15);
+    let e = curves_for(&curves(), 0.043, None, &by_force(None))
+        .unwrap_err()
+        .to_string();
     assert!(
         e.contains("no simulated curve") && e.contains("Rt 0.0800 (platens held)"),
         "{e}"
@@ -180,7 +223,7 @@ fn correction_with_uncertainties_and_band_by_hand() {
         rows[3]
             .notes
             .iter()
-            .any(|n| n.contains("the simulated loading (800.0000 N at the crack's start) is not the test's 1000 N")),
+            .any(|n| n.contains("the test peaked at 1000 N; the simulated loading starts its crack at 800.0000 N")),
         "{:?}",
         rows[3].notes
     );

@@ -295,8 +295,14 @@ pub(super) fn sphere_plans(quick: bool) -> Vec<SeriesPlan<'static>> {
     ];
     for through in [2, 3] {
         for shell in [rt080(through), rt043(through)] {
-            plans.push(as_tested(shell.clone(), TestLoading::Static));
-            plans.push(as_tested(shell, TestLoading::Dynamic));
+            for how in [
+                TestLoading::Static,
+                TestLoading::Dynamic,
+                TestLoading::StaticWork,
+                TestLoading::DynamicWork,
+            ] {
+                plans.push(as_tested(shell.clone(), how));
+            }
         }
     }
     plans
@@ -311,22 +317,41 @@ pub(super) enum SphereLoading {
     Static = 1,
     /// squeezed to the dynamic tests' force, the platens moving on during the crack
     Dynamic = 2,
+    /// squeezed to the static test's work (its G_I0 times the crack area)
+    StaticWork = 3,
+    /// squeezed to the dynamic test's work, the platens moving on during the crack
+    DynamicWork = 4,
 }
 
 /// The loading of the sphere series `key`.
 pub(super) fn sphere_loading(key: &str) -> SphereLoading {
-    if key.ends_with(DYNAMIC_SUFFIX) {
-        SphereLoading::Dynamic
-    } else if key.ends_with(STATIC_SUFFIX) {
-        SphereLoading::Static
-    } else {
-        SphereLoading::Scene
-    }
+    [
+        (DYNAMIC_WORK_SUFFIX, SphereLoading::DynamicWork),
+        (STATIC_WORK_SUFFIX, SphereLoading::StaticWork),
+        (DYNAMIC_SUFFIX, SphereLoading::Dynamic),
+        (STATIC_SUFFIX, SphereLoading::Static),
+    ]
+    .into_iter()
+    .find(|(suffix, _)| key.ends_with(suffix))
+    .map_or(SphereLoading::Scene, |(_, l)| l)
 }
 
 const STATIC_SUFFIX: &str = "_800N";
 
 const DYNAMIC_SUFFIX: &str = "_dynamic";
+
+const STATIC_WORK_SUFFIX: &str = "_testwork";
+
+const DYNAMIC_WORK_SUFFIX: &str = "_testwork_dynamic";
+
+/// The platens' work of each test [J]: its G_I0 (issue 28's table) times the area of the
+/// simulated crack at its full extent (both fronts at the bottom pole, 2 through: 5.753e-5 m²
+/// for Rt = 0.043, 1.031e-4 m² for Rt = 0.08), since a test's G_I0 is its work over its
+/// crack's area and the tests split their spheres. (static, dynamic), per shell.
+const TEST_WORK_043: (f64, f64) = (2700.0 * 5.753e-5, 3900.0 * 5.753e-5);
+
+/// See [`TEST_WORK_043`]: the B tests, Rt = 0.08.
+const TEST_WORK_080: (f64, f64) = (4000.0 * 1.031e-4, 3400.0 * 1.031e-4);
 
 /// The force the static tests peaked near [N] (issue 28's table: about 800 N).
 pub(super) const STATIC_TEST_FORCE: f64 = 800.0;
@@ -342,32 +367,56 @@ enum TestLoading {
     /// squeezed to [`DYNAMIC_TEST_FORCE`], the platens moving on at the test's speed
     /// (Rt = 0.08: 1.32 m/s, Rt = 0.043: 1.53 m/s) while it breaks
     Dynamic,
+    /// squeezed quasi-statically until the platens' work is the static test's (G_I0 · A,
+    /// [`TEST_WORK_043`]), the platens held while it breaks
+    StaticWork,
+    /// squeezed until the platens' work is the dynamic test's, the platens moving on at its
+    /// speed while it breaks
+    DynamicWork,
 }
 
 /// A sphere series `plan` loaded as a test was: squeezed through static equilibria (ten
-/// steps, large rotations and the platen contact as they come) to the test's peak force, and,
-/// for a dynamic test, the platens moving on at its speed during the crack (then only at the
-/// speeds up to 0.20 c_R, where the dynamic tests' cracks ran).
+/// steps, large rotations and the platen contact as they come) to the test's peak force or to
+/// its work, and, for a dynamic test, the platens moving on at its speed during the crack
+/// (then only at the speeds up to 0.20 c_R, where the dynamic tests' cracks ran).
 fn as_tested(mut plan: SeriesPlan<'static>, how: TestLoading) -> SeriesPlan<'static> {
     let thin = plan.key.starts_with("sphere_rt043");
-    let (force, suffix, label) = match how {
-        TestLoading::Static => (STATIC_TEST_FORCE, STATIC_SUFFIX, "squeezed to 800 N".to_string()),
-        TestLoading::Dynamic => {
-            let v = if thin { 1.53 } else { 1.32 };
-            plan.overrides.push(format!("crack.platen_speed={v}"));
-            plan.speeds.retain(|s| *s <= 0.2 + 1e-12);
-            (
-                DYNAMIC_TEST_FORCE,
-                DYNAMIC_SUFFIX,
-                format!("squeezed to 1 kN, the platens on at {v} m/s"),
-            )
-        }
+    let work = if thin { TEST_WORK_043 } else { TEST_WORK_080 };
+    let dynamic = matches!(how, TestLoading::Dynamic | TestLoading::DynamicWork);
+    let platens = if thin { 1.53 } else { 1.32 };
+    let (target, suffix, label) = match how {
+        TestLoading::Static => (
+            format!("force: Some({STATIC_TEST_FORCE:e})"),
+            STATIC_SUFFIX,
+            "squeezed to 800 N".to_string(),
+        ),
+        TestLoading::Dynamic => (
+            format!("force: Some({DYNAMIC_TEST_FORCE:e})"),
+            DYNAMIC_SUFFIX,
+            format!("squeezed to 1 kN, the platens on at {platens} m/s"),
+        ),
+        TestLoading::StaticWork => (
+            format!("work: Some({:e})", work.0),
+            STATIC_WORK_SUFFIX,
+            format!("squeezed to the static test's work, {:.3} J", work.0),
+        ),
+        TestLoading::DynamicWork => (
+            format!("work: Some({:e})", work.1),
+            DYNAMIC_WORK_SUFFIX,
+            format!(
+                "squeezed to the dynamic test's work, {:.3} J, the platens on at {platens} m/s",
+                work.1
+            ),
+        ),
     };
+    if dynamic {
+        plan.overrides.push(format!("crack.platen_speed={platens}"));
+        plan.speeds.retain(|s| *s <= 0.2 + 1e-12);
+    }
     plan.key += suffix;
     plan.label = format!("{}, {label}", plan.label);
-    plan.overrides.push(format!(
-        "stages.0=StaticSqueeze(force: Some({force:e}), increments: 10)"
-    ));
+    plan.overrides
+        .push(format!("stages.0=StaticSqueeze({target}, increments: 10)"));
     plan
 }
 
@@ -391,7 +440,7 @@ mod tests {
             assert_eq!(p.speeds.len(), speeds, "{key}");
             let s = parse_scene(p.scene, Path::new(p.file), &p.overrides).unwrap().scene;
             assert!(
-                matches!(s.stages[0], Stage::StaticSqueeze { force: Some(f), advance, .. } if f == force && advance == 0.0),
+                matches!(s.stages[0], Stage::StaticSqueeze { force: Some(f), work: None, advance, .. } if f == force && advance == 0.0),
                 "{key}: {:?}",
                 s.stages[0]
             );
@@ -404,6 +453,37 @@ mod tests {
             assert_eq!(sphere_loading(key), loading);
         }
         assert_eq!(sphere_loading("sphere_rt080_2_through"), SphereLoading::Scene);
+        // To the tests' work: G_I0 times the full crack's area (A static: 2.7 kJ/m², 5.753e-5 m²).
+        for (key, work, platens, loading) in [
+            (
+                "sphere_rt043_2_through_testwork",
+                0.1553,
+                0.0,
+                SphereLoading::StaticWork,
+            ),
+            (
+                "sphere_rt043_2_through_testwork_dynamic",
+                0.2244,
+                1.53,
+                SphereLoading::DynamicWork,
+            ),
+            (
+                "sphere_rt080_3_through_testwork",
+                0.4124,
+                0.0,
+                SphereLoading::StaticWork,
+            ),
+        ] {
+            let p = plans.iter().find(|p| p.key == key).unwrap_or_else(|| panic!("{key}"));
+            let s = parse_scene(p.scene, Path::new(p.file), &p.overrides).unwrap().scene;
+            assert!(
+                matches!(s.stages[0], Stage::StaticSqueeze { work: Some(w), force: None, .. } if (w - work).abs() < 1e-4),
+                "{key}: {:?}",
+                s.stages[0]
+            );
+            assert_eq!(s.crack.as_ref().unwrap().platen_speed, platens, "{key}");
+            assert_eq!(sphere_loading(key), loading);
+        }
         // Keys are unique.
         let mut keys: Vec<&str> = plans.iter().map(|p| p.key.as_str()).collect();
         keys.sort();

@@ -177,13 +177,15 @@ pub(super) fn plot_spheres(path: &Path, all: &[SpeedSeries]) -> Result<()> {
 
 /// η_test = D/W against v/c_R, the ratio a test's G_I0 needs: per thickness ratio and loading
 /// (the scenes' small squeeze, the static tests' 800 N, the dynamic tests' 1 kN with the
-/// platens moving on), the finest resolution's curve and the band its resolutions span.
+/// platens moving on, the tests' work), the finest resolution's curve and the band its resolutions span.
 pub(super) fn plot_sphere_eta(path: &Path, all: &[SpeedSeries]) -> Result<()> {
     let shells = [("sphere_rt080_", "Rt = 0.08", 0), ("sphere_rt043_", "Rt = 0.043", 1)];
     let loadings = [
         (SphereLoading::Scene, "small squeeze", Style::OpenMarkers),
         (SphereLoading::Static, "800 N", Style::LineMarkers),
         (SphereLoading::Dynamic, "1 kN, platens moving", Style::Line),
+        (SphereLoading::StaticWork, "test's work", Style::Markers),
+        (SphereLoading::DynamicWork, "test's work, platens moving", Style::Line),
     ];
     let mut families: Vec<(Vec<&SpeedSeries>, String, Style, RGBColor)> = Vec::new();
     for (prefix, shell, c) in shells {

@@ -208,6 +208,12 @@ pub(super) fn load_series(dir: &Path, p: &SeriesPlan) -> Option<SpeedSeries> {
 }
 
 impl SpeedSeries {
+    /// The platens' work up to the crack's start, W_0 [J] (the first row of its first curve;
+    /// None without curves): the loading, in the measure a test's G_I0 = W/A gives.
+    pub fn start_work(&self) -> Option<f64> {
+        self.curves.first().and_then(|c| c.first()).map(|r| r.work)
+    }
+
     /// Wall time of the whole series [s].
     pub fn wall_time_s(&self) -> f64 {
         self.preload_wall_time_s + self.static_wall_time_s + self.points.iter().map(|p| p.wall_time_s).sum::<f64>()

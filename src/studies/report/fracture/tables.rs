@@ -9,7 +9,7 @@ use crate::fracture::reference::freund_g;
 use crate::material::lattice_waves::WaveKind;
 
 /// Header of the report's CSV files of series; each column's unit follows its last underscore.
-pub const CSV_HEADER: &str = "series,elements,beams,release_length_m,release_exponent_1,c_R_m_s,thickness_ratio_1,platen_speed_m_s,crack_start_force_N,speed_over_c_R_1,ratio_1,reference_1,difference_1,one_minus_v_over_c_R_1,ratio_whole_crack_1,D_over_U0_1,eta_test_1,compressive_share_1,axial_compressive_share_1,G_ID_J_m2,G_I0_J_m2,window_start_m,window_end_m,crack_steps,crack_wall_time_s,energy_balance_error_1,series_wall_time_s";
+pub const CSV_HEADER: &str = "series,elements,beams,release_length_m,release_exponent_1,c_R_m_s,thickness_ratio_1,platen_speed_m_s,crack_start_force_N,crack_start_work_J,speed_over_c_R_1,ratio_1,reference_1,difference_1,one_minus_v_over_c_R_1,ratio_whole_crack_1,D_over_U0_1,eta_test_1,compressive_share_1,axial_compressive_share_1,G_ID_J_m2,G_I0_J_m2,window_start_m,window_end_m,crack_steps,crack_wall_time_s,energy_balance_error_1,series_wall_time_s";
 
 /// The CSV text of the series' points (header [`CSV_HEADER`]), as `fracture_*.csv` hold them.
 pub fn csv_rows(series: &[SpeedSeries]) -> String {
@@ -26,6 +26,7 @@ pub fn csv_rows(series: &[SpeedSeries]) -> String {
                 opt(s.thickness_ratio),
                 s.platen_speed.to_string(),
                 s.start_force.map_or(String::new(), |f| format!("{f:.6e}")),
+                s.start_work().map_or(String::new(), |w| format!("{w:.6e}")),
                 p.speed_over_c_r.to_string(),
                 format!("{:.6}", p.ratio),
                 opt(p.reference),
