@@ -498,7 +498,8 @@ fn ratio_plot(ui: &mut egui::Ui, p: &PanelParams) {
     // The finest resolution of the shell's curves with the platens held, at the loading
     // the report simulated largest: its window ratio, which is what a run here gives.
     let report = rt.and_then(|rt| {
-        let found = crate::studies::correct::curves_for(&p.curves.points, rt, None, None).ok()?;
+        let load = crate::studies::correct::TestLoad::default();
+        let found = crate::studies::correct::curves_for(&p.curves.points, rt, None, &load).ok()?;
         found.by_resolution.into_iter().next()
     });
     Plot::new("ratios")

@@ -270,10 +270,11 @@ pub struct Curves {
 
 /// What a test says of its loading: its G_I0 [J/m²] and crack area [m²] (None: the full
 /// extent a curve ran to), whose product is its platens' work W, and its peak force [N].
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// `TestLoad::default()` says nothing: the largest loading simulated.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct TestLoad {
     /// G_I0 = W/A [J/m²]
-    pub g_i0: f64,
+    pub g_i0: Option<f64>,
     /// the crack area [m²]
     pub area: Option<f64>,
     /// the peak force [N]
@@ -284,7 +285,7 @@ impl TestLoad {
     /// The test's work W = G_I0 · A [J], A its crack area or else the full extent of the
     /// curve point `p` (None where `p` has no extent).
     pub fn work(&self, p: &CurvePoint) -> Option<f64> {
-        Some(self.g_i0 * self.area.or_else(|| p.extent.last().map(|e| e[0]))?)
+        Some(self.g_i0? * self.area.or_else(|| p.extent.last().map(|e| e[0]))?)
     }
 }
 

@@ -245,7 +245,7 @@ fn answer(tests: &Path, line: u64, name: &str, row: &HashMap<&str, &str>, curves
         }
     };
     let load = TestLoad {
-        g_i0: g_i0.0,
+        g_i0: Some(g_i0.0),
         area,
         peak_force,
     };

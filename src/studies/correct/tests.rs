@@ -23,7 +23,7 @@ fn point(series: &str, elements: usize, platens: f64, s: f64, eta: f64, window: 
 /// A test of G_I0 1 kJ/m² that peaked at `force` [N], its crack area not given.
 fn by_force(force: Option<f64>) -> TestLoad {
     TestLoad {
-        g_i0: 1000.0,
+        g_i0: Some(1000.0),
         area: None,
         peak_force: force,
     }
@@ -143,7 +143,7 @@ fn interpolation_in_speed_and_area_by_hand() {
         p.start_work = Some(if p.series == "small" { 1e-3 } else { 1.0 });
     }
     let at = |g_i0: f64, area: Option<f64>| TestLoad {
-        g_i0,
+        g_i0: Some(g_i0),
         area,
         peak_force: Some(800.0),
     };

@@ -558,3 +558,7 @@ pub fn speed_series(plan: &SeriesPlan, keep: Option<&Keep>, progress: &dyn Fn(&s
         git_commit: env!("SHELLCRACK_GIT_COMMIT").into(),
     })
 }
+
+#[cfg(test)]
+#[path = "series_tests.rs"]
+mod tests;
