@@ -135,8 +135,9 @@ impl Squeezed for WorldSqueeze<'_> {
 
 /// Advances `w`'s platens from one equilibrium until what they do (`measure`: their mean
 /// force [N] or their work [J]) is `target` within [`FORCE_TOLERANCE`] (see
-/// [`follow_to_target`]), with steps of at most [`MAX_STEP_RADII`] mean element radii. The first step, without a secant (`stiffness` [N/m], the last
-/// step's, updated), is a probe that closes every platen's gap to the body (rattlers,
+/// [`follow_to_target`]), with steps of at most [`MAX_STEP_RADII`] mean element radii. The
+/// first step, without a secant (`stiffness` [N/m or J/m], the last step's, updated), is a
+/// probe that closes every platen's gap to the body (rattlers,
 /// elements without a beam, do not hold it) and goes on by a twentieth of the mean element
 /// radius, which brings a curved specimen into contact over more than one element (a single
 /// frictionless point contact leaves it free to slide). An error where a solve is refused or
@@ -175,11 +176,11 @@ pub(super) fn squeeze_to(
     })
 }
 
-/// Follows a body's force–advance curve (or another measure's, named with its unit in `what`)
+/// Follows a body's force–advance curve (or another measure's: `what` and `unit` name it)
 /// from the equilibrium `from` (advance [m], force [N]) until the force is `target` within
 /// [`FORCE_TOLERANCE`], through equilibria no more than `max_step` [m] apart: secant steps
-/// (`stiffness`: the secant of the last step [N/m], the
-/// first guess, updated; without one, a step of `probe` [m]), at most doubling the advance,
+/// (`stiffness`: the secant of the last step [N/m], the first guess, updated; without one, a
+/// step of `probe` [m]), at most doubling the advance,
 /// and once a step overshoots, regula falsi (Illinois) between the last equilibrium below the
 /// target and that one. A step always starts from an equilibrium below the target, since
 /// platens drawn back from a pressed body would leave it untouched. Where the force falls as
