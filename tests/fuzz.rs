@@ -152,6 +152,7 @@ proptest! {
             thickness_ratio: 0.043,
             platen_speed: 0.0,
             start_force: None,
+            start_work: Some(0.2),
             speed_over_c_r: s,
             c_r: 800.0,
             eta_test: eta,
