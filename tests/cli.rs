@@ -949,31 +949,48 @@ fn an_interrupted_sweep_resumes_its_cases_from_their_checkpoints() {
 
 #[test]
 fn the_published_tests_are_corrected_with_the_shipped_curves() {
-    // examples/tests_published.csv through assets/: every test whose curve is simulated is
-    // answered with η_test from the curve of its platens and loading, the one whose curve is
-    // not yet (A dynamic: no moving-platen curve for Rt = 0.043) is a row with the reason,
-    // and the command exits 2 after printing them all.
+    // examples/tests_published.csv through assets/: every test is answered with η_test from
+    // the curve of its shell and platens whose loading is nearest to its own work G_I0 · A:
+    // A dynamic's the series squeezed to that work (the 1 kN the tests are said to have
+    // peaked at lies past the Rt = 0.043 cap's buckling), A static's the only static Rt =
+    // 0.043 curve shipped (the small squeeze), the B tests' the 800 N and 1 kN ones.
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let o = bin()
         .current_dir(root)
         .args(["correct", "examples/tests_published.csv", "--curves", "assets"])
         .output()
         .unwrap();
-    assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+    assert!(o.status.success(), "{}", text(&o));
     let out = String::from_utf8_lossy(&o.stdout).to_string();
     let mut lines = out.lines();
     let header: Vec<&str> = lines.next().unwrap().split(',').collect();
     let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
-    // The notes and reasons are quoted and hold commas; the cells before them split cleanly.
+    // The notes are quoted and hold commas; the cells before them split cleanly.
     let rows: Vec<Vec<String>> = lines.map(|l| l.split(',').map(String::from).collect()).collect();
     assert_eq!(rows.len(), 4, "{out}");
     let row = |name: &str| rows.iter().find(|r| r[0] == name).unwrap();
-    assert_eq!(row("B static")[col("curve")], "sphere_rt080_2_through_800N");
-    assert_eq!(row("B dynamic")[col("curve")], "sphere_rt080_2_through_dynamic");
+    for (name, curve) in [
+        ("A static", "sphere_rt043_2_through"),
+        ("B static", "sphere_rt080_2_through_800N"),
+        ("A dynamic", "sphere_rt043_2_through_testwork_dynamic"),
+        ("B dynamic", "sphere_rt080_2_through_dynamic"),
+    ] {
+        assert_eq!(row(name)[col("curve")], curve, "{name}");
+        // Answered: a refused row has no numbers.
+        assert!(row(name)[col("G_Idc_J_m2")].parse::<f64>().is_ok(), "{name}");
+    }
+    // A dynamic: its work 3 900 J/m² × the full meridian's area, and the squeeze reached it.
+    let (test_work, curve_work): (f64, f64) = (
+        row("A dynamic")[col("test_work_J")].parse().unwrap(),
+        row("A dynamic")[col("curve_work_J")].parse().unwrap(),
+    );
+    assert!((test_work - 3900.0 * 5.753e-5).abs() < 2e-3 * test_work, "{test_work}");
+    assert!(
+        (curve_work - test_work).abs() < 2e-3 * test_work,
+        "{curve_work} J for {test_work} J"
+    );
     let eta: f64 = row("B dynamic")[col("eta_test_1")].parse().unwrap();
     let g: f64 = row("B dynamic")[col("G_Idc_J_m2")].parse().unwrap();
     assert!((g - 3400.0 * eta).abs() < 1e-6 * g, "{g} against 3400 × {eta}");
-    assert_eq!(row("A dynamic")[col("G_Idc_J_m2")], "");
-    assert!(text(&o).contains("1 of 4 tests could not be answered"), "{}", text(&o));
     assert!(text(&o).contains("definition: G_Idc = eta_test x G_I0"), "{}", text(&o));
 }

@@ -273,7 +273,7 @@ fn answer(tests: &Path, line: u64, name: &str, row: &HashMap<&str, &str>, curves
         && (c - w).abs() > LOADING_NOTE * w
     {
         notes.push(format!(
-            "the simulated loading's work at the crack's start, {c:.4} J, is not the test's G_I0 · A = {w:.4} J: eta_test may depend on it (README)"
+            "the simulated loading's work at the crack's start, {c:.4e} J, is not the test's G_I0 · A = {w:.4e} J: eta_test may depend on it (README)"
         ));
     }
     if let Some(f) = peak_force
