@@ -8,6 +8,8 @@ use shellcrack::runner::{Checkpointing, HeadlessOptions, RunOutcome, run_headles
 use shellcrack::scene::{build_scene, parse_scene};
 use std::path::{Path, PathBuf};
 
+mod common;
+
 /// A small stretched plate with an edge crack: a stretch, an equilibrium, a free run of 60
 /// steps, then the crack at 0.3 c_R for 10 µs; a checkpoint every 25 steps.
 const PLATE: &str = r#"(version: 1,
@@ -177,21 +179,7 @@ fn a_resumed_run_goes_on_with_its_vtk_series() {
 /// The 5 mm sphere of the Rt = 0.08 recipe at 1.5 elements through, squeezed in three static
 /// steps to 2e-5 m, then a short free run.
 fn squeezed_sphere() -> shellcrack::scene::Built {
-    let scene = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/sphere_squeeze.ron");
-    let set: Vec<String> = [
-        "geometry.domain.outer_radius=5e-3",
-        "geometry.element=ThroughThickness(1.5)",
-        "platens.0.point=(0.0, 0.0, 5e-3)",
-        "platens.1.point=(0.0, 0.0, -5e-3)",
-        "platens.0.velocity=(0.0, 0.0, 0.0)",
-        "platens.1.velocity=(0.0, 0.0, 0.0)",
-        "run=None",
-        "stages=[StaticSqueeze(advance: 2e-5, increments: 3), Run(Steps(20))]",
-    ]
-    .iter()
-    .map(|s| s.to_string())
-    .collect();
-    build_scene(&shellcrack::scene::load_scene(&scene, &set).unwrap()).unwrap()
+    common::small_sphere("[StaticSqueeze(advance: 2e-5, increments: 3), Run(Steps(20))]")
 }
 
 /// The checkpointer, and a copy of the checkpoint it wrote after the first step of the static

@@ -5,7 +5,10 @@
 //! each advance) gives a row per step, a force that grows with the advance, a balanced
 //! ledger, and the end state of a damped dynamic squeeze followed by an equilibrium.
 
+use common::small_sphere;
 use std::path::Path;
+
+mod common;
 
 #[test]
 fn squeezed_sphere_between_platens() {
@@ -70,26 +73,6 @@ fn squeezed_sphere_between_platens() {
         s["energy_balance_error"]
     );
     std::fs::remove_dir_all(&out).unwrap();
-}
-
-/// The 5 mm sphere with the Rt = 0.08 recipe at 1.5 elements through (about 7 000), built
-/// with `stages` (no run length).
-fn small_sphere(stages: &str) -> shellcrack::scene::Built {
-    let scene = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/sphere_squeeze.ron");
-    let set: Vec<String> = [
-        "geometry.domain.outer_radius=5e-3",
-        "geometry.element=ThroughThickness(1.5)",
-        "platens.0.point=(0.0, 0.0, 5e-3)",
-        "platens.1.point=(0.0, 0.0, -5e-3)",
-        "platens.0.velocity=(0.0, 0.0, 0.0)",
-        "platens.1.velocity=(0.0, 0.0, 0.0)",
-        "run=None",
-    ]
-    .iter()
-    .map(|s| s.to_string())
-    .chain([format!("stages={stages}")])
-    .collect();
-    shellcrack::scene::build_scene(&shellcrack::scene::load_scene(&scene, &set).unwrap()).unwrap()
 }
 
 #[test]

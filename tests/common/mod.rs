@@ -65,3 +65,23 @@ pub fn read(dir: &Path, name: &str) -> String {
 pub fn summary(dir: &Path) -> serde_json::Value {
     serde_json::from_str(&read(dir, "summary.json")).unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
 }
+
+/// The 5 mm sphere with the Rt = 0.08 recipe at 1.5 elements through (about 7 000), built
+/// with `stages` (no run length).
+pub fn small_sphere(stages: &str) -> shellcrack::scene::Built {
+    let scene = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/sphere_squeeze.ron");
+    let set: Vec<String> = [
+        "geometry.domain.outer_radius=5e-3",
+        "geometry.element=ThroughThickness(1.5)",
+        "platens.0.point=(0.0, 0.0, 5e-3)",
+        "platens.1.point=(0.0, 0.0, -5e-3)",
+        "platens.0.velocity=(0.0, 0.0, 0.0)",
+        "platens.1.velocity=(0.0, 0.0, 0.0)",
+        "run=None",
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .chain([format!("stages={stages}")])
+    .collect();
+    shellcrack::scene::build_scene(&shellcrack::scene::load_scene(&scene, &set).unwrap()).unwrap()
+}
