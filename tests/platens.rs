@@ -135,6 +135,30 @@ fn static_squeeze_matches_a_damped_squeeze_and_its_equilibrium() {
     );
 }
 
+/// The small sphere squeezed in four static steps to `target` (the stage's field, its value
+/// and unit), each step at its share of it by `measured` within 1.01e-3.
+fn squeezed_by_shares(
+    (field, all, unit): (&str, f64, &str),
+    measured: impl Fn(&shellcrack::output::EnergyRow) -> f64,
+) -> shellcrack::runner::RunOutcome {
+    use shellcrack::runner::{HeadlessOptions, run_headless};
+    let o = run_headless(
+        small_sphere(&format!("[StaticSqueeze({field}: Some({all:e}), increments: 4)]")),
+        &HeadlessOptions::default(),
+    );
+    assert_eq!(o.summary.status, "completed", "{:?}", o.summary.message);
+    let rows = &o.sim.rows;
+    assert_eq!(rows.len(), 5);
+    for (k, r) in rows.iter().enumerate().skip(1) {
+        let (done, share) = (measured(r), all * k as f64 / 4.0);
+        assert!(
+            (done - share).abs() <= 1.01e-3 * share,
+            "step {k}: {done} {unit} against {share} {unit}"
+        );
+    }
+    o
+}
+
 #[test]
 fn a_squeeze_to_a_force_or_a_work_reaches_it_by_shares_and_matches_the_squeeze_by_that_advance() {
     use shellcrack::runner::{HeadlessOptions, run_headless};
@@ -146,22 +170,9 @@ fn a_squeeze_to_a_force_or_a_work_reaches_it_by_shares_and_matches_the_squeeze_b
     let rows = &by_advance.sim.rows;
     let force = rows.last().unwrap().platens[0].1;
     assert!(force > 0.0);
-    let o = run_headless(
-        small_sphere(&format!("[StaticSqueeze(force: Some({force:e}), increments: 4)]")),
-        &HeadlessOptions::default(),
-    );
-    assert_eq!(o.summary.status, "completed", "{:?}", o.summary.message);
     // Each step at its share of the force, to 1e-3 (both platens: their mean).
+    let o = squeezed_by_shares(("force", force, "N"), |r| 0.5 * (r.platens[0].1 + r.platens[1].1));
     let rows = &o.sim.rows;
-    assert_eq!(rows.len(), 5);
-    for (k, r) in rows.iter().enumerate().skip(1) {
-        let mean = 0.5 * (r.platens[0].1 + r.platens[1].1);
-        let share = force * k as f64 / 4.0;
-        assert!(
-            (mean - share).abs() <= 1.01e-3 * share,
-            "step {k}: {mean} N against {share} N"
-        );
-    }
     // The same state as the squeeze by the advance: the advance that gives the force, to the
     // force's tolerance over the (nearly linear) stiffness.
     let advance = rows.last().unwrap().platens[0].0;
@@ -186,20 +197,8 @@ fn a_squeeze_to_a_force_or_a_work_reaches_it_by_shares_and_matches_the_squeeze_b
     // To the platens' work the squeeze by the advance did: each step at its share of it, the
     // same advance at the end (the work grows as the advance squared: half the tolerance).
     let work = by_advance.sim.world.energies().external_work;
-    let o = run_headless(
-        small_sphere(&format!("[StaticSqueeze(work: Some({work:e}), increments: 4)]")),
-        &HeadlessOptions::default(),
-    );
-    assert_eq!(o.summary.status, "completed", "{:?}", o.summary.message);
+    let o = squeezed_by_shares(("work", work, "J"), |r| r.energies.external_work);
     let rows = &o.sim.rows;
-    assert_eq!(rows.len(), 5);
-    for (k, r) in rows.iter().enumerate().skip(1) {
-        let (done, share) = (r.energies.external_work, work * k as f64 / 4.0);
-        assert!(
-            (done - share).abs() <= 1.01e-3 * share,
-            "step {k}: {done} J against {share} J"
-        );
-    }
     let advance = rows.last().unwrap().platens[0].0;
     assert!((advance - 2e-5).abs() < 2.5e-3 * 2e-5, "advance {advance} m");
     // Both, or neither: refused with the reason.
