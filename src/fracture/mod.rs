@@ -60,7 +60,7 @@ pub enum GrowthLoading {
 }
 
 /// One equilibrium of the quasi-static growth.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, serde::Deserialize)]
 pub struct StaticPoint {
     /// crack length per front [m]
     pub length: f64,
@@ -97,6 +97,42 @@ impl std::fmt::Display for Interrupted {
     }
 }
 
+/// A quasi-static growth part way: the structure at the last equilibrium, the equilibria so
+/// far and their wall time; what a growth that is stopped keeps to go on from.
+#[derive(Clone, Debug, Serialize, serde::Deserialize)]
+pub struct GrowthState {
+    /// the structure at the last equilibrium (before the first: the crack's start)
+    pub world: World,
+    /// the equilibria so far, one per length of the growth
+    pub points: Vec<StaticPoint>,
+    /// wall time of those equilibria [s]
+    pub wall_s: f64,
+}
+
+impl GrowthState {
+    /// A growth that has not begun, from the state at the crack's start (without the
+    /// factorisation it may hold, so that the growth is the same whether that state was
+    /// computed or read back).
+    pub fn start(start: &World) -> Self {
+        let mut world = start.clone();
+        world.forget_factorisation();
+        if let Some(c) = world.crack.as_mut() {
+            c.running = false;
+        }
+        Self {
+            world,
+            points: Vec::new(),
+            wall_s: 0.0,
+        }
+    }
+
+    /// Whether this is part of a growth through `lengths`: its equilibria are at their first
+    /// lengths, and there are no more of them.
+    pub fn is_part_of(&self, lengths: &[f64]) -> bool {
+        self.points.len() <= lengths.len() && self.points.iter().zip(lengths).all(|(p, &a)| p.length == a)
+    }
+}
+
 /// Grows the crack of `start` quasi-statically through `lengths` [m] (increasing): at each,
 /// the path beams are released by the release law and the structure is brought to static
 /// equilibrium, the loading held as `loading` says. `progress(done, all)` is called after
@@ -108,49 +144,73 @@ pub fn quasi_static_growth(
     loading: &GrowthLoading,
     progress: &dyn Fn(usize, usize),
 ) -> Result<Vec<StaticPoint>, Interrupted> {
-    let mut w = start.clone();
-    if let Some(c) = w.crack.as_mut() {
-        c.running = false;
-    }
-    let mut out: Vec<StaticPoint> = Vec::with_capacity(lengths.len());
-    for (n, &a) in lengths.iter().enumerate() {
+    let all = lengths.len();
+    grow(GrowthState::start(start), lengths, tol, loading, &mut |g| {
+        progress(g.points.len(), all)
+    })
+    .map(|g| g.points)
+}
+
+/// Goes on with the growth `state` (a part of one through `lengths`, see
+/// [`GrowthState::is_part_of`]) to its last length, as [`quasi_static_growth`] does;
+/// `after(state)` is called after each equilibrium (to show progress, or to keep the state).
+/// A request to stop ends it before the next increment. The equilibria do not depend on
+/// where it was stopped: each starts from a new factorisation (`World::set_crack_length`).
+pub fn grow(
+    mut state: GrowthState,
+    lengths: &[f64],
+    tol: f64,
+    loading: &GrowthLoading,
+    after: &mut dyn FnMut(&GrowthState),
+) -> Result<GrowthState, Interrupted> {
+    debug_assert!(state.is_part_of(lengths));
+    for &a in &lengths[state.points.len()..] {
         if crate::interrupt::requested() {
             return Err(Interrupted {
-                done: n,
+                done: state.points.len(),
                 of: lengths.len(),
             });
         }
-        w.set_crack_length(a);
-        let s = w.solve_static(tol, 1_000_000);
-        let (mut evaluations, mut residual) = (s.counts.evaluations, s.residual);
-        let mut here = w.potential();
-        let release = out.last().map_or(f64::NAN, |p: &StaticPoint| p.potential - here);
-        if let GrowthLoading::FollowTip(field) = loading {
-            // The frame to the present tip for the next increment.
-            w.impose(|e| {
-                for k in 0..e.len() {
-                    if e.motion[k] == Motion::Fixed {
-                        e.position[k] = e.reference[k] + field.displacement(e.reference[k], a);
-                    }
-                }
-            });
-            let s = w.solve_static(tol, 1_000_000);
-            evaluations += s.counts.evaluations;
-            residual = residual.max(s.residual);
-            here = w.potential();
-        }
-        let area = w.crack.as_ref().map_or(0.0, |c| c.area(a));
-        out.push(StaticPoint {
-            length: a,
-            area,
-            potential: here,
-            release,
-            evaluations,
-            residual,
-        });
-        progress(n + 1, lengths.len());
+        let clock = std::time::Instant::now();
+        let point = equilibrium_at(&mut state.world, a, state.points.last(), tol, loading);
+        state.points.push(point);
+        state.wall_s += clock.elapsed().as_secs_f64();
+        after(&state);
     }
-    Ok(out)
+    Ok(state)
+}
+
+/// The crack of `w` grown to `a` and the structure brought to equilibrium (then, for a K-field
+/// test, the frame moved to the present tip and equilibrium found again); `last` is the
+/// previous equilibrium.
+fn equilibrium_at(w: &mut World, a: f64, last: Option<&StaticPoint>, tol: f64, loading: &GrowthLoading) -> StaticPoint {
+    w.set_crack_length(a);
+    let s = w.solve_static(tol, 1_000_000);
+    let (mut evaluations, mut residual) = (s.counts.evaluations, s.residual);
+    let mut here = w.potential();
+    let release = last.map_or(f64::NAN, |p| p.potential - here);
+    if let GrowthLoading::FollowTip(field) = loading {
+        // The frame to the present tip for the next increment.
+        w.impose(|e| {
+            for k in 0..e.len() {
+                if e.motion[k] == Motion::Fixed {
+                    e.position[k] = e.reference[k] + field.displacement(e.reference[k], a);
+                }
+            }
+        });
+        let s = w.solve_static(tol, 1_000_000);
+        evaluations += s.counts.evaluations;
+        residual = residual.max(s.residual);
+        here = w.potential();
+    }
+    StaticPoint {
+        length: a,
+        area: w.crack.as_ref().map_or(0.0, |c| c.area(a)),
+        potential: here,
+        release,
+        evaluations,
+        residual,
+    }
 }
 
 /// The crack lengths of the quasi-static growth: `increments` equal steps from `a_start` to
@@ -538,13 +598,16 @@ pub fn meaningless_release(release: f64, rows: &[EnergyRow]) -> Option<String> {
 /// G_I0 once for several runs of one scene that differ only in their crack speed, and so
 /// start their crack stage in the same state `start`: one quasi-static growth through the
 /// union of the runs' crack lengths (`settings.increments` steps up to the longest, plus each
-/// run's window ends), then each run `(end, rows)` combined with it. Returns the results in
+/// run's window ends), then each run `(end, rows)` combined with it. The growth goes on from
+/// `kept` where that is part of it (a growth stopped before; otherwise it starts over), and
+/// `after(state, lengths)` is called after each of its equilibria. Returns the results in
 /// the runs' order and the growth.
 pub fn analyse_shared(
     start: &World,
     runs: &[(&World, &[EnergyRow])],
     settings: &AnalysisSettings,
-    progress: &dyn Fn(usize, usize),
+    kept: Option<GrowthState>,
+    after: &mut dyn FnMut(&GrowthState, usize),
 ) -> Result<(Vec<Option<Fracture>>, Vec<StaticPoint>), Interrupted> {
     let ends: Vec<([f64; 2], f64, f64)> = runs
         .iter()
@@ -558,14 +621,18 @@ pub fn analyse_shared(
     };
     let extra: Vec<f64> = ends.iter().flat_map(|(w, _, e)| [w[0], w[1], *e]).collect();
     let lengths = growth_lengths(a_s, a_e, settings.increments.max(1), &extra);
-    let t = std::time::Instant::now();
-    let statics = quasi_static_growth(start, &lengths, settings.tolerance, &settings.loading, progress)?;
-    let wall = t.elapsed().as_secs_f64();
+    let state = kept
+        .filter(|g| g.is_part_of(&lengths))
+        .unwrap_or_else(|| GrowthState::start(start));
+    let all = lengths.len();
+    let growth = grow(state, &lengths, settings.tolerance, &settings.loading, &mut |g| {
+        after(g, all)
+    })?;
     Ok((
         runs.iter()
-            .map(|(w, rows)| combine(start, w, rows, settings, &statics, wall))
+            .map(|(w, rows)| combine(start, w, rows, settings, &growth.points, growth.wall_s))
             .collect(),
-        statics,
+        growth.points,
     ))
 }
 

@@ -153,8 +153,6 @@ impl<W: Write> Write for Summed<W> {
 /// file and leaves the previous checkpoint as it was). `scene_file` and `scene`: see
 /// [`Header`].
 pub fn write(dir: &Path, scene_file: &str, scene: &str, sim: &Runner) -> Result<()> {
-    let path = dir.join(CHECKPOINT_FILE);
-    let tmp = dir.join(format!("{CHECKPOINT_FILE}.tmp"));
     let header = Header {
         format: FORMAT,
         git_commit: env!("SHELLCRACK_GIT_COMMIT").into(),
@@ -163,11 +161,22 @@ pub fn write(dir: &Path, scene_file: &str, scene: &str, sim: &Runner) -> Result<
         step: sim.world.step,
         time: sim.world.time,
     };
+    write_state(&dir.join(CHECKPOINT_FILE), &header, &sim.saved())
+}
+
+/// Writes `header` and `state` to `path` in the checkpoint's file format, atomically (see
+/// [`write`]): the framing of every state a run keeps to resume from.
+pub fn write_state<T: Serialize>(path: &Path, header: &Header, state: &T) -> Result<()> {
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let tmp = path.with_file_name(format!("{name}.tmp"));
     let written =
-        write_file(&tmp, &header, sim).and_then(|()| std::fs::rename(&tmp, &path).map_err(Error::write(&path)));
+        write_file(&tmp, header, state).and_then(|()| std::fs::rename(&tmp, path).map_err(Error::write(path)));
     if written.is_err() {
         let _ = std::fs::remove_file(&tmp);
-    } else if let Ok(d) = std::fs::File::open(dir) {
+    } else if let Some(d) = path.parent().and_then(|d| std::fs::File::open(d).ok()) {
         // The rename itself made durable (best effort: not every file system syncs a folder).
         let _ = d.sync_all();
     }
@@ -176,7 +185,7 @@ pub fn write(dir: &Path, scene_file: &str, scene: &str, sim: &Runner) -> Result<
 
 /// The checkpoint's bytes into `tmp`: the magic, the header and the state, then the CRC-32 of
 /// all of them (little-endian), synced to the disk.
-fn write_file(tmp: &Path, header: &Header, sim: &Runner) -> Result<()> {
+fn write_file<T: Serialize>(tmp: &Path, header: &Header, state: &T) -> Result<()> {
     let file = std::fs::File::create(tmp).map_err(Error::write(tmp))?;
     let mut out = Summed {
         inner: std::io::BufWriter::new(file),
@@ -184,7 +193,7 @@ fn write_file(tmp: &Path, header: &Header, sim: &Runner) -> Result<()> {
         error: None,
     };
     out.write_all(MAGIC).map_err(Error::write(tmp))?;
-    let serialised = postcard::to_io(header, &mut out).and_then(|o| postcard::to_io(&sim.saved(), o).map(|_| ()));
+    let serialised = postcard::to_io(header, &mut out).and_then(|o| postcard::to_io(state, o).map(|_| ()));
     if let Err(e) = serialised {
         return Err(match out.error.take() {
             Some(io) => Error::write(tmp)(io),
@@ -201,6 +210,11 @@ fn write_file(tmp: &Path, header: &Header, sim: &Runner) -> Result<()> {
 /// of another format, or one whose checksum does not match its bytes (damaged) is refused
 /// with the reason, before any of it is used.
 pub fn read(path: &Path) -> Result<(Header, SavedState)> {
+    read_state(path)
+}
+
+/// Reads a state written by [`write_state`], refused as [`read`] says.
+pub fn read_state<T: serde::de::DeserializeOwned>(path: &Path) -> Result<(Header, T)> {
     crate::input::check_regular(path, u64::MAX).map_err(Error::read(path))?;
     let bytes = std::fs::read(path).map_err(Error::read(path))?;
     let bad = |why: String| Error::Input(format!("{}: {why}", path.display()));
@@ -240,7 +254,7 @@ pub fn read(path: &Path) -> Result<(Header, SavedState)> {
             header.format
         )));
     }
-    let state: SavedState = postcard::from_bytes(rest).map_err(|e| {
+    let state: T = postcard::from_bytes(rest).map_err(|e| {
         bad(format!(
             "its state cannot be read ({e}): written by another build ({})",
             header.git_commit

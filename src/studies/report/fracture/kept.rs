@@ -4,12 +4,14 @@
 //! squeeze too, which may take minutes each) and the state at the crack's start once they
 //! have (`preload/done.bin`), each speed's crack run as it runs (its runner's checkpoints,
 //! `v<speed>/checkpoint.bin`, every few minutes and when stopped) and once it has ended
-//! (`v<speed>/done.bin`), all in the checkpoints' checksummed format. A
+//! (`v<speed>/done.bin`), and the quasi-static growth after each equilibrium
+//! (`growth/checkpoint.bin`), all in the checkpoints' checksummed format. A
 //! state is taken up only by the plan that made it: the scene, its overrides and, for a
 //! speed, how long its crack runs and the speed itself, so that a changed speed list keeps
 //! the speeds it still has. The folder goes once the series is saved whole.
 
 use crate::error::{Error, Result};
+use crate::fracture::GrowthState;
 use crate::runner::recorders::checkpoint::{self, CHECKPOINT_FILE};
 use crate::runner::{Checkpointing, Runner, SavedState};
 use std::path::{Path, PathBuf};
@@ -90,6 +92,33 @@ impl Keep {
         self.keep_done_in(&self.speed_dir(v), id, sim)
     }
 
+    /// Where the quasi-static growth keeps its last equilibrium.
+    fn growth_path(&self) -> PathBuf {
+        self.dir.join("growth").join(CHECKPOINT_FILE)
+    }
+
+    /// The quasi-static growth of the plan `id` as far as a run cut off got.
+    pub(super) fn growth(&self, id: &Identity) -> Option<GrowthState> {
+        self.take(&self.growth_path(), &id.text)
+    }
+
+    /// Keeps the quasi-static growth of the plan `id` as far as it got (after each equilibrium:
+    /// one takes up to a minute and a half at 2 through).
+    pub(super) fn keep_growth(&self, id: &Identity, state: &GrowthState) -> Result<()> {
+        let path = self.growth_path();
+        let dir = path.parent().expect("in a folder");
+        std::fs::create_dir_all(dir).map_err(Error::write(dir))?;
+        let header = checkpoint::Header {
+            format: checkpoint::FORMAT,
+            git_commit: env!("SHELLCRACK_GIT_COMMIT").into(),
+            scene_file: id.file.clone(),
+            scene: id.text.clone(),
+            step: state.points.len() as u64,
+            time: state.world.time,
+        };
+        checkpoint::write_state(&path, &header, state)
+    }
+
     /// What `dir` keeps of a run of the plan `id`: its end, else its last checkpoint.
     fn kept_in(&self, dir: &Path, id: &Identity) -> Option<Kept> {
         if let Some(s) = self.take(&dir.join(DONE_FILE), &id.text) {
@@ -117,11 +146,11 @@ impl Keep {
 
     /// The state in `path` when resuming and its header names `identity`; a damaged file or
     /// another plan's is not taken up (it is run again and overwritten).
-    fn take(&self, path: &Path, identity: &str) -> Option<SavedState> {
+    fn take<T: serde::de::DeserializeOwned>(&self, path: &Path, identity: &str) -> Option<T> {
         if !self.resume || !path.is_file() {
             return None;
         }
-        match checkpoint::read(path) {
+        match checkpoint::read_state::<T>(path) {
             Ok((h, s)) if h.scene == identity => Some(s),
             Ok(_) => None,
             Err(e) => {

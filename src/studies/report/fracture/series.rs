@@ -366,6 +366,15 @@ fn speed_identity(plan: &SeriesPlan, v: f64) -> Identity {
     }
 }
 
+/// What the quasi-static growth depends on: the stages before the crack and how long the
+/// cracks run (its lengths, from the runs' ends, are checked when it is taken up).
+fn growth_identity(plan: &SeriesPlan) -> Identity {
+    Identity {
+        file: plan.file.to_string(),
+        text: format!("{:?}", (preload_identity(plan).text, &plan.run, "quasi-static growth")),
+    }
+}
+
 /// A series stopped by a request to stop (`crate::interrupt`), `where`.
 fn interrupted(label: &str, at: &str) -> Error {
     Error::Run(format!(
@@ -483,9 +492,22 @@ pub fn speed_series(plan: &SeriesPlan, keep: Option<&Keep>, progress: &dyn Fn(&s
         .ok_or_else(|| Error::Other("no crack run".into()))?;
     let settings = setup.analysis_settings(setup.static_increments.max(1));
     let ends: Vec<_> = runs.iter().map(|r| (&r.3.sim.world, r.3.sim.rows.as_slice())).collect();
-    let (results, statics) = analyse_shared(&start, &ends, &settings, &|done, all| {
-        progress(&format!("{label}: G_I0, quasi-static growth {done}/{all}"))
-    })
+    let growth_id = growth_identity(plan);
+    let mut unkept = false;
+    let (results, statics) = analyse_shared(
+        &start,
+        &ends,
+        &settings,
+        keep.and_then(|k| k.growth(&growth_id)),
+        &mut |g, all| {
+            if let Some(Err(e)) = keep.filter(|_| !unkept).map(|k| k.keep_growth(&growth_id, g)) {
+                // It would only have saved time after a stop: said once, and on.
+                tracing::warn!("{label}: the quasi-static growth is not kept as it goes: {e}");
+                unkept = true;
+            }
+            progress(&format!("{label}: G_I0, quasi-static growth {}/{all}", g.points.len()))
+        },
+    )
     .map_err(|_| interrupted(label, "in the quasi-static growth"))?;
     // What every result shares: the growth's wall time and the crack's release law and
     // thickness ratio.

@@ -1,5 +1,6 @@
-//! A series cut off inside a static squeeze before its crack goes on from the squeeze's last
-//! step kept, to the points of a series never stopped.
+//! A series cut off inside a static squeeze before its crack, or inside its quasi-static
+//! growth after it, goes on from the last step or equilibrium kept, to the points of a series
+//! never stopped.
 
 use super::*;
 use crate::runner::recorders::checkpoint::{self, Checkpointer};
@@ -84,5 +85,63 @@ fn a_series_cut_off_in_its_squeeze_goes_on_from_the_squeezes_last_step() {
         "the resumed series differs"
     );
     assert!(keep.dir.join("preload/done.bin").is_file());
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn a_series_cut_off_in_its_growth_goes_on_from_the_last_equilibrium_kept() {
+    let plan = small_sphere();
+    let dir = std::env::temp_dir().join(format!("shellcrack-series-growth-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let keep = Keep::of(&dir, &plan.key, true);
+    let whole = speed_series(&plan, Some(&keep), &|_| {}).unwrap();
+    let id = growth_identity(&plan);
+    let all = keep.growth(&id).expect("the growth kept as it went");
+    let lengths: Vec<f64> = all.points.iter().map(|p| p.length).collect();
+    assert!(lengths.len() >= 3, "{lengths:?}");
+    // The run cut off after the growth's second equilibrium: that part made again from the
+    // crack's start, as the series would have kept it.
+    let (_, run) = checkpoint::read(&keep.speed_dir(0.3).join("done.bin")).unwrap();
+    let start = run.program.crack_start.expect("the crack's start");
+    let built = build_scene(&parse_scene(plan.scene, Path::new(plan.file), &plan.overrides).unwrap()).unwrap();
+    let fracture = built.fracture.expect("a crack scene");
+    let settings = fracture.analysis_settings(fracture.static_increments.max(1));
+    let part = crate::fracture::grow(
+        crate::fracture::GrowthState::start(&start),
+        &lengths[..2],
+        settings.tolerance,
+        &settings.loading,
+        &mut |_| {},
+    )
+    .unwrap();
+    keep.keep_growth(&id, &part).unwrap();
+    // Resumed: the growth goes on from its third equilibrium, to the series never stopped.
+    let said = std::sync::Mutex::new(Vec::new());
+    let resumed = speed_series(&plan, Some(&keep), &|l| said.lock().unwrap().push(l.to_string())).unwrap();
+    let said = said.into_inner().unwrap().join("\n");
+    let n = lengths.len();
+    assert!(said.contains(&format!("quasi-static growth 3/{n}")), "{said}");
+    assert!(!said.contains(&format!("quasi-static growth 2/{n}")), "{said}");
+    let without_walls = |s: &SpeedSeries| {
+        let mut p = s.points.clone();
+        p.iter_mut().for_each(|p| p.wall_time_s = 0.0);
+        format!("{p:?}\n{:?}", s.curves)
+    };
+    assert!(
+        without_walls(&resumed) == without_walls(&whole),
+        "the resumed series differs"
+    );
+    // Another plan's growth, or one through other lengths, is not taken up.
+    let mut other = part.clone();
+    other.points[0].length += 1e-6;
+    keep.keep_growth(&id, &other).unwrap();
+    let said = std::sync::Mutex::new(Vec::new());
+    speed_series(&plan, Some(&keep), &|l| said.lock().unwrap().push(l.to_string())).unwrap();
+    assert!(
+        said.into_inner()
+            .unwrap()
+            .join("\n")
+            .contains(&format!("quasi-static growth 1/{n}"))
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }
