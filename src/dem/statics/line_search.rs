@@ -1,13 +1,21 @@
-//! The step a static solve takes along a Newton direction: at most a fifth of a mean radius
-//! (0.1 rad) anywhere, halved while it makes the residual worse (four tries); the state is
-//! put back where no try descends.
+//! The step a static solve takes along a Newton direction: at most a mean radius (half a
+//! radian) anywhere, halved while it makes the residual worse (six tries, down to a
+//! thirty-second of it); the state is put back where no try descends.
 
 use super::problem::{Dofs, Problem, dot, project};
 use crate::dem::integrator::rotate;
 use crate::dem::world::World;
 
-/// How many times the step is halved at most.
-const TRIES: usize = 4;
+/// The largest translation of a first try, in mean element radii [-], and its largest
+/// rotation [rad]. A fifth of a radius and 0.1 rad before: on the whole-meridian sphere
+/// growths the elements at the released faces, which move a tenth of a millimetre in an
+/// increment, then held every Newton step to a quarter of its length, and each growth
+/// equilibrium took twice as many factorisations (measured: `sphere_rt043`, 2 through).
+const MAX_TRANSLATION: f64 = 1.0;
+const MAX_ROTATION: f64 = 0.5;
+
+/// How many steps are tried, each half the last.
+const TRIES: usize = 6;
 
 impl World {
     /// Takes the step along `d` of problem `p` from a state of residual norm `res` [N] (see
@@ -23,8 +31,8 @@ impl World {
     ) -> Option<(Dofs, f64)> {
         let du = d.iter().map(|v| v[0].length()).fold(0.0, f64::max);
         let dr = d.iter().map(|v| v[1].length()).fold(0.0, f64::max);
-        let mut step = (0.2 * p.length_scale / du.max(1e-300))
-            .min(0.1 / dr.max(1e-300))
+        let mut step = (MAX_TRANSLATION * p.length_scale / du.max(1e-300))
+            .min(MAX_ROTATION / dr.max(1e-300))
             .min(1.0);
         if tracing::enabled!(tracing::Level::DEBUG) {
             let ku = (0..d.len())

@@ -44,6 +44,10 @@ fn fallback_warning(why: &str) {
 const INNER_FORCING: f64 = 1e-2;
 const CG_FORCING: f64 = 1e-4;
 
+/// A factorisation is used again for the next Newton step only when the step it gave brought
+/// the residual below this fraction of what it was [-].
+const REUSE_CONTRACTION: f64 = 0.5;
+
 /// The Levenberg–Marquardt shift past which a failing solve gives up [-].
 const MAX_SHIFT: f64 = 1e6;
 
@@ -209,6 +213,10 @@ impl World {
         };
         it.r = r;
         if let Some(st) = it.direct.as_mut() {
+            // A step that gained little went through a tangent that changes fast: its
+            // factorisation would only take the next inner solve's budget and then be made
+            // anew (measured on the whole-meridian sphere growths).
+            st.stale = new_res > REUSE_CONTRACTION * it.res;
             st.fresh = false;
         }
         it.mu = if it.mu > 1e-3 { 0.1 * it.mu } else { 0.0 };
