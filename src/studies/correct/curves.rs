@@ -13,7 +13,8 @@ pub const QUASI_STATIC_PLATENS: f64 = 0.01;
 /// How far a moving-platen curve's platen speed may lie from the test's, relative [-].
 const PLATEN_SPEED_MATCH: f64 = 0.25;
 
-/// Series whose forces at the crack's start lie this close are one loading, relative [-].
+/// Series whose works, or forces, at the crack's start lie this close are one loading,
+/// relative [-].
 const LOADING_MATCH: f64 = 0.05;
 
 /// One point of a simulated curve: one crack speed of one series.
@@ -311,12 +312,19 @@ pub fn curves_for(curves: &[CurvePoint], rt: f64, platen_speed: Option<f64>, loa
         (false, Some(f)) => (p.start_force.unwrap_or(0.0) - f).abs(),
         (false, None) => -p.start_force.unwrap_or(0.0),
     };
-    let loading = |p: &CurvePoint| p.start_force.unwrap_or(0.0);
     let chosen = fitting
         .iter()
         .min_by(|a, b| distance(a).total_cmp(&distance(b)))
-        .map(|p| loading(p));
-    let same_loading = |p: &CurvePoint| chosen.is_some_and(|c| (loading(p) - c).abs() <= LOADING_MATCH * c);
+        .map(|p| (p.start_work, p.start_force));
+    // One loading at every resolution: squeezed to the same work (the tests' work), or to the
+    // same force (the tests' peak force), which a finer, stiffer wall reaches at another work.
+    let near = |a: Option<f64>, b: Option<f64>| match (a, b) {
+        (Some(a), Some(b)) => (a - b).abs() <= LOADING_MATCH * b.abs(),
+        (None, None) => true,
+        _ => false,
+    };
+    let same_loading =
+        |p: &CurvePoint| chosen.is_some_and(|(w, f)| (w.is_some() && near(p.start_work, w)) || near(p.start_force, f));
     let mut merged: Vec<Vec<CurvePoint>> = Vec::new();
     for p in fitting.into_iter().filter(|p| same_loading(p)) {
         match merged.iter_mut().find(|g| g[0].series == p.series) {

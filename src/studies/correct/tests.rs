@@ -160,6 +160,21 @@ fn interpolation_in_speed_and_area_by_hand() {
         assert_eq!(small.by_resolution[0][0].series, "small", "{g} {a:?}");
     }
     assert!((at(20.0, None).work(&with_small[0]).unwrap() - 2e-3).abs() < 1e-15);
+    // Squeezed to one work at two resolutions, the finer (stiffer) wall at a larger force: one
+    // loading, both resolutions (the band); the coarse curve squeezed to 1 J as well.
+    let mut to_work = with_small.clone();
+    for p in to_work.iter_mut().filter(|p| p.series == "fine") {
+        p.start_force = Some(1000.0);
+    }
+    let both = curves_for(&to_work, 0.08, None, &at(4000.0, None)).unwrap();
+    let names: Vec<&str> = both.by_resolution.iter().map(|g| g[0].series.as_str()).collect();
+    assert_eq!(names, ["fine", "coarse"]);
+    // Without the works, those forces are two loadings.
+    for p in to_work.iter_mut() {
+        p.start_work = None;
+    }
+    let one = curves_for(&to_work, 0.08, None, &by_force(Some(1000.0))).unwrap();
+    assert_eq!(one.by_resolution.len(), 1);
     let e = curves_for(&curves(), 0.043, None, &by_force(None))
         .unwrap_err()
         .to_string();
