@@ -154,7 +154,8 @@ pub fn quasi_static_growth(
 /// Goes on with the growth `state` (a part of one through `lengths`, see
 /// [`GrowthState::is_part_of`]) to its last length, as [`quasi_static_growth`] does;
 /// `after(state)` is called after each equilibrium (to show progress, or to keep the state).
-/// A request to stop ends it before the next increment. The equilibria do not depend on
+/// A request to stop ends it before the next increment; a second one ends it inside the
+/// increment's solve, that increment left out (a growth stopped is never taken as whole). The equilibria do not depend on
 /// where it was stopped: each starts from a new factorisation (`World::set_crack_length`).
 pub fn grow(
     mut state: GrowthState,
@@ -173,6 +174,13 @@ pub fn grow(
         }
         let clock = std::time::Instant::now();
         let point = equilibrium_at(&mut state.world, a, state.points.last(), tol, loading);
+        if crate::interrupt::urgent() {
+            // The solve was cut short by the second request: not an equilibrium, not kept.
+            return Err(Interrupted {
+                done: state.points.len(),
+                of: lengths.len(),
+            });
+        }
         state.points.push(point);
         state.wall_s += clock.elapsed().as_secs_f64();
         after(&state);
