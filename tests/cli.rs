@@ -951,9 +951,9 @@ fn an_interrupted_sweep_resumes_its_cases_from_their_checkpoints() {
 fn the_published_tests_are_corrected_with_the_shipped_curves() {
     // examples/tests_published.csv through assets/: every test is answered with η_test from
     // the curve of its shell and platens whose loading is nearest to its own work G_I0 · A:
-    // A dynamic's the series squeezed to that work (the 1 kN the tests are said to have
-    // peaked at lies past the Rt = 0.043 cap's buckling), A static's the only static Rt =
-    // 0.043 curve shipped (the small squeeze), the B tests' the 800 N and 1 kN ones.
+    // the series squeezed to that work (the 800 N and 1 kN the tests are said to have peaked
+    // at lie past the Rt = 0.043 cap's buckling, and the 800 N and 1 kN curves shipped too
+    // did 2.4 and 4.1 times the B tests' work).
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let o = bin()
         .current_dir(root)
@@ -970,25 +970,36 @@ fn the_published_tests_are_corrected_with_the_shipped_curves() {
     assert_eq!(rows.len(), 4, "{out}");
     let row = |name: &str| rows.iter().find(|r| r[0] == name).unwrap();
     for (name, curve) in [
-        ("A static", "sphere_rt043_2_through"),
-        ("B static", "sphere_rt080_2_through_800N"),
+        ("A static", "sphere_rt043_2_through_testwork"),
+        ("B static", "sphere_rt080_2_through_testwork"),
         ("A dynamic", "sphere_rt043_2_through_testwork_dynamic"),
-        ("B dynamic", "sphere_rt080_2_through_dynamic"),
+        ("B dynamic", "sphere_rt080_2_through_testwork_dynamic"),
     ] {
         assert_eq!(row(name)[col("curve")], curve, "{name}");
         // Answered: a refused row has no numbers.
         assert!(row(name)[col("G_Idc_J_m2")].parse::<f64>().is_ok(), "{name}");
     }
-    // A dynamic: its work 3 900 J/m² × the full meridian's area, and the squeeze reached it.
-    let (test_work, curve_work): (f64, f64) = (
-        row("A dynamic")[col("test_work_J")].parse().unwrap(),
-        row("A dynamic")[col("curve_work_J")].parse().unwrap(),
-    );
-    assert!((test_work - 3900.0 * 5.753e-5).abs() < 2e-3 * test_work, "{test_work}");
-    assert!(
-        (curve_work - test_work).abs() < 2e-3 * test_work,
-        "{curve_work} J for {test_work} J"
-    );
+    // The tests squeezed to their work: G_I0 × the full meridian's area, and the squeeze
+    // reached it.
+    for (name, g_i0, area) in [
+        ("A static", 2700.0, 5.753e-5),
+        ("B static", 4000.0, 1.031e-4),
+        ("A dynamic", 3900.0, 5.753e-5),
+        ("B dynamic", 3400.0, 1.031e-4),
+    ] {
+        let (test_work, curve_work): (f64, f64) = (
+            row(name)[col("test_work_J")].parse().unwrap(),
+            row(name)[col("curve_work_J")].parse().unwrap(),
+        );
+        assert!(
+            (test_work - g_i0 * area).abs() < 2e-3 * test_work,
+            "{name}: {test_work}"
+        );
+        assert!(
+            (curve_work - test_work).abs() < 2e-3 * test_work,
+            "{name}: {curve_work} J for {test_work} J"
+        );
+    }
     let eta: f64 = row("B dynamic")[col("eta_test_1")].parse().unwrap();
     let g: f64 = row("B dynamic")[col("G_Idc_J_m2")].parse().unwrap();
     assert!((g - 3400.0 * eta).abs() < 1e-6 * g, "{g} against 3400 × {eta}");
