@@ -3,6 +3,8 @@
 //! (stop at the next safe point), two make it urgent; `clear` lets the next work run. A test
 //! binary of its own: the requests are process-wide.
 
+mod common;
+
 use shellcrack::interrupt;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
@@ -48,18 +50,10 @@ fn a_hosts_interrupts_are_requests_until_cleared() {
     // interrupted, without that increment: never a growth taken as whole with a solve stopped
     // half way. The checks: the growth's before its increment, then the solve's before each
     // Newton step; the two signals come at the solve's first and second.
-    let text = r#"(version: 1,
-        material: Beam(young: 18.8e9, poisson: 0.3, radius_ratio: 0.6, density: 2150.0),
-        geometry: Packing(domain: Plate(size: (15e-3, 20e-3), thickness: 1e-3), element: ThroughThickness(2.0), seed: 3),
-        groups: [(region: All, motion: Planar(Z)),
-                 (region: Slab(axis: Y, min: -1.0, max: 0.5e-3), motion: Fixed), (region: Slab(axis: Y, min: 19.5e-3, max: 1.0), motion: Fixed)],
-        crack: Some((path: Plane(start: (0.0, 10e-3, 0.0), normal: (0.0, 1.0, 0.0), direction: (1.0, 0.0, 0.0)),
-                     speed: Fraction(0.3), initial_length: 4e-3, static_increments: 0, static_tolerance: 1e-9)),
-        stages: [Stretch(axis: Y, strain: 1e-3), Equilibrium(tolerance: 1e-9), Crack(Steps(1))],
-        record: (every: 10))"#;
-    let mut built =
-        shellcrack::scene::build_scene(&shellcrack::scene::parse_scene(text, &root.join("t.ron"), &[]).unwrap())
-            .unwrap();
+    let mut built = shellcrack::scene::build_scene(
+        &shellcrack::scene::parse_scene(common::CRACKED_PLATE, &root.join("t.ron"), &[]).unwrap(),
+    )
+    .unwrap();
     built.program = shellcrack::dem::Program::new(built.program.actions[..2].to_vec(), None);
     built.steps = 0;
     let start = shellcrack::runner::run_headless(built, &Default::default()).sim.world;

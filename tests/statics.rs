@@ -5,6 +5,9 @@
 //! one growth increment of a cracked plate, the calibration's tension test); its
 //! regularisation does not change G_I0; and a body nothing holds is refused with a message.
 
+mod common;
+
+use common::CRACKED_PLATE;
 use glam::{DQuat, DVec3};
 use shellcrack::dem::statics::tangent::{Pattern, Tangent};
 use shellcrack::dem::{BeamMaterial, BeamSet, ElementSet, Motion, Platen, StaticSettings, StaticSolver, World};
@@ -239,18 +242,6 @@ fn both_solvers_give_the_same_plate_under_a_central_load() {
         "largest difference in position {moved} m (of a 1 µm punch)"
     );
 }
-
-/// A small stretched plate (15 × 20 mm, 1 mm, 2 through) with an edge crack of 4 mm, in
-/// fixed grips and held to its plane.
-const CRACKED_PLATE: &str = r#"(version: 1,
-    material: Beam(young: 18.8e9, poisson: 0.3, radius_ratio: 0.6, density: 2150.0),
-    geometry: Packing(domain: Plate(size: (15e-3, 20e-3), thickness: 1e-3), element: ThroughThickness(2.0), seed: 3),
-    groups: [(region: All, motion: Planar(Z)),
-             (region: Slab(axis: Y, min: -1.0, max: 0.5e-3), motion: Fixed), (region: Slab(axis: Y, min: 19.5e-3, max: 1.0), motion: Fixed)],
-    crack: Some((path: Plane(start: (0.0, 10e-3, 0.0), normal: (0.0, 1.0, 0.0), direction: (1.0, 0.0, 0.0)),
-                 speed: Fraction(0.3), initial_length: 4e-3, static_increments: 1, static_tolerance: 1e-9)),
-    stages: [Stretch(axis: Y, strain: 1e-3), Equilibrium(tolerance: 1e-9), Crack(Steps(1))],
-    record: (every: 10))"#;
 
 /// G_I0 of the cracked plate's growth from 4 to 5 mm [J/m²], from the state after its
 /// stretch and equilibrium.

@@ -1,5 +1,5 @@
-//! Helpers the command-line contracts share: the binary, the shipped scenes, fresh folders,
-//! what a process printed, and signals sent to a running one.
+//! Helpers the contracts share: the binary, the shipped scenes, fresh folders, what a
+//! process printed, signals sent to a running one, and small scenes built in several.
 #![allow(dead_code)]
 
 use std::path::{Path, PathBuf};
@@ -85,3 +85,15 @@ pub fn small_sphere(stages: &str) -> shellcrack::scene::Built {
     .collect();
     shellcrack::scene::build_scene(&shellcrack::scene::load_scene(&scene, &set).unwrap()).unwrap()
 }
+
+/// A small stretched plate (15 × 20 mm, 1 mm, 2 through) with an edge crack of 4 mm, in
+/// fixed grips and held to its plane.
+pub const CRACKED_PLATE: &str = r#"(version: 1,
+    material: Beam(young: 18.8e9, poisson: 0.3, radius_ratio: 0.6, density: 2150.0),
+    geometry: Packing(domain: Plate(size: (15e-3, 20e-3), thickness: 1e-3), element: ThroughThickness(2.0), seed: 3),
+    groups: [(region: All, motion: Planar(Z)),
+             (region: Slab(axis: Y, min: -1.0, max: 0.5e-3), motion: Fixed), (region: Slab(axis: Y, min: 19.5e-3, max: 1.0), motion: Fixed)],
+    crack: Some((path: Plane(start: (0.0, 10e-3, 0.0), normal: (0.0, 1.0, 0.0), direction: (1.0, 0.0, 0.0)),
+                 speed: Fraction(0.3), initial_length: 4e-3, static_increments: 1, static_tolerance: 1e-9)),
+    stages: [Stretch(axis: Y, strain: 1e-3), Equilibrium(tolerance: 1e-9), Crack(Steps(1))],
+    record: (every: 10))"#;
