@@ -116,6 +116,21 @@ pub struct Header {
     pub time: f64,
 }
 
+impl Header {
+    /// The header this build writes for a state of the scene `scene` (file `scene_file`) at
+    /// `step` and `time` [s].
+    pub fn of_this_build(scene_file: &str, scene: &str, step: u64, time: f64) -> Self {
+        Self {
+            format: FORMAT,
+            git_commit: env!("SHELLCRACK_GIT_COMMIT").into(),
+            scene_file: scene_file.into(),
+            scene: scene.into(),
+            step,
+            time,
+        }
+    }
+}
+
 /// A writer that keeps the CRC-32 of what passes through it, and its first error (postcard
 /// only says that its writer failed).
 struct Summed<W: Write> {
@@ -153,14 +168,7 @@ impl<W: Write> Write for Summed<W> {
 /// file and leaves the previous checkpoint as it was). `scene_file` and `scene`: see
 /// [`Header`].
 pub fn write(dir: &Path, scene_file: &str, scene: &str, sim: &Runner) -> Result<()> {
-    let header = Header {
-        format: FORMAT,
-        git_commit: env!("SHELLCRACK_GIT_COMMIT").into(),
-        scene_file: scene_file.into(),
-        scene: scene.into(),
-        step: sim.world.step,
-        time: sim.world.time,
-    };
+    let header = Header::of_this_build(scene_file, scene, sim.world.step, sim.world.time);
     write_state(&dir.join(CHECKPOINT_FILE), &header, &sim.saved())
 }
 

@@ -108,14 +108,7 @@ impl Keep {
         let path = self.growth_path();
         let dir = path.parent().expect("in a folder");
         std::fs::create_dir_all(dir).map_err(Error::write(dir))?;
-        let header = checkpoint::Header {
-            format: checkpoint::FORMAT,
-            git_commit: env!("SHELLCRACK_GIT_COMMIT").into(),
-            scene_file: id.file.clone(),
-            scene: id.text.clone(),
-            step: state.points.len() as u64,
-            time: state.world.time,
-        };
+        let header = checkpoint::Header::of_this_build(&id.file, &id.text, state.points.len() as u64, state.world.time);
         checkpoint::write_state(&path, &header, state)
     }
 
