@@ -155,8 +155,9 @@ pub fn quasi_static_growth(
 /// [`GrowthState::is_part_of`]) to its last length, as [`quasi_static_growth`] does;
 /// `after(state)` is called after each equilibrium (to show progress, or to keep the state).
 /// A request to stop ends it before the next increment; a second one ends it inside the
-/// increment's solve, that increment left out (a growth stopped is never taken as whole). The equilibria do not depend on
-/// where it was stopped: each starts from a new factorisation (`World::set_crack_length`).
+/// increment's solve, that increment left out (a growth stopped is never taken as whole).
+/// The equilibria do not depend on where it was stopped: each starts from a new
+/// factorisation (`World::set_crack_length`).
 pub fn grow(
     mut state: GrowthState,
     lengths: &[f64],
