@@ -1,11 +1,12 @@
 //! One case of `report elastic` (physics.md §8), printed: for trying a resolution or a time
 //! step without running the whole report.
 //!
-//! `cargo run --release --no-default-features --example elastic_case -- CASE N [SAFETY]` with
+//! `cargo run --release --no-default-features --example elastic_case -- CASE N [SAFETY] [wall]` with
 //! CASE one of `clamped`, `simple` (circular plates), `bar`, `sphere` (rigid caps),
 //! `platens` (sphere between platens); N elements through the thickness (across the bar);
 //! SAFETY: damped relaxation (the bar: the explicit run) at that time-step safety factor
-//! instead of the static solver.
+//! instead of the static solver (`-` for the static solver); `wall`: the wall calibration.
+use shellcrack::scene::schema::CalibrationSpecimen;
 use shellcrack::studies::report::elastic::{Method, Support, bar_case, plate_case, sphere_case, sphere_platens_case};
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -13,12 +14,17 @@ fn main() {
     let n = args.get(1).and_then(|s| s.parse().ok()).unwrap_or(2.0);
     let safety: Option<f64> = args.get(2).and_then(|s| s.parse().ok());
     let method = safety.map_or(Method::Static, Method::Relax);
+    let c = if args.get(3).map(String::as_str) == Some("wall") {
+        CalibrationSpecimen::Wall
+    } else {
+        CalibrationSpecimen::Bulk
+    };
     let r = match case {
-        "clamped" => plate_case(Support::Clamped, n, method, 1),
-        "simple" => plate_case(Support::SimplySupported, n, method, 1),
+        "clamped" => plate_case(Support::Clamped, n, c, method, 1),
+        "simple" => plate_case(Support::SimplySupported, n, c, method, 1),
         "bar" => bar_case(n, safety.unwrap_or(0.3), 1),
-        "sphere" => sphere_case(n, method, 1),
-        "platens" => sphere_platens_case(n, method, 1),
+        "sphere" => sphere_case(n, c, method, 1),
+        "platens" => sphere_platens_case(n, c, method, 1),
         other => Err(shellcrack::Error::Input(format!(
             "unknown case {other}: clamped, simple, bar, sphere or platens"
         ))),

@@ -1,16 +1,19 @@
 //! Contract (issue 4): `shellcrack report elastic --quick --out DIR` runs the elastic
 //! validations (clamped circular plate at 1, 2 and 3 elements through, by the static solver
-//! and by damped relaxation at two time-step safety factors; a pulse in a bar at two safety
-//! factors; the Rt = 0.08 sphere between rigid caps) and writes `elastic.md` (a table per
-//! case), `elastic.csv` (one row per run) and `elastic.png` (error against wall time).
+//! and by damped relaxation at two time-step safety factors, and at 2 through with the wall
+//! calibration; a pulse in a bar at two safety factors; the Rt = 0.08 sphere between rigid
+//! caps, bulk and wall calibrations) and writes `elastic.md` (a table per case),
+//! `elastic.csv` (one row per run) and `elastic.png` (error against wall time).
 //!
 //! What the numbers must show:
-//! - the clamped plate's error against Kirchhoff (+ Mindlin shear) shrinks as the thickness
-//!   resolution grows, and is under 10 % at 3 elements through. Issue 4 asks for under 10 %
-//!   at 2 through; this lattice gives −22 % there (two layers of elements carry bending by
-//!   their separation, `1 − 1/n²` of a continuum's second moment), so the test holds the
-//!   bound where the lattice meets it and checks the 2-through error against a band that
-//!   catches a regression either way;
+//! - with the bulk calibration, the clamped plate's error against Kirchhoff (+ Mindlin
+//!   shear) shrinks as the thickness resolution grows, and is under 10 % at 3 elements
+//!   through; at 2 through it is about −27 % (a plate two elements thick is 0.72 as stiff in
+//!   its plane as the bulk lattice), checked against a band that catches a regression either
+//!   way;
+//! - with the wall calibration (issue 30: the beams set by a plate as thick as the wall) the
+//!   clamped plate at 2 through is within 10 %, and the 2-through sphere is nearer Reissner
+//!   than with the bulk calibration;
 //! - the static solver and damped relaxation agree, and relaxation does not depend on the
 //!   time-step safety factor;
 //! - the bar's front speed matches `√(E_bar/ρ)` with the bar's own static modulus within 2 %
@@ -51,7 +54,7 @@ fn quick_elastic_report_writes_its_outputs_and_converges() {
         "## plate_clamped",
         "## bar_pulse",
         "## sphere_rt080",
-        "| through | method | safety | elements | beams | dt [s] | steps | wall time [s] | analytic | DEM | error |",
+        "| through | calibration | method | safety | elements | beams | dt [s] | steps | wall time [s] | E [Pa] | ν | analytic | DEM | error |",
         "elastic.png",
     ] {
         assert!(md.contains(section), "{section} missing from\n{md}");
@@ -66,7 +69,7 @@ fn quick_elastic_report_writes_its_outputs_and_converges() {
     }
     let csv = std::fs::read_to_string(out.join("elastic.csv")).unwrap();
     let rows = rows(&csv);
-    assert_eq!(rows.len(), 10, "{csv}");
+    assert_eq!(rows.len(), 12, "{csv}");
     for r in &rows {
         let (analytic, dem, error) = (num(r, "analytic"), num(r, "dem"), num(r, "error_1"));
         assert!(analytic > 0.0 && dem > 0.0 && num(r, "wall_time_s") > 0.0, "{r:?}");
@@ -74,13 +77,19 @@ fn quick_elastic_report_writes_its_outputs_and_converges() {
         // A static run has no time step, a dynamic one has one.
         assert_eq!(r["method"] == "static", r["dt_s"].is_empty(), "{r:?}");
     }
-    let plate = |method: &str, n: f64| -> f64 {
+    let find = |case: &str, calibration: &str, method: &str, n: f64| -> f64 {
         let r = rows
             .iter()
-            .find(|r| r["case"] == "plate_clamped" && r["method"] == method && num(r, "through_1") == n)
-            .unwrap();
+            .find(|r| {
+                r["case"] == case
+                    && r["calibration"] == calibration
+                    && r["method"] == method
+                    && num(r, "through_1") == n
+            })
+            .unwrap_or_else(|| panic!("no {case} {calibration} {method} {n} in\n{csv}"));
         num(r, "error_1")
     };
+    let plate = |method: &str, n: f64| find("plate_clamped", "bulk", method, n);
     let (e1, e2, e3) = (plate("static", 1.0), plate("static", 2.0), plate("static", 3.0));
     assert!(
         e1.abs() > e2.abs() && e2.abs() > e3.abs(),
@@ -88,8 +97,19 @@ fn quick_elastic_report_writes_its_outputs_and_converges() {
     );
     assert!(e3.abs() < 0.10, "3 through: {e3}");
     assert!(
-        (-0.30..-0.15).contains(&e2),
-        "2 through: {e2} left the measured band around −0.22"
+        (-0.32..-0.22).contains(&e2),
+        "2 through: {e2} left the measured band around −0.27"
+    );
+    // The wall calibration: the clamped plate within 10 % at 2 through, the sphere nearer.
+    let wall = find("plate_clamped", "wall", "static", 2.0);
+    assert!(wall.abs() < 0.10, "wall-calibrated plate at 2 through: {wall}");
+    let (sphere_bulk, sphere_wall) = (
+        find("sphere_rt080", "bulk", "static", 2.0),
+        find("sphere_rt080", "wall", "static", 2.0),
+    );
+    assert!(
+        sphere_wall.abs() < sphere_bulk.abs(),
+        "sphere at 2 through: wall {sphere_wall}, bulk {sphere_bulk}"
     );
     // Relaxation at both safety factors lands on the static answer.
     let relaxed: Vec<f64> = rows

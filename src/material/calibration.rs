@@ -9,8 +9,14 @@
 //! cross-section and ε_zz, ε_xx, ε_yy least-squares slopes of the displacement of the central
 //! elements (beyond 2 mean radii from every face); ν = −(ε_xx + ε_yy)/(2 ε_zz).
 //!
+//! A wall only a few elements thick is not the bulk lattice: its surface elements have fewer
+//! neighbours, and a plate two elements thick is about 0.8 as stiff in its plane as the box
+//! says. A wall calibration (`calibrate_wall`, tests in `material::wall`) keeps the bulk's r_μ
+//! and scales E_μ so that a plate as many elements thick as the scene's wall has the target
+//! in-plane E; it reports the wall's ν and its bending stiffness against a continuum's.
+//!
 //! The lattice's E is proportional to E_μ and both E/E_μ and ν are independent of the element
-//! size, so a recipe is calibrated once: ν(r_μ) and E/E_μ(r_μ) are tabulated over a range of
+//! size, so a recipe is calibrated once per specimen: ν(r_μ) and E/E_μ(r_μ) are tabulated over a range of
 //! r_μ (averaged over seeds), r_μ is interpolated for the target ν (or the nearest reachable ν
 //! is taken, and said), and E_μ is scaled for the target E.
 
@@ -47,11 +53,47 @@ impl Recipe {
         )
     }
 
-    fn rule(&self) -> BeamRule {
+    /// The beam rule of the recipe.
+    pub fn rule(&self) -> BeamRule {
         if self.delaunay {
             BeamRule::Delaunay { gap: self.gap }
         } else {
             BeamRule::Neighbour { gap: self.gap }
+        }
+    }
+}
+
+/// The specimen a scene's `Calibrated` material asks for (the scene's word for [`Specimen`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub enum CalibrationSpecimen {
+    /// cubes of the bulk lattice
+    #[default]
+    Bulk,
+    /// also plates as many elements thick as the scene's wall (a Plate, Disc or HollowSphere
+    /// domain): E_μ set for the wall's E
+    Wall,
+}
+
+/// What the tension tests of a calibration stretch.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub enum Specimen {
+    /// a cube: the bulk lattice, for bodies many elements thick
+    #[default]
+    Bulk,
+    /// a square plate `through` elements thick (its thickness over a mean diameter),
+    /// stretched in its plane and bent (`material::wall`): a wall that thin
+    Wall {
+        /// elements through the thickness [-]
+        through: f64,
+    },
+}
+
+impl Specimen {
+    /// A stable file-name key for the cache (empty for the bulk).
+    pub fn key(&self) -> String {
+        match self {
+            Specimen::Bulk => String::new(),
+            Specimen::Wall { through } => format!("-wall{through:.3}"),
         }
     }
 }
@@ -69,6 +111,8 @@ pub struct Tension {
     pub residual: f64,
     /// elements in the sample
     pub elements: usize,
+    /// wall only: the plate's bending stiffness over E h³/12, E from its tension test [-]
+    pub bending_ratio: Option<f64>,
 }
 
 /// Least-squares slope of `u` against `x`.
@@ -148,6 +192,7 @@ pub fn tension_on(
         steps: solve.counts.evaluations as u64,
         residual: solve.residual,
         elements: e.len(),
+        bending_ratio: None,
     }
 }
 
@@ -193,6 +238,12 @@ pub struct TableRow {
     pub poisson: f64,
     /// sample standard deviation of ν over seeds [-]
     pub poisson_sd: f64,
+    /// wall only: mean bending stiffness over E h³/12 (E the same plate's) over seeds [-]
+    #[serde(default)]
+    pub bending_ratio: Option<f64>,
+    /// wall only: its sample standard deviation over seeds [-]
+    #[serde(default)]
+    pub bending_ratio_sd: Option<f64>,
 }
 
 /// A calibration table for one recipe.
@@ -200,7 +251,10 @@ pub struct TableRow {
 pub struct Table {
     /// the recipe
     pub recipe: Recipe,
-    /// sample size in mean diameters
+    /// what the tension tests stretched
+    #[serde(default)]
+    pub specimen: Specimen,
+    /// sample size (the cube's side, the plate's width) in mean diameters
     pub cells: f64,
     /// seeds per radius ratio
     pub seeds: u64,
@@ -208,9 +262,31 @@ pub struct Table {
     pub rows: Vec<TableRow>,
 }
 
-/// Tabulates the lattice response over `ratios`, averaging `seeds` samples each; `progress`
-/// gets (tests done, tests in all).
+/// Tabulates the bulk lattice's response over `ratios`, averaging `seeds` cubes `cells` mean
+/// diameters wide each; `progress` gets (tests done, tests in all).
 pub fn tabulate(recipe: &Recipe, ratios: &[f64], cells: f64, seeds: u64, progress: &dyn Fn(usize, usize)) -> Table {
+    tabulate_with(
+        recipe,
+        Specimen::Bulk,
+        ratios,
+        cells,
+        seeds,
+        &|rm, s| tension_test(recipe, rm, cells, s),
+        progress,
+    )
+}
+
+/// Tabulates `test` (radius ratio, seed → result) of `specimen` over `ratios`, averaging
+/// `seeds` samples `cells` mean diameters wide each; `progress` gets (tests done, tests in all).
+pub fn tabulate_with(
+    recipe: &Recipe,
+    specimen: Specimen,
+    ratios: &[f64],
+    cells: f64,
+    seeds: u64,
+    test: &dyn Fn(f64, u64) -> Tension,
+    progress: &dyn Fn(usize, usize),
+) -> Table {
     let total = ratios.len() * seeds as usize;
     let mut done = 0;
     let rows = ratios
@@ -218,7 +294,7 @@ pub fn tabulate(recipe: &Recipe, ratios: &[f64], cells: f64, seeds: u64, progres
         .map(|&rm| {
             let tests: Vec<Tension> = (1..=seeds)
                 .map(|s| {
-                    let t = tension_test(recipe, rm, cells, s);
+                    let t = test(rm, s);
                     done += 1;
                     progress(done, total);
                     t
@@ -226,17 +302,22 @@ pub fn tabulate(recipe: &Recipe, ratios: &[f64], cells: f64, seeds: u64, progres
                 .collect();
             let (m_e, s_e) = mean_sd(&tests.iter().map(|t| t.young_ratio).collect::<Vec<_>>());
             let (m_n, s_n) = mean_sd(&tests.iter().map(|t| t.poisson).collect::<Vec<_>>());
+            let bending: Option<Vec<f64>> = tests.iter().map(|t| t.bending_ratio).collect();
+            let bending = bending.map(|b| mean_sd(&b));
             TableRow {
                 radius_ratio: rm,
                 young_ratio: m_e,
                 young_ratio_sd: s_e,
                 poisson: m_n,
                 poisson_sd: s_n,
+                bending_ratio: bending.map(|b| b.0),
+                bending_ratio_sd: bending.map(|b| b.1),
             }
         })
         .collect();
     Table {
         recipe: recipe.clone(),
+        specimen,
         cells,
         seeds,
         rows,
@@ -268,6 +349,9 @@ pub struct Calibrated {
     pub poisson: f64,
     /// false when the target ν lies outside the tabulated range
     pub poisson_reached: bool,
+    /// wall only: the wall's bending stiffness over E h³/12 at r_μ (a continuum's is 1) [-]
+    #[serde(default)]
+    pub bending_ratio: Option<f64>,
 }
 
 /// Inverts a table: r_μ for ν by linear interpolation (ν is monotone in r_μ over the table,
@@ -303,6 +387,7 @@ pub fn invert(table: &Table, young: f64, poisson: f64) -> Calibrated {
         young,
         poisson: nu,
         poisson_reached: reached,
+        bending_ratio: None,
     }
 }
 
@@ -310,6 +395,12 @@ pub fn invert(table: &Table, young: f64, poisson: f64) -> Calibrated {
 pub const DEFAULT_RATIOS: [f64; 7] = [0.1, 0.2, 0.3, 0.45, 0.6, 0.8, 1.0];
 /// Sample size of a default calibration, in mean diameters.
 pub const DEFAULT_CELLS: f64 = 10.0;
+/// Plate width of a default wall calibration, in mean diameters.
+pub const WALL_CELLS: f64 = 60.0;
+/// Plates of a wall calibration: one two elements thick and 60 diameters wide varies by
+/// about ±9 % in E and ±0.04 in ν between seeds (weak sections somewhere in it), so many
+/// more than the cube's seeds, at one r_μ.
+pub const WALL_SEEDS: u64 = 8;
 /// Seeds per radius ratio of a default calibration.
 pub const DEFAULT_SEEDS: u64 = 3;
 
@@ -324,24 +415,33 @@ pub fn cache_dir() -> std::path::PathBuf {
     home.join(".cache/shellcrack/calibration")
 }
 
-/// The default table for `recipe`, from the cache or tabulated (and cached). Returns the
-/// table and whether it came from the cache.
+/// The default table for `recipe` (the bulk: cubes), from the cache or tabulated (and
+/// cached). Returns the table and whether it came from the cache.
 pub fn cached_table(recipe: &Recipe, progress: &dyn Fn(usize, usize)) -> std::io::Result<(Table, bool)> {
-    let dir = cache_dir();
-    let file = dir.join(format!("{}-c{}-s{}.json", recipe.key(), DEFAULT_CELLS, DEFAULT_SEEDS));
-    if let Ok(text) = std::fs::read_to_string(&file)
-        && let Ok(t) = serde_json::from_str::<Table>(&text)
-        && t.recipe == *recipe
-    {
+    let file = cache_dir().join(format!("{}-c{}-s{}.json", recipe.key(), DEFAULT_CELLS, DEFAULT_SEEDS));
+    if let Some(t) = read_cache(&file, recipe, Specimen::Bulk) {
         return Ok((t, true));
     }
     let t = tabulate(recipe, &DEFAULT_RATIOS, DEFAULT_CELLS, DEFAULT_SEEDS, progress);
-    std::fs::create_dir_all(&dir)?;
-    // Written to a temporary file and renamed, so that a reader never sees half a table.
-    let tmp = dir.join(format!(".{}.{}.tmp", recipe.key(), std::process::id()));
-    std::fs::write(&tmp, serde_json::to_string_pretty(&t).expect("table serialises"))?;
-    std::fs::rename(&tmp, &file)?;
+    write_cache(&file, &t)?;
     Ok((t, false))
+}
+
+/// A cached table at `file` if it is one of `recipe` on `specimen`.
+pub(crate) fn read_cache(file: &std::path::Path, recipe: &Recipe, specimen: Specimen) -> Option<Table> {
+    let t: Table = serde_json::from_str(&std::fs::read_to_string(file).ok()?).ok()?;
+    (t.recipe == *recipe && t.specimen == specimen).then_some(t)
+}
+
+/// Writes `t` to `file`, through a temporary file renamed into place, so that a reader never
+/// sees half a table.
+pub(crate) fn write_cache(file: &std::path::Path, t: &Table) -> std::io::Result<()> {
+    let dir = file.parent().expect("a cache file has a folder");
+    std::fs::create_dir_all(dir)?;
+    let name = file.file_name().and_then(|n| n.to_str()).unwrap_or("table");
+    let tmp = dir.join(format!(".{name}.{}.tmp", std::process::id()));
+    std::fs::write(&tmp, serde_json::to_string_pretty(t).expect("table serialises"))?;
+    std::fs::rename(&tmp, file)
 }
 
 #[cfg(test)]
@@ -453,6 +553,8 @@ mod tests {
             young_ratio_sd: 0.0,
             poisson: n,
             poisson_sd: 0.0,
+            bending_ratio: None,
+            bending_ratio_sd: None,
         };
         let t = Table {
             recipe: Recipe {
@@ -462,6 +564,7 @@ mod tests {
                 gap: 0.15,
                 beam_poisson: 0.3,
             },
+            specimen: Specimen::Bulk,
             cells: 8.0,
             seeds: 1,
             rows: vec![row(0.2, 0.1, 0.3), row(0.6, 0.5, 0.2), row(1.0, 0.9, 0.1)],

@@ -2,6 +2,7 @@
 
 pub use crate::dem::CrackSpeed;
 use crate::geometry::{Domain, LatticeKind, shell_thickness};
+pub use crate::material::calibration::CalibrationSpecimen;
 use serde::{Deserialize, Serialize};
 
 /// The scene format version this build reads.
@@ -88,6 +89,9 @@ pub enum Material {
         /// beam Poisson ratio ν_μ [-] (sets the beams' shear modulus)
         #[serde(default = "default_beam_poisson")]
         beam_poisson: f64,
+        /// what the calibration tests: cubes (`Bulk`, default) or also wall-thick plates (`Wall`)
+        #[serde(default)]
+        specimen: CalibrationSpecimen,
     },
 }
 

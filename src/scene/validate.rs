@@ -4,7 +4,8 @@
 //! meant.
 
 use super::schema::{
-    CrackPathSpec, CrackSpec, Damping, Geometry, InitialField, Material, Region, RunLength, Scene, Stage,
+    CalibrationSpecimen, CrackPathSpec, CrackSpec, Damping, DomainSpec, ElementSize, Geometry, InitialField, Material,
+    Region, RunLength, Scene, Stage,
 };
 use crate::dem::CrackSpeed;
 
@@ -150,6 +151,7 @@ fn validate_material(s: &Scene) -> Check {
             poisson,
             density,
             beam_poisson,
+            specimen,
         } => {
             positive("material.young", *young)?;
             check_poisson("material.poisson", *poisson)?;
@@ -161,9 +163,44 @@ fn validate_material(s: &Scene) -> Check {
                     "Calibrated needs a Packing geometry (the calibration is per packing recipe)".into(),
                 ));
             }
+            if *specimen == CalibrationSpecimen::Wall {
+                match wall_through(s) {
+                    None => {
+                        return Err((
+                            "material.specimen".into(),
+                            "Wall calibrates against a plate as thick as the scene's wall: it needs a Plate, Disc or HollowSphere domain".into(),
+                        ));
+                    }
+                    Some(n) if n < 1.0 => {
+                        return Err((
+                            "material.specimen".into(),
+                            format!("Wall needs at least one element through the wall; this one has {n:.3}"),
+                        ));
+                    }
+                    Some(_) => {}
+                }
+            }
         }
     }
     Ok(())
+}
+
+/// Elements through the wall of a scene whose packed domain is a wall (a Plate, Disc or
+/// HollowSphere: the thickness over a mean diameter), else None.
+pub fn wall_through(s: &Scene) -> Option<f64> {
+    let Geometry::Packing { domain, element, .. } = &s.geometry else {
+        return None;
+    };
+    if !matches!(
+        domain,
+        DomainSpec::Plate { .. } | DomainSpec::Disc { .. } | DomainSpec::HollowSphere { .. }
+    ) {
+        return None;
+    }
+    Some(match element {
+        ElementSize::ThroughThickness(n) => *n,
+        ElementSize::MeanRadius(r) => domain.domain().thickness() / (2.0 * r),
+    })
 }
 
 /// A regular lattice's box and spacing: positive, and a spacing the box holds whole cells of.

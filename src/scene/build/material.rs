@@ -3,10 +3,12 @@
 //! packing recipe).
 
 use crate::dem::BeamMaterial;
-use crate::material::calibration::{Calibrated, Recipe, cache_dir, cached_table, invert};
+use crate::material::calibration::{Calibrated, Recipe, Specimen, cache_dir, cached_table, invert};
+use crate::material::wall::{cached_wall_row, calibrate_wall};
 use crate::material::{WaveSpeeds, wave_speeds};
 use crate::scene::parse::{LoadedScene, SceneError};
-use crate::scene::schema::{Geometry, LatticeRule, Material, Scene};
+use crate::scene::schema::{CalibrationSpecimen, Geometry, LatticeRule, Material, Scene};
+use crate::scene::validate::wall_through;
 
 /// The calibrated material of a run: beam parameters, the lattice's E and ν, wave speeds.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
@@ -42,6 +44,20 @@ pub fn packing_recipe(s: &Scene, beam_poisson: f64) -> Option<Recipe> {
     })
 }
 
+/// The calibration specimen a `Calibrated` material asks for (the bulk for anything else).
+pub fn specimen_of(s: &Scene) -> Specimen {
+    match (&s.material, wall_through(s)) {
+        (
+            Material::Calibrated {
+                specimen: CalibrationSpecimen::Wall,
+                ..
+            },
+            Some(through),
+        ) => Specimen::Wall { through },
+        _ => Specimen::Bulk,
+    }
+}
+
 /// The beam material a scene asks for: given, or calibrated (cached per packing recipe).
 pub fn beam_material(loaded: &LoadedScene) -> Result<(BeamMaterial, Option<MaterialReport>), SceneError> {
     let s = &loaded.scene;
@@ -69,24 +85,44 @@ pub fn beam_material(loaded: &LoadedScene) -> Result<(BeamMaterial, Option<Mater
             poisson,
             density,
             beam_poisson,
+            ..
         } => {
             let recipe = packing_recipe(s, *beam_poisson).expect("validated: Calibrated needs a Packing");
+            let io = |source| SceneError::Io {
+                file: cache_dir(),
+                source,
+            };
             let (table, _) = cached_table(&recipe, &|done, all| {
                 if done == 1 {
                     tracing::info!(
                         target: "shellcrack::progress",
-                        "calibrating the packing recipe {} ({all} tension tests; cached in {})",
+                        "calibrating the packing recipe {} ({all} tension tests of cubes; cached in {})",
                         recipe.key(),
                         cache_dir().display()
                     );
                 }
             })
-            .map_err(|source| SceneError::Io {
-                file: cache_dir(),
-                source,
-            })?;
-            let c = invert(&table, *young, *poisson);
-            let wave_speeds = wave_speeds(c.young, c.poisson, *density);
+            .map_err(io)?;
+            let bulk = invert(&table, *young, *poisson);
+            let c = match specimen_of(s) {
+                Specimen::Bulk => bulk.clone(),
+                Specimen::Wall { through } => {
+                    let (row, _) = cached_wall_row(&recipe, through, bulk.radius_ratio, &|done, all| {
+                        if done == 1 {
+                            tracing::info!(
+                                target: "shellcrack::progress",
+                                "calibrating the wall: {all} plates {through} elements thick, in tension and bending (cached in {})",
+                                cache_dir().display()
+                            );
+                        }
+                    })
+                    .map_err(io)?;
+                    calibrate_wall(&bulk, &row)
+                }
+            };
+            // The material's wave speeds: the target E and the bulk's ν (a wall's own ν, at the
+            // bulk's r_μ, is reported beside them).
+            let wave_speeds = wave_speeds(c.young, bulk.poisson, *density);
             Ok((
                 BeamMaterial {
                     young: c.beam_young,
@@ -105,8 +141,8 @@ pub fn beam_material(loaded: &LoadedScene) -> Result<(BeamMaterial, Option<Mater
 /// Seeds of the tension tests that measure a `Beam` material's lattice moduli.
 const MEASURE_SEEDS: u64 = 2;
 
-/// The lattice's E and ν for beam parameters `m` on `recipe` (tension tests on two seeds,
-/// about a second), and the wave speeds at density `rho` [kg/m³].
+/// The lattice's E and ν for beam parameters `m` on `recipe` (tension tests of cubes on two
+/// seeds, about a second), and the wave speeds at density `rho` [kg/m³].
 pub fn measured_material(recipe: &Recipe, m: &BeamMaterial, rho: f64) -> MaterialReport {
     let tests: Vec<_> = (1..=MEASURE_SEEDS)
         .map(|seed| {
@@ -127,6 +163,7 @@ pub fn measured_material(recipe: &Recipe, m: &BeamMaterial, rho: f64) -> Materia
         young,
         poisson,
         poisson_reached: true,
+        bending_ratio: None,
     };
     MaterialReport {
         calibrated,

@@ -13,5 +13,5 @@ pub use crack::FractureSetup;
 pub use geometry::{
     GeometryBuilt, LatticeReport, apply_initial, build_geometry, lattice_report, read_element_file, region_contains,
 };
-pub use material::{MaterialReport, beam_material, measured_material, packing_recipe};
+pub use material::{MaterialReport, beam_material, measured_material, packing_recipe, specimen_of};
 pub use programme::MAX_STEPS;

@@ -6,8 +6,9 @@
 use super::references::{Support, crossing_time, mindlin_plate_stiffness, reissner_pole_stiffness, shell_dimensions};
 use crate::dem::{Motion, World};
 use crate::error::{Error, Result};
-use crate::scene::build::{MaterialReport, beam_material, measured_material, packing_recipe};
-use crate::scene::schema::{DomainSpec, Geometry, GroupMotion, Scene, Shell};
+use crate::material::calibration::Specimen;
+use crate::scene::build::{MaterialReport, beam_material, measured_material, packing_recipe, specimen_of};
+use crate::scene::schema::{CalibrationSpecimen, DomainSpec, Geometry, GroupMotion, Scene, Shell};
 use crate::scene::{build_scene, parse_scene};
 use std::path::Path;
 use std::time::Instant;
@@ -51,6 +52,8 @@ pub struct CaseResult {
     pub quantity: &'static str,
     /// elements through the thickness (plate, shell) or the width (bar) [-]
     pub through: f64,
+    /// the calibration's specimen: `bulk` (a cube) or `wall` (a plate as thick as the wall)
+    pub calibration: &'static str,
     /// `static`, or `relax` / `explicit` at `safety`
     pub method: &'static str,
     /// time-step safety factor (None for the static solver) [-]
@@ -85,6 +88,7 @@ pub struct CaseResult {
 /// and time step.
 struct Solved {
     through: f64,
+    calibration: CalibrationSpecimen,
     method: &'static str,
     safety: Option<f64>,
     steps: u64,
@@ -107,6 +111,10 @@ impl CaseResult {
             case: case.into(),
             quantity,
             through: solved.through,
+            calibration: match solved.calibration {
+                CalibrationSpecimen::Bulk => "bulk",
+                CalibrationSpecimen::Wall => "wall",
+            },
             method: solved.method,
             safety: solved.safety,
             elements: w.elements.len(),
@@ -125,26 +133,38 @@ impl CaseResult {
     }
 }
 
-/// A validation scene with `overrides`, built, with the lattice's measured moduli (tension
-/// tests on its packing recipe) and the scene itself.
+/// A validation scene with `overrides`, built, with the lattice's moduli (bulk: measured by
+/// tension tests of its beams on its packing recipe; wall: the wall calibration's) and the
+/// scene itself.
 fn build(scene: (&str, &str), overrides: &[String]) -> Result<(World, MaterialReport, Scene)> {
     let loaded = parse_scene(scene.1, Path::new(scene.0), overrides)?;
     // The beams as the scene gives them, or as its calibration makes them; then the moduli of
     // the lattice at those beams by tension tests (not the calibration's interpolation).
-    let (beams, _) = beam_material(&loaded)?;
+    let (beams, calibration) = beam_material(&loaded)?;
     let recipe = packing_recipe(&loaded.scene, beams.poisson)
         .ok_or_else(|| Error::Other(format!("{}: the validations use a packing", scene.0)))?;
     let built = build_scene(&loaded)?;
-    let mat = measured_material(&recipe, &beams, loaded.scene.material.density());
+    // A wall-calibrated run is compared at its calibration's E and ν (the target E, and ν from
+    // a table of four plates per row): two more plates would move the reference by their
+    // scatter (±7 % in E at 2 through).
+    let mat = match (specimen_of(&loaded.scene), calibration) {
+        (Specimen::Wall { .. }, Some(c)) => c,
+        _ => measured_material(&recipe, &beams, loaded.scene.material.density()),
+    };
     Ok((built.world, mat, loaded.scene))
 }
 
-/// The overrides every case sets: elements through the thickness and the time-step safety.
-fn resolution(n: f64, safety: f64) -> Vec<String> {
-    vec![
+/// The overrides every case sets: elements through the thickness and the time-step safety,
+/// and, for `Wall`, the wall calibration.
+fn resolution(n: f64, safety: f64, calibration: CalibrationSpecimen) -> Vec<String> {
+    let mut o = vec![
         format!("geometry.element=ThroughThickness({n})"),
         format!("time_step.safety={safety}"),
-    ]
+    ];
+    if calibration == CalibrationSpecimen::Wall {
+        o.push("material.specimen=Wall".into());
+    }
+    o
 }
 
 /// The scene's packed domain.
@@ -195,10 +215,16 @@ fn method_parts(method: Method) -> (&'static str, Option<f64>, f64) {
 /// pushed down by 1 µm and held in z, the plate starts from the Kirchhoff shape and reaches
 /// equilibrium; the stiffness is their reaction over 1 µm, against Kirchhoff's with Mindlin's
 /// shear deflection added (about 2 % at h/a = 0.05).
-pub fn plate_case(support: Support, n: f64, method: Method, seed: u64) -> Result<CaseResult> {
+pub fn plate_case(
+    support: Support,
+    n: f64,
+    calibration: CalibrationSpecimen,
+    method: Method,
+    seed: u64,
+) -> Result<CaseResult> {
     let t0 = Instant::now();
     let (name, safety, s) = method_parts(method);
-    let mut overrides = resolution(n, s);
+    let mut overrides = resolution(n, s, calibration);
     overrides.push(format!("geometry.seed={seed}"));
     let scene = parse_scene(PLATE_SCENE.1, Path::new(PLATE_SCENE.0), &overrides)?.scene;
     let DomainSpec::Disc {
@@ -265,6 +291,7 @@ pub fn plate_case(support: Support, n: f64, method: Method, seed: u64) -> Result
         "stiffness [N/m]",
         Solved {
             through: n,
+            calibration,
             method: name,
             safety,
             steps,
@@ -301,7 +328,7 @@ pub fn axial_modulus(w: &World, length: f64, grip: f64, area: f64) -> Result<f64
 /// softness of a thin lattice.
 pub fn bar_case(n: f64, safety: f64, seed: u64) -> Result<CaseResult> {
     let t0 = Instant::now();
-    let mut overrides = resolution(n, safety);
+    let mut overrides = resolution(n, safety, CalibrationSpecimen::Bulk);
     overrides.push(format!("geometry.seed={seed}"));
     let scene = parse_scene(BAR_SCENE.1, Path::new(BAR_SCENE.0), &overrides)?.scene;
     let DomainSpec::Box { size: [l, b, _], .. } = domain(&scene)? else {
@@ -360,6 +387,7 @@ pub fn bar_case(n: f64, safety: f64, seed: u64) -> Result<CaseResult> {
     let dem = (stations[1] - stations[0]) / (t2 - t1);
     let solved = Solved {
         through: n,
+        calibration: CalibrationSpecimen::Bulk,
         method: "explicit",
         safety: Some(safety),
         steps: w.step,
@@ -394,10 +422,10 @@ pub(super) fn sphere_of(s: &Scene) -> Result<(f64, f64)> {
 /// moved 0.5 µm towards the centre and held along the axis; after equilibrium the stiffness
 /// is the caps' reaction over the 1 µm approach, against Reissner's two poles in series,
 /// `K_pole / 2` (the load spread over the same patch radius e/2 as the plate's).
-pub fn sphere_case(n: f64, method: Method, seed: u64) -> Result<CaseResult> {
+pub fn sphere_case(n: f64, calibration: CalibrationSpecimen, method: Method, seed: u64) -> Result<CaseResult> {
     let t0 = Instant::now();
     let (name, safety, s) = method_parts(method);
-    let mut overrides = resolution(n, s);
+    let mut overrides = resolution(n, s, calibration);
     overrides.extend([format!("geometry.seed={seed}"), "platens=[]".to_string()]);
     let (mut w, mat, scene) = build(SPHERE_SCENE, &overrides)?;
     let (r_ext, rt) = sphere_of(&scene)?;
@@ -432,6 +460,7 @@ pub fn sphere_case(n: f64, method: Method, seed: u64) -> Result<CaseResult> {
         "stiffness [N/m]",
         Solved {
             through: n,
+            calibration,
             method: name,
             safety,
             steps,
@@ -449,10 +478,10 @@ pub fn sphere_case(n: f64, method: Method, seed: u64) -> Result<CaseResult> {
 /// centre and held; after equilibrium the stiffness is the platen force (the readout of
 /// physics.md §5) over their 1 µm approach, against Reissner's two poles in series. Unlike the
 /// caps, this includes the local indentation under the contacts.
-pub fn sphere_platens_case(n: f64, method: Method, seed: u64) -> Result<CaseResult> {
+pub fn sphere_platens_case(n: f64, calibration: CalibrationSpecimen, method: Method, seed: u64) -> Result<CaseResult> {
     let t0 = Instant::now();
     let (name, safety, s) = method_parts(method);
-    let mut overrides = resolution(n, s);
+    let mut overrides = resolution(n, s, calibration);
     overrides.push(format!("geometry.seed={seed}"));
     let (mut w, mat, scene) = build(SPHERE_SCENE, &overrides)?;
     let (r_ext, rt) = sphere_of(&scene)?;
@@ -481,6 +510,7 @@ pub fn sphere_platens_case(n: f64, method: Method, seed: u64) -> Result<CaseResu
         "stiffness [N/m]",
         Solved {
             through: n,
+            calibration,
             method: name,
             safety,
             steps,

@@ -8,6 +8,7 @@ use super::references::Support;
 use super::references::{shell_dimensions, shell_shear_ratio};
 use crate::error::{Error, Result};
 use crate::scene::parse_scene;
+use crate::scene::schema::CalibrationSpecimen;
 use crate::studies::report::plot::{Frame, Series, Style, TAB10, plot_png};
 use std::path::Path;
 use std::time::Instant;
@@ -15,19 +16,19 @@ use std::time::Instant;
 /// One planned run of the report.
 #[derive(Clone, Copy, Debug)]
 enum Plan {
-    Plate(Support, f64, Method),
+    Plate(Support, f64, CalibrationSpecimen, Method),
     Bar(f64, f64),
-    Sphere(f64, Method),
-    SpherePlatens(f64, Method),
+    Sphere(f64, CalibrationSpecimen, Method),
+    SpherePlatens(f64, CalibrationSpecimen, Method),
 }
 
 impl Plan {
     fn run(self) -> Result<CaseResult> {
         match self {
-            Plan::Plate(s, n, m) => plate_case(s, n, m, 1),
+            Plan::Plate(s, n, c, m) => plate_case(s, n, c, m, 1),
             Plan::Bar(n, safety) => bar_case(n, safety, 1),
-            Plan::Sphere(n, m) => sphere_case(n, m, 1),
-            Plan::SpherePlatens(n, m) => sphere_platens_case(n, m, 1),
+            Plan::Sphere(n, c, m) => sphere_case(n, c, m, 1),
+            Plan::SpherePlatens(n, c, m) => sphere_platens_case(n, c, m, 1),
         }
     }
 
@@ -36,33 +37,47 @@ impl Plan {
             Method::Static => "static".to_string(),
             Method::Relax(s) => format!("relax, safety {s}"),
         };
+        let c = |c: CalibrationSpecimen| match c {
+            CalibrationSpecimen::Bulk => "bulk calibration",
+            CalibrationSpecimen::Wall => "wall calibration",
+        };
         match self {
-            Plan::Plate(s, n, me) => format!("plate {s:?}, {n} through, {}", m(me)),
+            Plan::Plate(s, n, ca, me) => format!("plate {s:?}, {n} through, {}, {}", c(ca), m(me)),
             Plan::Bar(n, s) => format!("bar, {n} across, safety {s}"),
-            Plan::Sphere(n, me) => format!("sphere Rt 0.08, {n} through, {}", m(me)),
-            Plan::SpherePlatens(n, me) => format!("sphere Rt 0.08 between platens, {n} through, {}", m(me)),
+            Plan::Sphere(n, ca, me) => format!("sphere Rt 0.08, {n} through, {}, {}", c(ca), m(me)),
+            Plan::SpherePlatens(n, ca, me) => {
+                format!("sphere Rt 0.08 between platens, {n} through, {}, {}", c(ca), m(me))
+            }
         }
     }
 }
 
 /// The runs of the report: the quick one (under 3 minutes here) or the full one.
 fn plans(quick: bool) -> Vec<Plan> {
+    use CalibrationSpecimen::{Bulk, Wall};
     use Method::{Relax, Static};
     use Support::{Clamped, SimplySupported};
     let mut p = Vec::new();
     let through: &[f64] = if quick { &[1.0, 2.0, 3.0] } else { &[1.0, 2.0, 3.0, 4.0] };
     for &n in through {
-        p.push(Plan::Plate(Clamped, n, Static));
+        p.push(Plan::Plate(Clamped, n, Bulk, Static));
+    }
+    // The wall calibration from 2 through (a plate one element thick has no wall to
+    // calibrate); 4 through is left to `examples/elastic_case` (its 8 calibration plates take
+    // minutes).
+    for &n in if quick { &[2.0][..] } else { &[2.0, 3.0][..] } {
+        p.push(Plan::Plate(Clamped, n, Wall, Static));
     }
     for &n in if quick { &[1.0][..] } else { &[1.0, 2.0][..] } {
         for s in [0.3, 0.9] {
-            p.push(Plan::Plate(Clamped, n, Relax(s)));
+            p.push(Plan::Plate(Clamped, n, Bulk, Relax(s)));
         }
     }
     if !quick {
         for n in [1.0, 2.0, 3.0] {
-            p.push(Plan::Plate(SimplySupported, n, Static));
+            p.push(Plan::Plate(SimplySupported, n, Bulk, Static));
         }
+        p.push(Plan::Plate(SimplySupported, 2.0, Wall, Static));
     }
     for &n in if quick {
         &[3.0, 4.0][..]
@@ -74,16 +89,20 @@ fn plans(quick: bool) -> Vec<Plan> {
         }
     }
     for &n in if quick { &[2.0][..] } else { &[1.0, 2.0, 3.0, 4.0][..] } {
-        p.push(Plan::Sphere(n, Static));
+        p.push(Plan::Sphere(n, Bulk, Static));
+    }
+    for &n in if quick { &[2.0][..] } else { &[2.0, 3.0][..] } {
+        p.push(Plan::Sphere(n, Wall, Static));
     }
     // Between platens by relaxation: with one or two elements in contact the static solver
     // stalls (at 6.5e-5 on the 1-through shell).
     if !quick {
         for n in [1.0, 2.0] {
             for s in [0.3, 0.9] {
-                p.push(Plan::SpherePlatens(n, Relax(s)));
+                p.push(Plan::SpherePlatens(n, Bulk, Relax(s)));
             }
         }
+        p.push(Plan::SpherePlatens(2.0, Wall, Relax(0.9)));
     }
     p
 }
@@ -135,13 +154,14 @@ pub fn report_elastic(dir: &Path, quick: bool, progress: &dyn Fn(&str)) -> Resul
 }
 
 fn write_csv(path: &Path, rows: &[CaseResult]) -> Result<()> {
-    let header = "case,quantity,through_1,method,safety_1,elements,beams,dt_s,steps,wall_time_s,young_Pa,poisson_1,analytic,dem,error_1,specimen_young_Pa,specimen_error_1";
+    let header = "case,quantity,through_1,calibration,method,safety_1,elements,beams,dt_s,steps,wall_time_s,young_Pa,poisson_1,analytic,dem,error_1,specimen_young_Pa,specimen_error_1";
     let opt = |v: Option<f64>| v.map_or(String::new(), |x| format!("{x:.6e}"));
     let lines = rows.iter().map(|r| {
         vec![
             r.case.to_string(),
             r.quantity.to_string(),
             r.through.to_string(),
+            r.calibration.to_string(),
             r.method.to_string(),
             opt(r.safety),
             r.elements.to_string(),
@@ -186,7 +206,7 @@ fn reference_of(case: &str) -> &'static str {
 
 fn markdown(rows: &[CaseResult], failed: &[Failed], quick: bool, total: f64) -> String {
     let mut md = format!(
-        "# Elastic validation report{}\n\nEach case measures the lattice's E and ν by tension tests on its packing recipe (the scenes in `scenes/validation/`, on the crack scenes' recipe: `Calibrated(young: 4.5e9, poisson: 0.25)`, dispersion 0.2, solid fraction 0.6, Delaunay gap 0.2, the beams from its calibration) and compares the DEM value with the analytic one at that E and ν (physics.md §8). `static`: the static solver, assembled tangent and sparse Cholesky (steps = force evaluations, no time step); `relax`: damped explicit dynamics until the largest free force is 1e-4 of the largest reaction (between platens, of the force Reissner expects); `explicit`: the undamped time integration. Wall time includes building the lattice and the tension tests. Total {total:.0} s on this machine.\n",
+        "# Elastic validation report{}\n\nEach case measures the lattice's E and ν by tension tests on its packing recipe (the scenes in `scenes/validation/`, on the crack scenes' recipe: `Calibrated(young: 4.5e9, poisson: 0.25)`, dispersion 0.2, solid fraction 0.6, Delaunay gap 0.2, the beams from its calibration) and compares the DEM value with the analytic one at that E and ν (physics.md §8). Calibration `bulk`: the beams from tension tests on cubes, E and ν measured again on two cubes of the run's beams; `wall`: E_μ scaled so that plates as many elements thick as the wall (8 of them, at the bulk's r_μ) have the target E, compared at that E and the plates' ν. `static`: the static solver, assembled tangent and sparse Cholesky (steps = force evaluations, no time step); `relax`: damped explicit dynamics until the largest free force is 1e-4 of the largest reaction (between platens, of the force Reissner expects); `explicit`: the undamped time integration. Wall time includes building the lattice and the tension tests. Total {total:.0} s on this machine.\n",
         if quick { " (quick mode)" } else { "" }
     );
     let mut cases: Vec<&str> = rows.iter().map(|r| r.case.as_str()).collect();
@@ -201,10 +221,8 @@ fn markdown(rows: &[CaseResult], failed: &[Failed], quick: bool, total: f64) -> 
         };
         let extra_rule = if own { "---|---|" } else { "" };
         md += &format!(
-            "\n## {case}\n\n{}\n\nE = {:.4e} Pa, ν = {:.4}; compared: {}.\n\n",
+            "\n## {case}\n\n{}\n\nCompared: {}, at the E and ν of the specimen the run is calibrated against (bulk: a cube; wall: a plate as many elements thick as the wall, pulled in its plane), measured by tension tests of the run's beams.\n\n",
             reference_of(case),
-            first.young,
-            first.poisson,
             first.quantity
         );
         if case == "sphere_rt080" {
@@ -221,7 +239,7 @@ fn markdown(rows: &[CaseResult], failed: &[Failed], quick: bool, total: f64) -> 
             );
         }
         md += &format!(
-            "| through | method | safety | elements | beams | dt [s] | steps | wall time [s] | analytic | DEM | error |{extra}\n|---|---|---|---|---|---|---|---|---|---|---|{extra_rule}\n"
+            "| through | calibration | method | safety | elements | beams | dt [s] | steps | wall time [s] | E [Pa] | ν | analytic | DEM | error |{extra}\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|{extra_rule}\n"
         );
         for r in rows.iter().filter(|r| r.case == case) {
             let more = match (own, r.specimen_young, r.specimen_error) {
@@ -230,8 +248,9 @@ fn markdown(rows: &[CaseResult], failed: &[Failed], quick: bool, total: f64) -> 
                 _ => String::new(),
             };
             md += &format!(
-                "| {} | {} | {} | {} | {} | {} | {} | {:.1} | {:.4e} | {:.4e} | {:+.1} % |{more}\n",
+                "| {} | {} | {} | {} | {} | {} | {} | {} | {:.1} | {:.4e} | {:.4} | {:.4e} | {:.4e} | {:+.1} % |{more}\n",
                 r.through,
+                r.calibration,
                 r.method,
                 r.safety.map_or("–".into(), |s| s.to_string()),
                 r.elements,
@@ -239,6 +258,8 @@ fn markdown(rows: &[CaseResult], failed: &[Failed], quick: bool, total: f64) -> 
                 r.dt.map_or("–".into(), |d| format!("{d:.3e}")),
                 r.steps,
                 r.wall_time_s,
+                r.young,
+                r.poisson,
                 r.analytic,
                 r.dem,
                 100.0 * r.error
@@ -258,14 +279,18 @@ fn markdown(rows: &[CaseResult], failed: &[Failed], quick: bool, total: f64) -> 
 /// |error| against wall time, log–log, one line per case and method (points by resolution).
 fn plot(path: &Path, rows: &[CaseResult]) -> Result<()> {
     let colours = TAB10;
-    let mut keys: Vec<String> = Vec::new();
-    for r in rows {
-        let k = format!(
-            "{} ({}{})",
+    let key = |r: &CaseResult| {
+        format!(
+            "{} ({}, {}{})",
             r.case,
+            r.calibration,
             r.method,
             r.safety.map_or(String::new(), |s| format!(" {s}"))
-        );
+        )
+    };
+    let mut keys: Vec<String> = Vec::new();
+    for r in rows {
+        let k = key(r);
         if !keys.contains(&k) {
             keys.push(k);
         }
@@ -278,14 +303,7 @@ fn plot(path: &Path, rows: &[CaseResult]) -> Result<()> {
             name: k,
             points: rows
                 .iter()
-                .filter(|r| {
-                    &format!(
-                        "{} ({}{})",
-                        r.case,
-                        r.method,
-                        r.safety.map_or(String::new(), |s| format!(" {s}"))
-                    ) == k
-                })
+                .filter(|r| &key(r) == k)
                 .map(|r| (r.wall_time_s.max(1e-3).log10(), r.error.abs().max(1e-4).log10()))
                 .collect(),
             style: Style::LineMarkers,

@@ -52,7 +52,7 @@ pub fn csv_rows(series: &[SpeedSeries]) -> String {
 }
 
 /// Header of `waves.csv`.
-pub const WAVES_HEADER: &str = "body,through,held_to_plane,wave,pulse_width_m,speed_m_s,calibrated_m_s,speed_over_calibrated_1,arrival_1_s,arrival_2_s,arrival_3_s";
+pub const WAVES_HEADER: &str = "body,through,calibration,held_to_plane,wave,pulse_width_m,speed_m_s,calibrated_m_s,speed_over_calibrated_1,arrival_1_s,arrival_2_s,arrival_3_s";
 
 pub(super) fn waves_csv(rows: &[WaveRow]) -> String {
     let lines = rows.iter().map(|r| {
@@ -60,6 +60,7 @@ pub(super) fn waves_csv(rows: &[WaveRow]) -> String {
         vec![
             if r.shell { "shell_rt080" } else { "plate" }.to_string(),
             r.through.to_string(),
+            r.calibration.to_string(),
             r.held.to_string(),
             format!("{:?}", r.wave.kind),
             format!("{:.3e}", r.wave.width),
@@ -165,12 +166,13 @@ pub(super) fn md_table(s: &SpeedSeries) -> String {
 
 pub(super) fn waves_md(rows: &[WaveRow]) -> String {
     let mut md = String::from(
-        "| through | body | wave | pulse width [mm] | measured [m/s] | calibrated [m/s] | measured / calibrated |\n|---|---|---|---|---|---|---|\n",
+        "| through | calibration | body | wave | pulse width [mm] | measured [m/s] | calibrated [m/s] | measured / calibrated |\n|---|---|---|---|---|---|---|---|\n",
     );
     for r in rows {
         md += &format!(
-            "| {} | {} | {:?} | {:.2} | {:.0} | {:.0} | {:.3} |\n",
+            "| {} | {} | {} | {:?} | {:.2} | {:.0} | {:.0} | {:.3} |\n",
             r.through,
+            r.calibration,
             if r.shell {
                 "Rt = 0.08 sphere's wall, cut along its crack's meridian"
             } else if r.held {
@@ -187,7 +189,7 @@ pub(super) fn waves_md(rows: &[WaveRow]) -> String {
     }
     // The Rayleigh speed a crack face inside the lattice would have: from the measured c_d
     // and c_s (the free edge of a packing is a softer layer than a released crack path).
-    md += "\nc_R inferred from the measured c_d and c_s (the Rayleigh equation), per case and pulse width:\n\n| through | plate | pulse width [mm] | c_R from c_d, c_s [m/s] | over the calibrated |\n|---|---|---|---|---|\n";
+    md += "\nc_R inferred from the measured c_d and c_s (the Rayleigh equation), per case and pulse width:\n\n| through | calibration | plate | pulse width [mm] | c_R from c_d, c_s [m/s] | over the calibrated |\n|---|---|---|---|---|---|\n";
     for r in rows
         .iter()
         .filter(|r| !r.shell && r.wave.kind == WaveKind::Dilatational)
@@ -197,6 +199,7 @@ pub(super) fn waves_md(rows: &[WaveRow]) -> String {
                 !q.shell
                     && q.through == r.through
                     && q.held == r.held
+                    && q.calibration == r.calibration
                     && q.wave.kind == k
                     && q.wave.width == r.wave.width
             })
@@ -204,8 +207,9 @@ pub(super) fn waves_md(rows: &[WaveRow]) -> String {
         if let (Some(s), Some(rl)) = (same(WaveKind::Shear), same(WaveKind::Rayleigh)) {
             let c = rayleigh_from(r.wave.speed, s.wave.speed);
             md += &format!(
-                "| {} | {} | {:.2} | {c:.0} | {:.3} |\n",
+                "| {} | {} | {} | {:.2} | {c:.0} | {:.3} |\n",
                 r.through,
+                r.calibration,
                 if r.held { "held" } else { "free" },
                 r.wave.width * 1e3,
                 c / rl.calibrated

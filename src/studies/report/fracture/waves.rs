@@ -5,6 +5,7 @@
 use super::plans::{KFIELD_FILE, KFIELD_SCENE, SPHERE_080};
 use crate::error::{Error, Result};
 use crate::material::lattice_waves::{MeasuredWave, PLATE, ShellCut, WaveKind, measure, measure_shell_edge};
+use crate::scene::schema::CalibrationSpecimen;
 use crate::scene::{build_scene, parse_scene};
 use std::path::Path;
 use std::time::Instant;
@@ -18,6 +19,8 @@ pub struct WaveRow {
     pub held: bool,
     /// measured along the cut wall of the Rt = 0.08 crack sphere, not in the plate
     pub shell: bool,
+    /// the calibration's specimen (`bulk` or `wall`)
+    pub calibration: &'static str,
     /// the measurement
     pub wave: MeasuredWave,
     /// the calibrated speed of the same wave in the same plane state [m/s]
@@ -26,18 +29,27 @@ pub struct WaveRow {
 
 /// The lattice's wave speeds: the K-field plate's recipe held to its plane at 2, 3 and 4
 /// through and free out of plane at 2 through, and c_R along the cut wall of the Rt = 0.08
-/// crack sphere at 2 through, pulses of width Δ = 0.75 mm and 4Δ (quick: 2 through held and
-/// the shell, width Δ).
+/// crack sphere at 2 through, pulses of width Δ = 0.75 mm and 4Δ; the 2-through plate (held
+/// and free) and the shell also with the wall calibration (quick: 2 through held and the
+/// shell, width Δ, bulk calibration).
 pub fn wave_rows(quick: bool, progress: &dyn Fn(&str)) -> Result<Vec<WaveRow>> {
-    let cases: Vec<(u32, bool)> = if quick {
-        vec![(2, true)]
+    use CalibrationSpecimen::{Bulk, Wall};
+    let cases: Vec<(u32, bool, CalibrationSpecimen)> = if quick {
+        vec![(2, true, Bulk)]
     } else {
-        vec![(2, true), (3, true), (4, true), (2, false)]
+        vec![
+            (2, true, Bulk),
+            (3, true, Bulk),
+            (4, true, Bulk),
+            (2, false, Bulk),
+            (2, true, Wall),
+            (2, false, Wall),
+        ]
     };
     let widths: &[f64] = if quick { &[0.75e-3] } else { &[0.75e-3, 3e-3] };
     let mut rows = Vec::new();
-    for (through, held) in cases {
-        let set = vec![
+    for (through, held, calibration) in cases {
+        let mut set = vec![
             format!("geometry.element=ThroughThickness({through}.0)"),
             format!(
                 "geometry.domain=Plate(size: ({}, {}), thickness: 1e-3)",
@@ -51,6 +63,7 @@ pub fn wave_rows(quick: bool, progress: &dyn Fn(&str)) -> Result<Vec<WaveRow>> {
             "crack=None".into(),
             "stages=[Run(Steps(1))]".into(),
         ];
+        set.extend(specimen_override(calibration));
         let built = build_scene(&parse_scene(KFIELD_SCENE, Path::new(KFIELD_FILE), &set)?)?;
         let ws = built
             .calibration
@@ -69,8 +82,9 @@ pub fn wave_rows(quick: bool, progress: &dyn Fn(&str)) -> Result<Vec<WaveRow>> {
                 let t = Instant::now();
                 let wave = measure(built.world.clone(), kind, width, calibrated);
                 progress(&format!(
-                    "waves: {through} through, {}, {kind:?}, width {:.2} mm: {:.0} m/s ({:.3} of the calibrated {calibrated:.0}), {:.1} s",
+                    "waves: {through} through, {}, {} calibration, {kind:?}, width {:.2} mm: {:.0} m/s ({:.3} of the calibrated {calibrated:.0}), {:.1} s",
                     if held { "held to its plane" } else { "free" },
+                    specimen_name(calibration),
                     width * 1e3,
                     wave.speed,
                     wave.speed / calibrated,
@@ -80,26 +94,44 @@ pub fn wave_rows(quick: bool, progress: &dyn Fn(&str)) -> Result<Vec<WaveRow>> {
                     through,
                     held,
                     shell: false,
+                    calibration: specimen_name(calibration),
                     wave,
                     calibrated,
                 });
             }
         }
     }
-    rows.extend(shell_wave_rows(widths, progress)?);
+    rows.extend(shell_wave_rows(widths, Bulk, progress)?);
+    if !quick {
+        rows.extend(shell_wave_rows(widths, Wall, progress)?);
+    }
     Ok(rows)
+}
+
+/// The override that asks a `Calibrated` scene for `specimen`'s calibration (none for the bulk).
+fn specimen_override(specimen: CalibrationSpecimen) -> Option<String> {
+    (specimen == CalibrationSpecimen::Wall).then(|| "material.specimen=Wall".to_string())
+}
+
+/// `bulk` or `wall`.
+pub fn specimen_name(specimen: CalibrationSpecimen) -> &'static str {
+    match specimen {
+        CalibrationSpecimen::Bulk => "bulk",
+        CalibrationSpecimen::Wall => "wall",
+    }
 }
 
 /// c_R along the wall of the Rt = 0.08 crack sphere at 2 through: the shell cut in two along
 /// its crack's meridian plane, a pulse at the equator on the cut (`measure_shell_edge`).
-fn shell_wave_rows(widths: &[f64], progress: &dyn Fn(&str)) -> Result<Vec<WaveRow>> {
-    let set: Vec<String> = vec![
+fn shell_wave_rows(widths: &[f64], calibration: CalibrationSpecimen, progress: &dyn Fn(&str)) -> Result<Vec<WaveRow>> {
+    let mut set: Vec<String> = vec![
         "platens=[]".into(),
         // Never run: the built world is only the lattice, cut along the crack's plane below
         // (a crack needs a stage that loads before it, here one that loads nothing).
         "stages=[Stretch(axis: Z, strain: 0.0), Crack(Steps(1))]".into(),
         "crack.initial_length=0.0".into(),
     ];
+    set.extend(specimen_override(calibration));
     let file = "scenes/sphere_rt080_crack.ron";
     let built = build_scene(&parse_scene(SPHERE_080, Path::new(file), &set)?)?;
     let calibrated = built
@@ -137,7 +169,8 @@ fn shell_wave_rows(widths: &[f64], progress: &dyn Fn(&str)) -> Result<Vec<WaveRo
         let t = Instant::now();
         let wave = measure_shell_edge(world.clone(), &cut, width, calibrated);
         progress(&format!(
-            "waves: Rt = 0.08 shell wall, 2 through, Rayleigh along the cut, width {:.2} mm: {:.0} m/s ({:.3} of the calibrated {calibrated:.0}), {:.1} s",
+            "waves: Rt = 0.08 shell wall, 2 through, {} calibration, Rayleigh along the cut, width {:.2} mm: {:.0} m/s ({:.3} of the calibrated {calibrated:.0}), {:.1} s",
+            specimen_name(calibration),
             width * 1e3,
             wave.speed,
             wave.speed / calibrated,
@@ -147,6 +180,7 @@ fn shell_wave_rows(widths: &[f64], progress: &dyn Fn(&str)) -> Result<Vec<WaveRo
             through: 2,
             held: false,
             shell: true,
+            calibration: specimen_name(calibration),
             wave,
             calibrated,
         });
