@@ -444,6 +444,20 @@ pub(crate) fn write_cache(file: &std::path::Path, t: &Table) -> std::io::Result<
     std::fs::rename(&tmp, file)
 }
 
+/// The moduli of a simple cubic lattice of touching spheres with axial beams of r_μ = 0.5
+/// under uniaxial stress, by hand: E = E_μ π r_b² / (2R)² (the axial beams alone carry it)
+/// and ν = 0, to the static solve's tolerance.
+#[cfg(test)]
+pub(crate) fn assert_simple_cubic_moduli(t: &Tension) {
+    let expect = std::f64::consts::PI * 0.25 / 4.0;
+    assert!(
+        (t.young_ratio - expect).abs() < 2e-3 * expect,
+        "E/E_μ {} vs {expect}",
+        t.young_ratio
+    );
+    assert!(t.poisson.abs() < 1e-3, "ν {}", t.poisson);
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -483,13 +497,7 @@ mod tests {
             r,
             StaticSettings::default(),
         );
-        let expect = std::f64::consts::PI * 0.25 / 4.0;
-        assert!(
-            (t.young_ratio - expect).abs() < 2e-3 * expect,
-            "E/E_μ {} vs {expect}",
-            t.young_ratio
-        );
-        assert!(t.poisson.abs() < 1e-3, "ν {}", t.poisson);
+        assert_simple_cubic_moduli(&t);
     }
 
     #[test]

@@ -409,13 +409,7 @@ mod tests {
         // (2R)² over the cross-section 16R × 4R, and ν = 0 in the plane.
         let (w, plate, mat) = cubic_plate(2);
         let t = wall_tension_on(w, &plate, mat.young);
-        let expect = std::f64::consts::PI * 0.25 / 4.0;
-        assert!(
-            (t.young_ratio - expect).abs() < 2e-3 * expect,
-            "E/E_μ {} vs {expect}",
-            t.young_ratio
-        );
-        assert!(t.poisson.abs() < 1e-3, "ν {}", t.poisson);
+        crate::material::calibration::assert_simple_cubic_moduli(&t);
     }
 
     #[test]
