@@ -53,6 +53,35 @@ impl Recipe {
         )
     }
 
+    /// A sample of the recipe filling the box `[0, size]` [m] at mean radius
+    /// [`SAMPLE_RADIUS`], seed `seed`: its centres, radii and beam pairs.
+    pub fn sample(&self, size: DVec3, seed: u64) -> (Vec<DVec3>, Vec<f64>, Vec<(usize, usize)>) {
+        let domain = Domain::Box {
+            lo: DVec3::ZERO,
+            hi: size,
+        };
+        let params = PackingParams {
+            dispersion: self.dispersion,
+            seed,
+            target_fraction: self.solid_fraction,
+            ..PackingParams::new(SAMPLE_RADIUS)
+        };
+        let p = pack(&domain, &params, &|_| {});
+        let pairs =
+            beam_pairs(&p.centres, &p.radii, self.rule(), Some(&domain)).expect("packings have no coincident centres");
+        (p.centres, p.radii, pairs)
+    }
+
+    /// The beams of a calibration test at radius ratio `r_mu`: E_μ = 1 GPa (the results are
+    /// ratios to it) and the recipe's ν_μ.
+    pub fn test_beams(&self, r_mu: f64) -> BeamMaterial {
+        BeamMaterial {
+            young: 1e9,
+            poisson: self.beam_poisson,
+            radius_ratio: r_mu,
+        }
+    }
+
     /// The beam rule of the recipe.
     pub fn rule(&self) -> BeamRule {
         if self.delaunay {
@@ -131,28 +160,14 @@ pub fn tension_test(recipe: &Recipe, r_mu: f64, cells: f64, seed: u64) -> Tensio
 
 /// [`tension_test`] with the static solver set by `statics`.
 pub fn tension_test_with(recipe: &Recipe, r_mu: f64, cells: f64, seed: u64, statics: StaticSettings) -> Tension {
-    let r = 1e-3; // any size: the results are size-independent
-    let side = cells * 2.0 * r;
-    let domain = Domain::Box {
-        lo: DVec3::ZERO,
-        hi: DVec3::splat(side),
-    };
-    let params = PackingParams {
-        dispersion: recipe.dispersion,
-        seed,
-        target_fraction: recipe.solid_fraction,
-        ..PackingParams::new(r)
-    };
-    let p = pack(&domain, &params, &|_| {});
-    let pairs =
-        beam_pairs(&p.centres, &p.radii, recipe.rule(), Some(&domain)).expect("packings have no coincident centres");
-    let mat = BeamMaterial {
-        young: 1e9,
-        poisson: recipe.beam_poisson,
-        radius_ratio: r_mu,
-    };
-    tension_on(&p.centres, &p.radii, &pairs, &mat, side, r, statics)
+    let side = cells * 2.0 * SAMPLE_RADIUS;
+    let (centres, radii, pairs) = recipe.sample(DVec3::splat(side), seed);
+    let mat = recipe.test_beams(r_mu);
+    tension_on(&centres, &radii, &pairs, &mat, side, SAMPLE_RADIUS, statics)
 }
+
+/// The mean radius of the calibration samples [m]: any size, the results are size-independent.
+pub const SAMPLE_RADIUS: f64 = 1e-3;
 
 /// The tension test on given elements filling the cube `[0, side]³`, with grips one mean
 /// radius `r` [m] deep, solved as `statics` says. Returns E over the beams' E_μ, and ν.
@@ -165,11 +180,7 @@ pub fn tension_on(
     r: f64,
     statics: StaticSettings,
 ) -> Tension {
-    // Any density: the static result does not depend on the masses.
-    let elements = ElementSet::from_spheres(centres, radii, 1000.0);
-    let beams = BeamSet::from_pairs(&elements, pairs, mat);
-    let mut w = World::new(elements, beams, 0.3);
-    w.params.statics = statics;
+    let mut w = sample_world(centres, radii, pairs, mat, statics);
     let (solve, top) = pull(&mut w, 2, side, r, 1e-4);
     let e = &w.elements;
     let sigma = top / (side * side);
@@ -194,6 +205,22 @@ pub fn tension_on(
         elements: e.len(),
         bending_ratio: None,
     }
+}
+
+/// A world of the given elements and beams for a static test, at any density (the static
+/// result does not depend on the masses).
+pub fn sample_world(
+    centres: &[DVec3],
+    radii: &[f64],
+    pairs: &[(usize, usize)],
+    mat: &BeamMaterial,
+    statics: StaticSettings,
+) -> World {
+    let elements = ElementSet::from_spheres(centres, radii, 1000.0);
+    let beams = BeamSet::from_pairs(&elements, pairs, mat);
+    let mut w = World::new(elements, beams, 0.3);
+    w.params.statics = statics;
+    w
 }
 
 /// A static tension along `axis` (0, 1, 2) of the lattice in `w`, whose elements span

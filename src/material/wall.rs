@@ -26,45 +26,28 @@
 //! as the check that the wall then also bends right.
 
 use super::calibration::{
-    Calibrated, Recipe, Specimen, Table, Tension, WALL_CELLS, WALL_SEEDS, cache_dir, pull, read_cache, slope,
-    tabulate_with, write_cache,
+    Calibrated, Recipe, SAMPLE_RADIUS, Specimen, Table, Tension, WALL_CELLS, WALL_SEEDS, cache_dir, pull, read_cache,
+    sample_world, slope, tabulate_with, write_cache,
 };
-use crate::dem::{BeamMaterial, BeamSet, ElementSet, Motion, StaticSettings, StaticSolve, World};
-use crate::geometry::{Domain, PackingParams, beam_pairs, pack};
+use crate::dem::{Motion, StaticSettings, StaticSolve, World};
 use glam::DVec3;
 
 /// One wall test (tension and bending) of a square plate `cells` mean diameters wide and
 /// `through` elements thick, packed with `recipe` (seed `seed`) at radius ratio `r_mu`.
 pub fn wall_test(recipe: &Recipe, r_mu: f64, through: f64, cells: f64, seed: u64) -> Tension {
-    let r = 1e-3; // any size: the results are size-independent
+    let r = SAMPLE_RADIUS;
     let (side, thickness) = (cells * 2.0 * r, through * 2.0 * r);
-    let domain = Domain::Box {
-        lo: DVec3::ZERO,
-        hi: DVec3::new(side, side, thickness),
-    };
-    let params = PackingParams {
-        dispersion: recipe.dispersion,
-        seed,
-        target_fraction: recipe.solid_fraction,
-        ..PackingParams::new(r)
-    };
-    let p = pack(&domain, &params, &|_| {});
-    let pairs =
-        beam_pairs(&p.centres, &p.radii, recipe.rule(), Some(&domain)).expect("packings have no coincident centres");
+    let (centres, radii, pairs) = recipe.sample(DVec3::new(side, side, thickness), seed);
     // A plate two elements thick can hold a few elements joined to each other but not to the
     // rest: such a piece has no equilibrium of its own, so the tests keep the body only.
-    let (centres, radii, pairs) = largest_piece(&p.centres, &p.radii, &pairs);
-    let mat = BeamMaterial {
-        young: 1e9,
-        poisson: recipe.beam_poisson,
-        radius_ratio: r_mu,
-    };
+    let (centres, radii, pairs) = largest_piece(&centres, &radii, &pairs);
+    let mat = recipe.test_beams(r_mu);
     let plate = Plate {
         side,
         thickness,
         grip: r,
     };
-    let world = plate_world(&centres, &radii, &pairs, &mat, StaticSettings::default());
+    let world = sample_world(&centres, &radii, &pairs, &mat, StaticSettings::default());
     let mut t = wall_tension_on(world.clone(), &plate, mat.young);
     let (d, _) = wall_bending_on(world, &plate);
     let young = t.young_ratio * mat.young;
@@ -192,21 +175,6 @@ pub fn secant_strain(w: &World, strips: &[Vec<usize>; 2], axis: usize) -> f64 {
     (mean(&strips[1], &u) - mean(&strips[0], &u)) / (mean(&strips[1], &x) - mean(&strips[0], &x))
 }
 
-/// A world of the given elements and beams, at any density (statics do not need masses).
-pub fn plate_world(
-    centres: &[DVec3],
-    radii: &[f64],
-    pairs: &[(usize, usize)],
-    mat: &BeamMaterial,
-    statics: StaticSettings,
-) -> World {
-    let elements = ElementSet::from_spheres(centres, radii, 1000.0);
-    let beams = BeamSet::from_pairs(&elements, pairs, mat);
-    let mut w = World::new(elements, beams, 0.3);
-    w.params.statics = statics;
-    w
-}
-
 /// The in-plane tension of `plate` (module docs); E is returned over `beam_young` [Pa].
 pub fn wall_tension_on(mut w: World, plate: &Plate, beam_young: f64) -> Tension {
     let (side, r) = (plate.side, plate.grip);
@@ -321,6 +289,7 @@ pub fn largest_piece(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::dem::BeamMaterial;
 
     #[test]
     fn the_wall_calibration_scales_the_beams_for_the_wall() {
@@ -399,7 +368,7 @@ mod tests {
             thickness: 2.0 * layers as f64 * r,
             grip: r,
         };
-        let w = plate_world(&a.centres, &a.radii, &pairs, &mat, StaticSettings::default());
+        let w = sample_world(&a.centres, &a.radii, &pairs, &mat, StaticSettings::default());
         (w, plate, mat)
     }
 
