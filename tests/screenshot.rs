@@ -19,6 +19,11 @@ fn have_xvfb() -> bool {
         .is_ok_and(|o| o.status.success())
 }
 
+/// What the drawing-feature tests add to the built-in scene: 1.5 elements through its wall
+/// (7 306 elements against 17 317), since the map or the movie does not depend on the
+/// resolution and the software renderer's frames are slow.
+const LIGHTER: [&str; 2] = ["--set", "geometry.element=ThroughThickness(1.5)"];
+
 /// Renders `frames` frames at `steps` DEM steps per fixed tick (a slow software frame may run
 /// up to three ticks); returns the PNG and the viewer's output.
 fn shoot(frames: u32, steps: u32, name: &str) -> (PathBuf, String) {
@@ -115,12 +120,12 @@ fn default_scene_renders_and_moves() {
     if !can_render() {
         return;
     }
-    // At most 60 steps (20 frames, at most three ticks of one step each): the platens are still
-    // closing (for 327 steps). At least
-    // 3000 steps: the crack has run for about 120 µs.
+    // 20 frames of one DEM step per tick: the static squeeze (its five equilibria in the first
+    // ticks) and some tens of crack steps (the ticks a slow frame catches up on), the crack
+    // barely started. 30 frames of 100 steps: the crack has run for about 100 µs.
     let (early_png, early_out) = shoot(20, 1, "early");
     let (late_png, late_out) = shoot(30, 100, "late");
-    assert_eq!(released(&early_out), 0, "{early_out}");
+    assert!(released(&early_out) <= 5, "{early_out}");
     assert!(released(&late_out) > 50, "the crack did not open: {late_out}");
     let (early, late) = (pixels(&early_png), pixels(&late_png));
     assert_eq!(early.dimensions(), (1280, 720));
@@ -177,7 +182,7 @@ fn signed_stress_takes_the_diverging_map() {
     }
     // The crack has opened (as in `late` above); tension and compression in blue and red
     // about a grey zero, no viridis.
-    let (png, _) = shoot_with(30, 100, "axial", &["--colour", "axial"]);
+    let (png, _) = shoot_with(30, 100, "axial", &[&["--colour", "axial"][..], &LIGHTER].concat());
     let img = pixels(&png);
     let (blue, grey, red) = (
         near_cool_warm(&img, 0.15) + near_cool_warm(&img, 0.3),
@@ -241,7 +246,11 @@ fn a_movie_is_a_frame_sequence_and_an_mp4_with_ffmpeg() {
         24,
         20,
         "movie",
-        &["--movie", dir.to_str().unwrap(), "--movie-every", "100"],
+        &[
+            &["--movie", dir.to_str().unwrap(), "--movie-every", "100"][..],
+            &LIGHTER,
+        ]
+        .concat(),
     );
     let frames: Vec<PathBuf> = (1..=3).map(|k| dir.join(format!("frame_{k:05}.png"))).collect();
     for f in &frames {

@@ -1,7 +1,7 @@
 //! Contract: the viewer's commands, headless. Keys, buttons and lesson steps all send a
 //! `ViewerCommand`; one system applies it. Each command's effect on the simulation, the view
 //! options, the camera and the lesson is checked here without a renderer, on the built-in
-//! crack scene (`scenes/crack_demo.ron`: squeeze, equilibrium, meridian crack), and both
+//! crack scene (`scenes/crack_demo.ron`: static squeeze, meridian crack), and both
 //! shipped lessons read and step through.
 #![cfg(feature = "app")]
 
@@ -19,8 +19,17 @@ fn root() -> &'static Path {
     Path::new(env!("CARGO_MANIFEST_DIR"))
 }
 
+/// The commands do not depend on the lattice's resolution: the tests run the built-in scene
+/// at 1.5 elements through its wall (7 306 elements against its 17 317) to stay quick.
+const LIGHTER: &str = "geometry.element=ThroughThickness(1.5)";
+
+/// The `--set` overrides of a lesson, and [`LIGHTER`].
+fn lighter(set: &[String]) -> Vec<String> {
+    set.iter().cloned().chain([LIGHTER.to_string()]).collect()
+}
+
 fn viewer() -> App {
-    let (built, _) = load(Some(&root().join("scenes/crack_demo.ron")), &[]).unwrap();
+    let (built, _) = load(Some(&root().join("scenes/crack_demo.ron")), &lighter(&[])).unwrap();
     let mut app = headless_viewer(built, None);
     app.update();
     app
@@ -39,7 +48,7 @@ fn opts(app: &App) -> &ViewOptions {
     app.world().resource::<ViewOptions>()
 }
 
-/// Runs until the crack waits at its start (squeeze and equilibrium done).
+/// Runs until the crack waits at its start (the static squeeze done).
 fn to_crack_start(app: &mut App) {
     send(app, C::SetStepsPerTick(400));
     for _ in 0..20 {
@@ -59,6 +68,12 @@ fn playback_commands() {
     assert!(sim(&app).playback.paused);
     send(&mut app, C::Pause);
     assert!(sim(&app).playback.paused, "Pause keeps it paused");
+    // The static squeeze runs within the first ticks; the crack waits for its start.
+    send(&mut app, C::Run);
+    to_crack_start(&mut app);
+    assert_eq!(sim(&app).world.step, 0, "no dynamic step in a static squeeze");
+    send(&mut app, C::StartCrack);
+    send(&mut app, C::Pause);
     let at = sim(&app).world.step;
     app.update();
     assert_eq!(sim(&app).world.step, at, "paused: no steps");
@@ -285,11 +300,11 @@ fn the_shipped_lessons_read_and_step_back_and_forth() {
 fn a_lesson_takes_its_steps_and_back_restores_the_state() {
     let file = root().join("scenes/lessons/fast_crack.ron");
     let (lesson, scene) = read_lesson(&file).unwrap();
-    let (built, _) = load(Some(&scene), &lesson.set).unwrap();
+    let (built, _) = load(Some(&scene), &lighter(&lesson.set)).unwrap();
     let mut app = headless_viewer(built, Some(LessonState::new(lesson, file)));
     app.update();
     assert!(sim(&app).playback.paused, "a lesson starts paused");
-    assert_eq!(opts(&app).range.mode, RangeMode::Typed(0.0, 4e-5), "step 1's range");
+    assert_eq!(opts(&app).range.mode, RangeMode::Typed(0.0, 1e-4), "step 1's range");
     // Step 2: the loading runs, the crack waits at its start.
     send(&mut app, C::LessonNext);
     assert_eq!(app.world().resource::<LessonState>().current, 1);
@@ -325,7 +340,7 @@ fn the_fast_crack_lesson_ends_with_the_slow_run_above_the_fast_one_on_the_ratio_
     // its tip. Stepped through as a teacher would, each step run until it pauses or waits.
     let file = root().join("scenes/lessons/fast_crack.ron");
     let (lesson, scene) = read_lesson(&file).unwrap();
-    let (built, _) = load(Some(&scene), &lesson.set).unwrap();
+    let (built, _) = load(Some(&scene), &lighter(&lesson.set)).unwrap();
     let mut app = headless_viewer(built, Some(LessonState::new(lesson, file)));
     app.update();
     send(&mut app, C::SetStepsPerTick(400));
