@@ -4,7 +4,8 @@
 //! packer's own count); solid fraction ≥ 0.55; mean coordination within the bounds stated
 //! below, few elements with fewer than 3 beams and almost none with none; no beam through the cavity of a hollow sphere; the same seed gives the same lattice
 //! and another seed another one. `shellcrack build` writes lattice.json with the documented
-//! keys and a lattice.vtu, and `shellcrack run` runs a packed scene.
+//! keys and a lattice.vtu, and `shellcrack run` runs a packed scene. A mirrored packing gives a
+//! symmetric lattice whose crack path is the beams across the plane.
 
 use glam::DVec3;
 use shellcrack::geometry::{BeamRule, Domain, PackingParams, beam_pairs, lattice_stats, pack};
@@ -251,4 +252,55 @@ fn run_accepts_packed_domains() {
     assert_eq!(s["steps"], 200);
     assert!(s["energy_balance_error"].as_f64().unwrap() < 0.1);
     std::fs::remove_dir_all(&out).unwrap();
+}
+
+#[test]
+fn a_mirrored_sphere_has_a_symmetric_lattice_and_a_planar_crack_path() {
+    // Issue 30, lever 2: the sphere crack scene with its lattice mirrored across the crack
+    // plane x = 0. Every element has its image, every beam its image beam, and the crack's
+    // path beams are exactly the beams that cross the plane, symmetric pairs among them.
+    let file = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/sphere_rt080_crack.ron");
+    let set = [
+        "geometry.element=ThroughThickness(1.0)".to_string(),
+        "geometry.mirror=Some((normal: (1.0, 0.0, 0.0)))".to_string(),
+    ];
+    let built = shellcrack::scene::build_scene(&shellcrack::scene::load_scene(&file, &set).unwrap()).unwrap();
+    let (e, b) = (&built.world.elements, &built.world.beams);
+    let n = e.len();
+    let mirror = |x: DVec3| DVec3::new(-x.x, x.y, x.z);
+    let index: std::collections::HashMap<[u64; 3], usize> = (0..n)
+        .map(|k| (e.position[k].to_array().map(f64::to_bits), k))
+        .collect();
+    let image: Vec<usize> = (0..n)
+        .map(|k| index[&mirror(e.position[k]).to_array().map(f64::to_bits)])
+        .collect();
+    assert!((0..n).all(|k| image[k] != k && e.radius[image[k]] == e.radius[k]));
+    let key = |i: usize, j: usize| (i.min(j), i.max(j));
+    let beams: std::collections::HashSet<(usize, usize)> =
+        (0..b.len()).map(|k| key(b.i[k] as usize, b.j[k] as usize)).collect();
+    assert!(
+        beams.iter().all(|&(i, j)| beams.contains(&key(image[i], image[j]))),
+        "a beam without its image"
+    );
+    let crack = built.world.crack.as_ref().unwrap();
+    let crossing = (0..b.len())
+        .filter(|&k| (e.position[b.i[k] as usize].x < 0.0) != (e.position[b.j[k] as usize].x < 0.0))
+        .count();
+    assert!(crack.beams.len() > 20, "{} path beams", crack.beams.len());
+    assert!(crack.beams.len() <= crossing);
+    let path: std::collections::HashSet<(usize, usize)> = crack
+        .beams
+        .iter()
+        .map(|&k| key(b.i[k as usize] as usize, b.j[k as usize] as usize))
+        .collect();
+    for &(i, j) in &path {
+        assert!(
+            e.position[i].x * e.position[j].x < 0.0,
+            "path beam {i}–{j} does not cross the plane"
+        );
+        assert!(
+            path.contains(&key(image[i], image[j])),
+            "path beam {i}–{j} without its image"
+        );
+    }
 }

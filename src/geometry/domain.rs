@@ -101,6 +101,26 @@ impl Domain {
         }
     }
 
+    /// Whether the mirror's plane is a plane of symmetry of the domain (to 1e-9 of its size):
+    /// through a hollow sphere's centre; across a box's axis at its middle; across a
+    /// cylinder's axis at mid-length, or containing the axis.
+    pub fn symmetric_about(&self, m: &super::Mirror) -> bool {
+        let (lo, hi) = self.bounds();
+        let tol = 1e-9 * (hi - lo).max_element();
+        let n = m.normal;
+        let axis_aligned = |k: usize| (n[k].abs() - 1.0).abs() <= 1e-12;
+        let mid = 0.5 * (lo + hi);
+        match self {
+            Domain::HollowSphere { .. } => m.side(DVec3::ZERO).abs() <= tol,
+            Domain::Box { .. } => (0..3).any(|k| axis_aligned(k) && (m.point[k] - mid[k]).abs() <= tol),
+            Domain::Cylinder { length, .. } => {
+                let across = axis_aligned(2) && (m.point.z - 0.5 * length).abs() <= tol;
+                let along = n.z.abs() <= 1e-12 && m.side(DVec3::ZERO).abs() <= tol;
+                across || along
+            }
+        }
+    }
+
     /// Whether the segment from `a` to `b` stays in the domain (it may not cross the cavity
     /// of a hollow sphere); both ends are assumed inside.
     pub fn segment_inside(&self, a: DVec3, b: DVec3) -> bool {
@@ -132,6 +152,35 @@ mod tests {
         // Rt = 0.043: 0.63855 / 1.0215 = 0.62511 mm.
         assert!((shell_thickness(14.85e-3, 0.08) - 1.142_307_7e-3).abs() < 1e-9);
         assert!((shell_thickness(14.85e-3, 0.043) - 0.625_110e-3).abs() < 1e-9);
+    }
+
+    #[test]
+    fn planes_of_symmetry() {
+        use super::super::Mirror;
+        let m = |point: DVec3, normal: DVec3| Mirror { point, normal };
+        let sphere = Domain::HollowSphere { inner: 1.0, outer: 2.0 };
+        assert!(sphere.symmetric_about(&m(DVec3::ZERO, DVec3::new(0.6, 0.8, 0.0))));
+        assert!(!sphere.symmetric_about(&m(DVec3::X * 0.1, DVec3::X)));
+        let b = Domain::Box {
+            lo: DVec3::ZERO,
+            hi: DVec3::new(2.0, 4.0, 1.0),
+        };
+        assert!(b.symmetric_about(&m(DVec3::new(0.0, 2.0, 0.0), -DVec3::Y)));
+        assert!(
+            !b.symmetric_about(&m(DVec3::new(0.0, 1.0, 0.0), DVec3::Y)),
+            "off the middle"
+        );
+        assert!(
+            !b.symmetric_about(&m(DVec3::new(1.0, 2.0, 0.5), DVec3::new(0.6, 0.8, 0.0))),
+            "oblique"
+        );
+        let c = Domain::Cylinder {
+            radius: 1.0,
+            length: 3.0,
+        };
+        assert!(c.symmetric_about(&m(DVec3::new(0.0, 0.0, 1.5), DVec3::Z)));
+        assert!(c.symmetric_about(&m(DVec3::ZERO, DVec3::new(0.6, 0.8, 0.0))));
+        assert!(!c.symmetric_about(&m(DVec3::ZERO, DVec3::Z)));
     }
 
     #[test]

@@ -4,12 +4,14 @@
 pub mod delaunay;
 pub mod domain;
 pub mod lattice;
+pub mod mirror;
 pub mod neighbours;
 pub mod packing;
 pub mod stats;
 
 pub use domain::{Domain, shell_thickness};
 pub use lattice::{Arrangement, LatticeKind, jittered_cubic, regular_lattice};
+pub use mirror::{Mirror, symmetric_pairs};
 pub use neighbours::{NeighbourError, neighbour_pairs};
 pub use packing::{Packing, PackingParams, pack};
-pub use stats::{BeamRule, LatticeStats, beam_pairs, lattice_stats};
+pub use stats::{BeamRule, LatticeStats, beam_pairs, largest_piece, lattice_stats};

@@ -13,6 +13,7 @@
 //! shape the packing directly (no cutting of a larger packing, which leaves open surfaces).
 
 use super::domain::Domain;
+use super::mirror::{Mirror, reflected};
 use glam::DVec3;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -38,6 +39,8 @@ pub struct PackingParams {
     pub tolerance: f64,
     /// iteration limit
     pub max_iterations: usize,
+    /// pack one side of this plane and reflect it (the domain must be symmetric about it)
+    pub mirror: Option<Mirror>,
 }
 
 impl PackingParams {
@@ -51,6 +54,7 @@ impl PackingParams {
             wall_margin: 0.5,
             tolerance: 0.01,
             max_iterations: 3000,
+            mirror: None,
         }
     }
 }
@@ -66,6 +70,8 @@ pub struct Packing {
     pub iterations: usize,
     /// largest remaining overlap over R̄ [-]
     pub max_overlap: f64,
+    /// with a mirror: the element that is each element's image (empty without one)
+    pub image: Vec<usize>,
 }
 
 /// Expected sphere volume for radii uniform in R̄(1 ± d): `4/3 π R̄³ (1 + d²)` [m³].
@@ -133,9 +139,13 @@ impl Grid {
 
 /// Packs `domain`; `progress` receives the fraction of the work done (0–1).
 pub fn pack(domain: &Domain, p: &PackingParams, progress: &dyn Fn(f64)) -> Packing {
-    let n = (p.target_fraction * domain.volume() / mean_sphere_volume(p.mean_radius, p.dispersion))
+    let share = if p.mirror.is_some() { 0.5 } else { 1.0 };
+    let n = (p.target_fraction * share * domain.volume() / mean_sphere_volume(p.mean_radius, p.dispersion))
         .round()
         .max(1.0) as usize;
+    // On the mirror's side, at least a radius from it (else the element overlaps its image).
+    let off = |x: DVec3, margin: f64| p.mirror.map_or(x, |m| m.keep_off(x, margin));
+    let clear = |x: DVec3, r: f64| p.mirror.is_none_or(|m| m.side(x) >= r);
     let mut rng = ChaCha8Rng::seed_from_u64(p.seed);
     let radii: Vec<f64> = (0..n)
         .map(|_| p.mean_radius * (1.0 + p.dispersion * rng.random_range(-1.0..1.0)))
@@ -149,7 +159,7 @@ pub fn pack(domain: &Domain, p: &PackingParams, progress: &dyn Fn(f64)) -> Packi
             rng.random_range(lo.z..hi.z),
         );
         let r = radii[x.len()];
-        if domain.depth(c) >= p.wall_margin * r {
+        if domain.depth(c) >= p.wall_margin * r && clear(c, r) {
             x.push(c);
         }
     }
@@ -210,7 +220,7 @@ pub fn pack(domain: &Domain, p: &PackingParams, progress: &dyn Fn(f64)) -> Packi
             .zip(&moves)
             .zip(&radii)
             .for_each(|((((xi, mv), vel), m), r)| {
-                let new = domain.push_inside(*xi + *m + beta * *vel, p.wall_margin * r * s);
+                let new = off(domain.push_inside(*xi + *m + beta * *vel, p.wall_margin * r * s), r * s);
                 *vel = new - *xi;
                 *mv += vel.length();
                 *xi = new;
@@ -220,18 +230,30 @@ pub fn pack(domain: &Domain, p: &PackingParams, progress: &dyn Fn(f64)) -> Packi
         }
     }
     progress(1.0);
+    let (x, radii) = match &p.mirror {
+        Some(m) => reflected(&x, &radii, m),
+        None => (x, radii),
+    };
     // Number the spheres along a Morton curve: neighbours in space become neighbours in
     // memory, which the solver's gathers reward (25 % more beam-steps per second on the Rt = 0.08 sphere).
     let size = (hi - lo).max_element();
-    let mut order: Vec<usize> = (0..n).collect();
+    let mut order: Vec<usize> = (0..x.len()).collect();
     order.sort_by_key(|&k| super::delaunay::morton(x[k], lo, size));
-    let centres = order.iter().map(|&k| x[k]).collect();
-    let radii = order.iter().map(|&k| radii[k]).collect();
+    let mut image = Vec::new();
+    if p.mirror.is_some() {
+        // Element k < n has image k + n before the numbering.
+        let mut at = vec![0usize; x.len()];
+        for (new, &old) in order.iter().enumerate() {
+            at[old] = new;
+        }
+        image = order.iter().map(|&old| at[(old + n) % (2 * n)]).collect();
+    }
     Packing {
-        centres,
-        radii,
+        centres: order.iter().map(|&k| x[k]).collect(),
+        radii: order.iter().map(|&k| radii[k]).collect(),
         iterations: it,
         max_overlap: max_overlap / p.mean_radius,
+        image,
     }
 }
 
@@ -308,5 +330,41 @@ mod tests {
         );
         let again = pack(&d, &params, &|_| {});
         assert_eq!(p.centres, again.centres, "same seed, same packing");
+    }
+
+    #[test]
+    fn a_mirrored_packing_is_symmetric_and_as_dense() {
+        let d = Domain::Box {
+            lo: DVec3::ZERO,
+            hi: DVec3::splat(6e-3),
+        };
+        let m = Mirror {
+            point: DVec3::splat(3e-3),
+            normal: DVec3::X,
+        };
+        let plain = pack(&d, &PackingParams::new(0.25e-3), &|_| {});
+        let params = PackingParams {
+            mirror: Some(m),
+            ..PackingParams::new(0.25e-3)
+        };
+        let p = pack(&d, &params, &|_| {});
+        let n = p.centres.len();
+        assert!(
+            n.abs_diff(plain.centres.len()) <= 1,
+            "{n} against {}",
+            plain.centres.len()
+        );
+        assert!(p.max_overlap < 0.01, "overlap {}", p.max_overlap);
+        for k in 0..n {
+            let i = p.image[k];
+            assert_ne!(i, k);
+            assert_eq!(p.image[i], k, "the image's image");
+            assert_eq!(p.centres[i], m.reflect(p.centres[k]), "element {k}");
+            assert_eq!(p.radii[i], p.radii[k]);
+            // Off the plane by at least its radius: it does not overlap its image.
+            assert!(m.side(p.centres[k]).abs() >= p.radii[k] * (1.0 - 1e-12), "element {k}");
+        }
+        let below = (0..n).filter(|&k| m.side(p.centres[k]) < 0.0).count();
+        assert_eq!(2 * below, n, "half on each side");
     }
 }

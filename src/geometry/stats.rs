@@ -50,6 +50,54 @@ pub fn beam_pairs(
     })
 }
 
+/// The largest set of elements that the beams `pairs` join, renumbered: its centres, radii
+/// and pairs.
+pub fn largest_piece(
+    centres: &[DVec3],
+    radii: &[f64],
+    pairs: &[(usize, usize)],
+) -> (Vec<DVec3>, Vec<f64>, Vec<(usize, usize)>) {
+    let n = centres.len();
+    let mut parent: Vec<usize> = (0..n).collect();
+    fn root(parent: &mut [usize], mut k: usize) -> usize {
+        while parent[k] != k {
+            parent[k] = parent[parent[k]];
+            k = parent[k];
+        }
+        k
+    }
+    for &(i, j) in pairs {
+        let (a, b) = (root(&mut parent, i), root(&mut parent, j));
+        if a != b {
+            parent[a.max(b)] = a.min(b);
+        }
+    }
+    let roots: Vec<usize> = (0..n).map(|k| root(&mut parent, k)).collect();
+    let mut size = vec![0usize; n];
+    roots.iter().for_each(|&r| size[r] += 1);
+    let Some(big) = (0..n).max_by_key(|&r| (size[r], std::cmp::Reverse(r))) else {
+        return (Vec::new(), Vec::new(), Vec::new());
+    };
+    let mut index = vec![usize::MAX; n];
+    let mut kept = 0;
+    for k in 0..n {
+        if roots[k] == big {
+            index[k] = kept;
+            kept += 1;
+        }
+    }
+    let keep = |k: usize| roots[k] == big;
+    (
+        (0..n).filter(|&k| keep(k)).map(|k| centres[k]).collect(),
+        (0..n).filter(|&k| keep(k)).map(|k| radii[k]).collect(),
+        pairs
+            .iter()
+            .filter(|&&(i, _)| keep(i))
+            .map(|&(i, j)| (index[i], index[j]))
+            .collect(),
+    )
+}
+
 /// Statistics of a lattice.
 #[derive(Clone, Debug, Serialize, PartialEq)]
 pub struct LatticeStats {
@@ -171,6 +219,20 @@ pub fn elements_crossed(domain: &Domain, centres: &[DVec3], radii: &[f64], lines
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_largest_piece_is_kept_and_renumbered() {
+        // 0–1–2 joined, 3–4 joined, 5 alone: the piece 0, 1, 2 stays.
+        let c: Vec<DVec3> = (0..6).map(|k| DVec3::splat(k as f64)).collect();
+        let r = vec![1.0; 6];
+        let (c2, r2, p2) = largest_piece(&c, &r, &[(3, 4), (1, 2), (0, 1)]);
+        assert_eq!(c2, c[..3].to_vec());
+        assert_eq!(r2.len(), 3);
+        assert_eq!(p2, vec![(1, 2), (0, 1)]);
+        // Two pieces of two: the one holding the lower index.
+        let (c3, _, p3) = largest_piece(&c[..4], &r[..4], &[(2, 3), (0, 1)]);
+        assert_eq!((c3.len(), p3), (2, vec![(0, 1)]));
+    }
 
     #[test]
     fn stats_of_a_simple_cubic_block() {

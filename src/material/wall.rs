@@ -30,6 +30,7 @@ use super::calibration::{
     sample_world, slope, tabulate_with, write_cache,
 };
 use crate::dem::{Motion, StaticSettings, StaticSolve, World};
+use crate::geometry::largest_piece;
 use glam::DVec3;
 
 /// One wall test (tension and bending) of a square plate `cells` mean diameters wide and
@@ -238,58 +239,36 @@ pub fn wall_bending_on(mut w: World, plate: &Plate) -> (f64, StaticSolve) {
     ((moment / (kappa * side)).abs(), solve)
 }
 
-/// The largest set of elements that the beams `pairs` join, renumbered: its centres, radii
-/// and pairs.
-pub fn largest_piece(
-    centres: &[DVec3],
-    radii: &[f64],
-    pairs: &[(usize, usize)],
-) -> (Vec<DVec3>, Vec<f64>, Vec<(usize, usize)>) {
-    let n = centres.len();
-    let mut parent: Vec<usize> = (0..n).collect();
-    fn root(parent: &mut [usize], mut k: usize) -> usize {
-        while parent[k] != k {
-            parent[k] = parent[parent[k]];
-            k = parent[k];
-        }
-        k
-    }
-    for &(i, j) in pairs {
-        let (a, b) = (root(&mut parent, i), root(&mut parent, j));
-        if a != b {
-            parent[a.max(b)] = a.min(b);
-        }
-    }
-    let roots: Vec<usize> = (0..n).map(|k| root(&mut parent, k)).collect();
-    let mut size = vec![0usize; n];
-    roots.iter().for_each(|&r| size[r] += 1);
-    let Some(big) = (0..n).max_by_key(|&r| (size[r], std::cmp::Reverse(r))) else {
-        return (Vec::new(), Vec::new(), Vec::new());
-    };
-    let mut index = vec![usize::MAX; n];
-    let mut kept = 0;
-    for k in 0..n {
-        if roots[k] == big {
-            index[k] = kept;
-            kept += 1;
-        }
-    }
-    let keep = |k: usize| roots[k] == big;
-    (
-        (0..n).filter(|&k| keep(k)).map(|k| centres[k]).collect(),
-        (0..n).filter(|&k| keep(k)).map(|k| radii[k]).collect(),
-        pairs
-            .iter()
-            .filter(|&&(i, _)| keep(i))
-            .map(|&(i, j)| (index[i], index[j]))
-            .collect(),
-    )
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::dem::BeamMaterial;
+
+    /// A simple cubic lattice of touching spheres of radius R, beams along the axes only:
+    /// 8 × 8 cells in the plane, `layers` through the thickness.
+    fn cubic_plate(layers: usize) -> (World, Plate, BeamMaterial) {
+        let r = 1e-3;
+        let a = crate::geometry::regular_lattice(
+            crate::geometry::LatticeKind::SimpleCubic,
+            DVec3::splat(0.5 * r),
+            DVec3::new(16.0 * r, 16.0 * r, 2.0 * layers as f64 * r),
+            2.0 * r,
+        );
+        assert_eq!(a.centres.len(), 8 * 8 * layers);
+        let pairs = crate::geometry::neighbour_pairs(&a.centres, &a.radii, 0.05).unwrap();
+        let mat = BeamMaterial {
+            young: 1e9,
+            poisson: 0.3,
+            radius_ratio: 0.5,
+        };
+        let plate = Plate {
+            side: 16.0 * r,
+            thickness: 2.0 * layers as f64 * r,
+            grip: r,
+        };
+        let w = sample_world(&a.centres, &a.radii, &pairs, &mat, StaticSettings::default());
+        (w, plate, mat)
+    }
 
     #[test]
     fn the_wall_calibration_scales_the_beams_for_the_wall() {
@@ -330,46 +309,6 @@ mod tests {
         assert_eq!((c.radius_ratio, c.young, c.poisson), (0.4, 4.5e9, 0.23));
         assert_eq!(c.bending_ratio, Some(1.07));
         assert!(c.poisson_reached);
-    }
-
-    #[test]
-    fn the_largest_piece_is_kept_and_renumbered() {
-        // 0–1–2 joined, 3–4 joined, 5 alone: the piece 0, 1, 2 stays.
-        let c: Vec<DVec3> = (0..6).map(|k| DVec3::splat(k as f64)).collect();
-        let r = vec![1.0; 6];
-        let (c2, r2, p2) = largest_piece(&c, &r, &[(3, 4), (1, 2), (0, 1)]);
-        assert_eq!(c2, c[..3].to_vec());
-        assert_eq!(r2.len(), 3);
-        assert_eq!(p2, vec![(1, 2), (0, 1)]);
-        // Two pieces of two: the one holding the lower index.
-        let (c3, _, p3) = largest_piece(&c[..4], &r[..4], &[(2, 3), (0, 1)]);
-        assert_eq!((c3.len(), p3), (2, vec![(0, 1)]));
-    }
-
-    /// A simple cubic lattice of touching spheres of radius R, beams along the axes only:
-    /// 8 × 8 cells in the plane, `layers` through the thickness.
-    fn cubic_plate(layers: usize) -> (World, Plate, BeamMaterial) {
-        let r = 1e-3;
-        let a = crate::geometry::regular_lattice(
-            crate::geometry::LatticeKind::SimpleCubic,
-            DVec3::splat(0.5 * r),
-            DVec3::new(16.0 * r, 16.0 * r, 2.0 * layers as f64 * r),
-            2.0 * r,
-        );
-        assert_eq!(a.centres.len(), 8 * 8 * layers);
-        let pairs = crate::geometry::neighbour_pairs(&a.centres, &a.radii, 0.05).unwrap();
-        let mat = BeamMaterial {
-            young: 1e9,
-            poisson: 0.3,
-            radius_ratio: 0.5,
-        };
-        let plate = Plate {
-            side: 16.0 * r,
-            thickness: 2.0 * layers as f64 * r,
-            grip: r,
-        };
-        let w = sample_world(&a.centres, &a.radii, &pairs, &mat, StaticSettings::default());
-        (w, plate, mat)
     }
 
     #[test]

@@ -142,6 +142,10 @@ pub enum Geometry {
         /// beam rule
         #[serde(default)]
         lattice: LatticeRule,
+        /// pack one side of this plane and reflect it: a lattice symmetric about the plane
+        /// (the domain must be symmetric about it)
+        #[serde(default)]
+        mirror: Option<MirrorSpec>,
     },
     /// elements listed in a text file, one `x y z radius` line each [m], `#` comments
     ElementFile {
@@ -158,6 +162,28 @@ pub enum Geometry {
 
 fn default_gap() -> f64 {
     0.05
+}
+
+/// A mirror plane of a packing: `mirror: Some((normal: (1.0, 0.0, 0.0)))`, through the origin
+/// unless `point` says; the packed side is the one the normal points to.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MirrorSpec {
+    /// plane normal (any length but zero)
+    pub normal: [f64; 3],
+    /// a point of the plane [m]
+    #[serde(default)]
+    pub point: [f64; 3],
+}
+
+impl MirrorSpec {
+    /// The plane, its normal made unit (validated non-zero).
+    pub fn mirror(&self) -> crate::geometry::Mirror {
+        crate::geometry::Mirror {
+            point: glam::DVec3::from_array(self.point),
+            normal: glam::DVec3::from_array(self.normal).normalize(),
+        }
+    }
 }
 
 /// A domain to fill with a random packing.

@@ -244,6 +244,7 @@ fn validate_geometry(s: &Scene) -> Check {
             dispersion,
             solid_fraction,
             lattice,
+            mirror,
             ..
         } => {
             use super::schema::{DomainSpec, ElementSize, LatticeRule, Shell};
@@ -288,6 +289,19 @@ fn validate_geometry(s: &Scene) -> Check {
                             }
                         }
                     }
+                }
+            }
+            if let Some(m) = mirror {
+                finite3("geometry.mirror.normal", &m.normal)?;
+                finite3("geometry.mirror.point", &m.point)?;
+                if glam::DVec3::from_array(m.normal).length() == 0.0 {
+                    return Err(("geometry.mirror.normal".into(), "must not be zero".into()));
+                }
+                if !domain.domain().symmetric_about(&m.mirror()) {
+                    return Err((
+                        "geometry.mirror".into(),
+                        "the plane is no plane of symmetry of the domain (a hollow sphere's: through its centre; a box's: across an axis at its middle; a cylinder's: across its axis at mid-length, or containing it)".into(),
+                    ));
                 }
             }
             match element {

@@ -5,7 +5,8 @@
 use super::material::{MaterialReport, beam_material};
 use crate::dem::{BeamSet, ElementSet, Motion};
 use crate::geometry::{
-    Arrangement, BeamRule, Domain, PackingParams, beam_pairs, neighbour_pairs, pack, regular_lattice,
+    Arrangement, BeamRule, Domain, PackingParams, beam_pairs, largest_piece, neighbour_pairs, pack, regular_lattice,
+    symmetric_pairs,
 };
 use crate::math::sphere_volume;
 use crate::scene::parse::{LoadedScene, SceneError};
@@ -173,6 +174,7 @@ pub fn build_geometry(loaded: &LoadedScene, progress: &dyn Fn(f64)) -> Result<Ge
             seed,
             solid_fraction,
             lattice,
+            mirror,
         } => {
             let domain = domain.domain();
             let mean_radius = match element {
@@ -183,6 +185,7 @@ pub fn build_geometry(loaded: &LoadedScene, progress: &dyn Fn(f64)) -> Result<Ge
                 dispersion: *dispersion,
                 seed: *seed,
                 target_fraction: *solid_fraction,
+                mirror: mirror.as_ref().map(|m| m.mirror()),
                 ..PackingParams::new(mean_radius)
             };
             let t = std::time::Instant::now();
@@ -194,10 +197,18 @@ pub fn build_geometry(loaded: &LoadedScene, progress: &dyn Fn(f64)) -> Result<Ge
                 LatticeRule::Neighbour { gap } => BeamRule::Neighbour { gap: *gap },
             };
             let pairs = beam_pairs(&p.centres, &p.radii, rule, Some(&domain)).map_err(|e| data_err(e.to_string()))?;
+            let (centres, radii, pairs) = if mirror.is_some() {
+                // The beams made symmetric, and the pieces no beam joins to the body left out:
+                // the plane is a wall to the packing, and in the corner it makes with a shell's
+                // surface an element and its image may be joined only to each other.
+                largest_piece(&p.centres, &p.radii, &symmetric_pairs(&pairs, &p.image))
+            } else {
+                (p.centres, p.radii, pairs)
+            };
             let lattice_s = t.elapsed().as_secs_f64();
             let arrangement = Arrangement {
-                centres: p.centres,
-                radii: p.radii,
+                centres,
+                radii,
                 domain_volume: domain.volume(),
             };
             Ok(GeometryBuilt {
