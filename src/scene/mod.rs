@@ -4,6 +4,7 @@
 //! ([`build`]).
 
 pub mod build;
+pub mod domain_spec;
 pub mod parse;
 pub mod schema;
 pub mod size;
