@@ -198,6 +198,9 @@ pub struct Movie {
     pub frames: u32,
     /// the step of the next frame
     next: Option<u64>,
+    /// frames drawn since the element pipeline became ready (the first frames may come before
+    /// the specimen's buffers: a first movie frame without the specimen was seen under load)
+    settled: u8,
     /// what happened to the movie, for the panel
     pub status: String,
 }
@@ -211,6 +214,7 @@ impl Movie {
             recording: true,
             frames: 0,
             next: None,
+            settled: 0,
             status: String::new(),
         }
     }
@@ -253,6 +257,9 @@ pub fn encode(dir: &std::path::Path, frames: u32) -> String {
     }
 }
 
+/// Frames a movie waits after the element pipeline is ready before its first frame.
+const SETTLE_FRAMES: u8 = 2;
+
 /// Records the movie's frames: a screenshot each time the DEM passes another `every` steps;
 /// when the viewer exits, stops the movie.
 pub fn movie_frames(
@@ -273,6 +280,10 @@ pub fn movie_frames(
         return;
     }
     if !movie.recording || !drawn.0 {
+        return;
+    }
+    if movie.settled < SETTLE_FRAMES {
+        movie.settled += 1;
         return;
     }
     let step = sim.world.step;
