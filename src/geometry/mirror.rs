@@ -5,7 +5,10 @@
 //!
 //! An element may not come nearer the plane than its radius (it would overlap its own image);
 //! two elements of one side that do not overlap cannot overlap each other's images either
-//! (the image lies at least as far away), so the plane acts on the packing as a wall.
+//! (the image lies at least as far away), so the plane acts on the packing as a wall. That
+//! leaves a layer a radius deep on each side without centres, and fewer beams cross the plane
+//! than cross a plane through a random packing (a third of them on the Rt = 0.08 sphere at 2
+//! through: a weak plane, measured in the README).
 
 use glam::DVec3;
 
