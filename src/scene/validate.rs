@@ -30,6 +30,16 @@ fn check_poisson(field: &str, nu: f64) -> Check {
     }
 }
 
+/// A direction: finite and not zero; made unit.
+fn unit(field: &str, v: &[f64; 3]) -> Result<glam::DVec3, (String, String)> {
+    finite3(field, v)?;
+    let d = glam::DVec3::from_array(*v);
+    if d.length() == 0.0 {
+        return Err((field.into(), "must not be zero".into()));
+    }
+    Ok(d.normalize())
+}
+
 fn finite3(field: &str, v: &[f64; 3]) -> Check {
     if v.iter().all(|c| c.is_finite()) {
         Ok(())
@@ -292,11 +302,8 @@ fn validate_geometry(s: &Scene) -> Check {
                 }
             }
             if let Some(m) = mirror {
-                finite3("geometry.mirror.normal", &m.normal)?;
+                unit("geometry.mirror.normal", &m.normal)?;
                 finite3("geometry.mirror.point", &m.point)?;
-                if glam::DVec3::from_array(m.normal).length() == 0.0 {
-                    return Err(("geometry.mirror.normal".into(), "must not be zero".into()));
-                }
                 if !domain.domain().symmetric_about(&m.mirror()) {
                     return Err((
                         "geometry.mirror".into(),
@@ -649,14 +656,6 @@ fn validate_record(s: &Scene) -> Check {
 }
 
 fn validate_crack(s: &Scene, c: &CrackSpec) -> Check {
-    let unit = |field: &str, v: &[f64; 3]| -> Result<glam::DVec3, (String, String)> {
-        finite3(field, v)?;
-        let d = glam::DVec3::from_array(*v);
-        if d.length() == 0.0 {
-            return Err((field.into(), "must not be zero".into()));
-        }
-        Ok(d.normalize())
-    };
     let sphere = matches!(
         &s.geometry,
         Geometry::Packing {
