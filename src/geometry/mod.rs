@@ -3,6 +3,7 @@
 
 pub mod delaunay;
 pub mod domain;
+pub mod grading;
 pub mod lattice;
 pub mod mirror;
 pub mod neighbours;
@@ -10,6 +11,7 @@ pub mod packing;
 pub mod stats;
 
 pub use domain::{Domain, shell_thickness};
+pub use grading::Band;
 pub use lattice::{Arrangement, LatticeKind, jittered_cubic, regular_lattice};
 pub use mirror::{Mirror, symmetric_pairs};
 pub use neighbours::{NeighbourError, neighbour_pairs};

@@ -13,6 +13,7 @@
 //! shape the packing directly (no cutting of a larger packing, which leaves open surfaces).
 
 use super::domain::Domain;
+use super::grading::Band;
 use super::mirror::{Mirror, reflected};
 use glam::DVec3;
 use rand::{Rng, SeedableRng};
@@ -41,6 +42,8 @@ pub struct PackingParams {
     pub max_iterations: usize,
     /// pack one side of this plane and reflect it (the domain must be symmetric about it)
     pub mirror: Option<Mirror>,
+    /// a band of finer elements (`mean_radius` is then the coarse one outside it)
+    pub band: Option<Band>,
 }
 
 impl PackingParams {
@@ -55,7 +58,19 @@ impl PackingParams {
             tolerance: 0.01,
             max_iterations: 3000,
             mirror: None,
+            band: None,
         }
+    }
+
+    /// The mean radius aimed at at `x` [m]: the band's size field, or `mean_radius`.
+    pub fn mean_radius_at(&self, x: DVec3) -> f64 {
+        self.band
+            .map_or(self.mean_radius, |b| b.mean_radius(x, self.mean_radius))
+    }
+
+    /// The smallest mean radius of the size field [m]: the overlap tolerance's unit.
+    pub fn smallest_radius(&self) -> f64 {
+        self.band.map_or(self.mean_radius, |b| b.radius.min(self.mean_radius))
     }
 }
 
@@ -139,32 +154,18 @@ impl Grid {
 
 /// Packs `domain`; `progress` receives the fraction of the work done (0–1).
 pub fn pack(domain: &Domain, p: &PackingParams, progress: &dyn Fn(f64)) -> Packing {
-    let share = if p.mirror.is_some() { 0.5 } else { 1.0 };
-    let n = (p.target_fraction * share * domain.volume() / mean_sphere_volume(p.mean_radius, p.dispersion))
-        .round()
-        .max(1.0) as usize;
+    let mut rng = ChaCha8Rng::seed_from_u64(p.seed);
+    let (mut x, radii) = if p.band.is_some() {
+        graded_start(domain, p, &mut rng)
+    } else {
+        uniform_start(domain, p, &mut rng)
+    };
+    let n = x.len();
     // On the mirror's side, at least a radius from it (else the element overlaps its image).
     let off = |x: DVec3, margin: f64| p.mirror.map_or(x, |m| m.keep_off(x, margin));
-    let clear = |x: DVec3, r: f64| p.mirror.is_none_or(|m| m.side(x) >= r);
-    let mut rng = ChaCha8Rng::seed_from_u64(p.seed);
-    let radii: Vec<f64> = (0..n)
-        .map(|_| p.mean_radius * (1.0 + p.dispersion * rng.random_range(-1.0..1.0)))
-        .collect();
     let (lo, hi) = domain.bounds();
-    let mut x: Vec<DVec3> = Vec::with_capacity(n);
-    while x.len() < n {
-        let c = DVec3::new(
-            rng.random_range(lo.x..hi.x),
-            rng.random_range(lo.y..hi.y),
-            rng.random_range(lo.z..hi.z),
-        );
-        let r = radii[x.len()];
-        if domain.depth(c) >= p.wall_margin * r && clear(c, r) {
-            x.push(c);
-        }
-    }
     let rmax = radii.iter().cloned().fold(0.0, f64::max);
-    let tol = p.tolerance * p.mean_radius;
+    let tol = p.tolerance * p.smallest_radius();
     let grow_iters = 100usize;
     // Verlet neighbour lists: candidates within 2 R_max + skin, rebuilt once some sphere has
     // moved by half the skin.
@@ -252,9 +253,95 @@ pub fn pack(domain: &Domain, p: &PackingParams, progress: &dyn Fn(f64)) -> Packi
         centres: order.iter().map(|&k| x[k]).collect(),
         radii: order.iter().map(|&k| radii[k]).collect(),
         iterations: it,
-        max_overlap: max_overlap / p.mean_radius,
+        max_overlap: max_overlap / p.smallest_radius(),
         image,
     }
+}
+
+/// True when a sphere at `c` of radius `r` [m] is clear of the mirror's plane (no mirror: always).
+fn clear_of_mirror(p: &PackingParams, c: DVec3, r: f64) -> bool {
+    p.mirror.is_none_or(|m| m.side(c) >= r)
+}
+
+/// A uniformly random point of the box `[lo, hi]` [m].
+fn random_point(rng: &mut ChaCha8Rng, lo: DVec3, hi: DVec3) -> DVec3 {
+    DVec3::new(
+        rng.random_range(lo.x..hi.x),
+        rng.random_range(lo.y..hi.y),
+        rng.random_range(lo.z..hi.z),
+    )
+}
+
+/// The starting spheres of a uniform packing: as many as the solid fraction asks for, radii
+/// uniform in R̄(1 ± d), centres uniform in the domain at least `wall_margin · r` deep.
+fn uniform_start(domain: &Domain, p: &PackingParams, rng: &mut ChaCha8Rng) -> (Vec<DVec3>, Vec<f64>) {
+    let n = expected_count(domain, p).round().max(1.0) as usize;
+    let radii: Vec<f64> = (0..n)
+        .map(|_| p.mean_radius * (1.0 + p.dispersion * rng.random_range(-1.0..1.0)))
+        .collect();
+    let (lo, hi) = domain.bounds();
+    let mut x: Vec<DVec3> = Vec::with_capacity(n);
+    while x.len() < n {
+        let c = random_point(rng, lo, hi);
+        let r = radii[x.len()];
+        if domain.depth(c) >= p.wall_margin * r && clear_of_mirror(p, c, r) {
+            x.push(c);
+        }
+    }
+    (x, radii)
+}
+
+/// Points sampled to integrate the number density of a graded packing.
+const DENSITY_SAMPLES: usize = 200_000;
+
+/// True when `x` lies in the part of the domain that is packed (a mirror's side of it).
+fn packed(domain: &Domain, p: &PackingParams, x: DVec3) -> bool {
+    domain.depth(x) >= 0.0 && p.mirror.is_none_or(|m| m.side(x) >= 0.0)
+}
+
+/// The number of spheres a packing makes: `φ ∫ dV / V̄(R̄(x))` over the packed part of the
+/// domain (by [`DENSITY_SAMPLES`] points, seeded by the packing's seed, for a graded one).
+pub fn expected_count(domain: &Domain, p: &PackingParams) -> f64 {
+    let share = if p.mirror.is_some() { 0.5 } else { 1.0 };
+    let Some(_) = p.band else {
+        return p.target_fraction * share * domain.volume() / mean_sphere_volume(p.mean_radius, p.dispersion);
+    };
+    let (lo, hi) = domain.bounds();
+    let mut sampler = ChaCha8Rng::seed_from_u64(p.seed ^ 0x9e37_79b9_7f4a_7c15);
+    let (mut inside, mut per_volume) = (0usize, 0.0f64);
+    for _ in 0..DENSITY_SAMPLES {
+        let c = random_point(&mut sampler, lo, hi);
+        if packed(domain, p, c) {
+            inside += 1;
+            per_volume += 1.0 / mean_sphere_volume(p.mean_radius_at(c), p.dispersion);
+        }
+    }
+    p.target_fraction * share * domain.volume() * per_volume / inside.max(1) as f64
+}
+
+/// The starting spheres of a graded packing: as many as `φ ∫ dV / V̄(R̄(x))` over the packed
+/// part of the domain (by sampling), centres placed with a density ∝ 1/R̄(x)³ (uniform points
+/// kept with probability (R̄_min/R̄(x))³), each radius uniform in R̄(x)(1 ± d) where it lands.
+fn graded_start(domain: &Domain, p: &PackingParams, rng: &mut ChaCha8Rng) -> (Vec<DVec3>, Vec<f64>) {
+    let (lo, hi) = domain.bounds();
+    let n = expected_count(domain, p).round().max(1.0) as usize;
+    let smallest = p.smallest_radius();
+    let (mut x, mut radii) = (Vec::with_capacity(n), Vec::with_capacity(n));
+    while x.len() < n {
+        let c = random_point(rng, lo, hi);
+        let mean = p.mean_radius_at(c);
+        let keep = (smallest / mean).powi(3);
+        let r = mean * (1.0 + p.dispersion * rng.random_range(-1.0..1.0));
+        // Kept where the domain is, then pushed in from its surface and the mirror's plane (as
+        // the relaxation does): refused there, coarse elements would lose more of their places
+        // to the margins than fine ones, and the coarse part would be packed thinner.
+        if rng.random_range(0.0..1.0) < keep && packed(domain, p, c) {
+            let c = domain.push_inside(c, p.wall_margin * r);
+            x.push(p.mirror.map_or(c, |m| m.keep_off(c, r)));
+            radii.push(r);
+        }
+    }
+    (x, radii)
 }
 
 /// For each sphere, the others within a cutoff (compressed rows).
@@ -366,5 +453,56 @@ mod tests {
         }
         let below = (0..n).filter(|&k| m.side(p.centres[k]) < 0.0).count();
         assert_eq!(2 * below, n, "half on each side");
+    }
+
+    #[test]
+    fn a_graded_packing_follows_its_size_field() {
+        let d = Domain::Box {
+            lo: DVec3::ZERO,
+            hi: DVec3::new(12e-3, 4e-3, 4e-3),
+        };
+        let band = Band {
+            point: DVec3::new(6e-3, 0.0, 0.0),
+            normal: DVec3::X,
+            half_width: 2e-3,
+            transition: 1e-3,
+            radius: 0.15e-3,
+        };
+        let params = PackingParams {
+            band: Some(band),
+            ..PackingParams::new(0.3e-3)
+        };
+        let p = pack(&d, &params, &|_| {});
+        assert!(p.max_overlap < 0.01, "overlap {}", p.max_overlap);
+        // Away from the transition (and half a coarse radius from it, where elements drift),
+        // each part has the field's mean radius and the solid fraction of a uniform packing of
+        // its size measured on the same part (the box's walls take a larger share of a
+        // coarse one).
+        let part = |q: &Packing, lo: f64, hi: f64| {
+            let k: Vec<usize> = (0..q.centres.len())
+                .filter(|&k| (lo..hi).contains(&band.distance(q.centres[k])))
+                .collect();
+            let mean = k.iter().map(|&k| q.radii[k]).sum::<f64>() / k.len() as f64;
+            let solid: f64 = k.iter().map(|&k| crate::math::sphere_volume(q.radii[k])).sum();
+            (mean, solid / (2.0 * (hi - lo) * 16e-6))
+        };
+        let (fine, phi_fine) = part(&p, 0.0, 1.5e-3);
+        let (coarse, phi_coarse) = part(&p, 3.5e-3, 6e-3);
+        assert!((fine / 0.15e-3 - 1.0).abs() < 0.03, "band's mean radius {fine}");
+        assert!((coarse / 0.3e-3 - 1.0).abs() < 0.03, "coarse mean radius {coarse}");
+        let (_, phi_fine_uniform) = part(&pack(&d, &PackingParams::new(0.15e-3), &|_| {}), 0.0, 1.5e-3);
+        let (_, phi_coarse_uniform) = part(&pack(&d, &PackingParams::new(0.3e-3), &|_| {}), 3.5e-3, 6e-3);
+        // Within 0.03: the number of elements is set for the target fraction everywhere, and a
+        // uniform packing's middle is denser than its target by what its walls lack (0.611
+        // against the band's 0.590–0.592 for seeds 1–3; the coarse parts within 0.003).
+        assert!(
+            (phi_fine - phi_fine_uniform).abs() < 0.03,
+            "band: {phi_fine} against {phi_fine_uniform}"
+        );
+        assert!(
+            (phi_coarse - phi_coarse_uniform).abs() < 0.01,
+            "coarse: {phi_coarse} against {phi_coarse_uniform}"
+        );
+        assert_eq!(pack(&d, &params, &|_| {}).centres, p.centres, "same seed, same packing");
     }
 }

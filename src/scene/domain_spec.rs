@@ -1,5 +1,6 @@
-//! The packed domains of the scene schema: the domain a packing fills, a shell's wall, and
-//! the mirror plane of a mirrored packing (re-exported by `schema`). SI units.
+//! The packed domains of the scene schema: the domain a packing fills, a shell's wall, the
+//! element size, the mirror plane of a mirrored packing and the band of a graded one
+//! (re-exported by `schema`). SI units.
 
 use crate::geometry::{Domain, shell_thickness};
 use serde::{Deserialize, Serialize};
@@ -22,6 +23,69 @@ impl MirrorSpec {
         crate::geometry::Mirror {
             point: glam::DVec3::from_array(self.point),
             normal: glam::DVec3::from_array(self.normal).normalize(),
+        }
+    }
+}
+
+/// Element size of a packing.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub enum ElementSize {
+    /// mean radius R̄ [m]
+    MeanRadius(f64),
+    /// elements through the thickness (shells, plates; the smallest dimension otherwise):
+    /// R̄ = thickness / (2 n) [-]
+    ThroughThickness(f64),
+}
+
+impl ElementSize {
+    /// The mean radius in a domain whose thinnest dimension is `thickness` [m].
+    pub fn mean_radius(&self, thickness: f64) -> f64 {
+        match self {
+            ElementSize::MeanRadius(r) => *r,
+            ElementSize::ThroughThickness(n) => thickness / (2.0 * n),
+        }
+    }
+}
+
+/// A graded packing's fine part (`geometry::grading`).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub enum GradingSpec {
+    /// finer elements within `half_width` of a plane: `grading: Some(Band(normal: (1.0, 0.0,
+    /// 0.0), half_width: 3e-3, transition: 1e-3, element: ThroughThickness(4.0)))`
+    Band {
+        /// the plane's normal (any length but zero)
+        normal: [f64; 3],
+        /// a point of the plane [m]
+        #[serde(default)]
+        point: [f64; 3],
+        /// the fine size holds within this distance of the plane [m]
+        half_width: f64,
+        /// over this distance beyond it the size goes linearly to the coarse one [m]
+        #[serde(default)]
+        transition: f64,
+        /// the band's element size
+        element: ElementSize,
+    },
+}
+
+impl GradingSpec {
+    /// The band in a domain whose thinnest dimension is `thickness` [m] (normal validated
+    /// non-zero).
+    pub fn band(&self, thickness: f64) -> crate::geometry::Band {
+        let GradingSpec::Band {
+            normal,
+            point,
+            half_width,
+            transition,
+            element,
+        } = self;
+        crate::geometry::Band {
+            point: glam::DVec3::from_array(*point),
+            normal: glam::DVec3::from_array(*normal).normalize(),
+            half_width: *half_width,
+            transition: *transition,
+            radius: element.mean_radius(thickness),
         }
     }
 }

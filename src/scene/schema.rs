@@ -1,6 +1,6 @@
 //! The RON scene schema, version 1. Every field is in SI units. See `scenes/` for examples.
 
-pub use super::domain_spec::{DomainSpec, MirrorSpec, Shell};
+pub use super::domain_spec::{DomainSpec, ElementSize, GradingSpec, MirrorSpec, Shell};
 pub use crate::dem::CrackSpeed;
 use crate::geometry::LatticeKind;
 pub use crate::material::calibration::CalibrationSpecimen;
@@ -147,6 +147,9 @@ pub enum Geometry {
         /// (the domain must be symmetric about it)
         #[serde(default)]
         mirror: Option<MirrorSpec>,
+        /// a band of finer elements (`element` is then the size outside it)
+        #[serde(default)]
+        grading: Option<GradingSpec>,
     },
     /// elements listed in a text file, one `x y z radius` line each [m], `#` comments
     ElementFile {
@@ -163,16 +166,6 @@ pub enum Geometry {
 
 fn default_gap() -> f64 {
     0.05
-}
-
-/// Element size of a packing.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub enum ElementSize {
-    /// mean radius R̄ [m]
-    MeanRadius(f64),
-    /// elements through the thickness (shells, plates; the smallest dimension otherwise):
-    /// R̄ = thickness / (2 n) [-]
-    ThroughThickness(f64),
 }
 
 /// How beams are placed in a packing.

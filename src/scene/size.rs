@@ -1,8 +1,9 @@
 //! A scene's size before it is built: the element count its geometry asks for, refused when
 //! it would not fit in memory (`crate::memory`), and a packing element that fits its domain.
 
-use super::schema::{ElementSize, Geometry, Scene};
-use crate::geometry::packing::mean_sphere_volume;
+use super::schema::{Geometry, Scene};
+use crate::geometry::PackingParams;
+use crate::geometry::packing::{expected_count, mean_sphere_volume};
 
 /// Elements the scene's geometry will make (exact for a lattice, expected for a packing);
 /// None for an element file (its size is checked as it is read).
@@ -22,21 +23,25 @@ pub fn estimated_elements(s: &Scene) -> Option<f64> {
             element,
             dispersion,
             solid_fraction,
+            grading,
             ..
         } => {
             let d = domain.domain();
-            let r = mean_radius(element, d.thickness());
-            Some((solid_fraction * d.volume() / mean_sphere_volume(r, *dispersion)).max(1.0))
+            let r = element.mean_radius(d.thickness());
+            Some(match grading {
+                None => (solid_fraction * d.volume() / mean_sphere_volume(r, *dispersion)).max(1.0),
+                Some(g) => {
+                    let params = PackingParams {
+                        dispersion: *dispersion,
+                        target_fraction: *solid_fraction,
+                        band: Some(g.band(d.thickness())),
+                        ..PackingParams::new(r)
+                    };
+                    expected_count(&d, &params)
+                }
+            })
         }
         Geometry::ElementFile { .. } => None,
-    }
-}
-
-/// The mean element radius of a packing in a domain of thickness `thickness` [m].
-fn mean_radius(element: &ElementSize, thickness: f64) -> f64 {
-    match element {
-        ElementSize::MeanRadius(r) => *r,
-        ElementSize::ThroughThickness(n) => thickness / (2.0 * n),
     }
 }
 
@@ -46,7 +51,7 @@ fn mean_radius(element: &ElementSize, thickness: f64) -> f64 {
 pub(crate) fn check_size(s: &Scene) -> Result<(), (String, String)> {
     if let Geometry::Packing { domain, element, .. } = &s.geometry {
         let t = domain.domain().thickness();
-        let r = mean_radius(element, t);
+        let r = element.mean_radius(t);
         if r > 0.5 * t {
             return Err((
                 "geometry.element".into(),

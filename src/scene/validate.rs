@@ -4,8 +4,8 @@
 //! meant.
 
 use super::schema::{
-    CalibrationSpecimen, CrackPathSpec, CrackSpec, Damping, DomainSpec, ElementSize, Geometry, InitialField, Material,
-    Region, RunLength, Scene, Stage,
+    CalibrationSpecimen, CrackPathSpec, CrackSpec, Damping, DomainSpec, ElementSize, Geometry, GradingSpec,
+    InitialField, Material, Region, RunLength, Scene, Stage,
 };
 use crate::dem::CrackSpeed;
 
@@ -255,9 +255,10 @@ fn validate_geometry(s: &Scene) -> Check {
             solid_fraction,
             lattice,
             mirror,
+            grading,
             ..
         } => {
-            use super::schema::{DomainSpec, ElementSize, LatticeRule, Shell};
+            use super::schema::{DomainSpec, LatticeRule, Shell};
             match domain {
                 DomainSpec::Box { size, origin } => {
                     for (k, c) in size.iter().enumerate() {
@@ -311,16 +312,9 @@ fn validate_geometry(s: &Scene) -> Check {
                     ));
                 }
             }
-            match element {
-                ElementSize::MeanRadius(r) => positive("geometry.element", *r)?,
-                ElementSize::ThroughThickness(n) => {
-                    if !(n.is_finite() && *n >= 1.0) {
-                        return Err((
-                            "geometry.element".into(),
-                            format!("ThroughThickness must be at least 1, got {n}"),
-                        ));
-                    }
-                }
+            validate_element("geometry.element", element)?;
+            if let Some(g) = grading {
+                validate_grading(g, element, &domain.domain())?;
             }
             if !(*dispersion >= 0.0 && *dispersion < 1.0) {
                 return Err((
@@ -359,6 +353,50 @@ fn validate_geometry(s: &Scene) -> Check {
         }
     }
     super::size::check_size(s)
+}
+
+/// A packing's element size.
+fn validate_element(field: &str, element: &ElementSize) -> Check {
+    match element {
+        ElementSize::MeanRadius(r) => positive(field, *r),
+        ElementSize::ThroughThickness(n) if !(n.is_finite() && *n >= 1.0) => {
+            Err((field.into(), format!("ThroughThickness must be at least 1, got {n}")))
+        }
+        ElementSize::ThroughThickness(_) => Ok(()),
+    }
+}
+
+/// A graded packing's band: its plane, widths and element (finer than the rest: a band of
+/// coarser elements is no refinement, and the packing's tolerance is set by the finer size).
+fn validate_grading(g: &GradingSpec, element: &ElementSize, domain: &crate::geometry::Domain) -> Check {
+    let GradingSpec::Band {
+        normal,
+        point,
+        half_width,
+        transition,
+        element: fine,
+    } = g;
+    unit("geometry.grading.normal", normal)?;
+    finite3("geometry.grading.point", point)?;
+    positive("geometry.grading.half_width", *half_width)?;
+    if !(transition.is_finite() && *transition >= 0.0) {
+        return Err((
+            "geometry.grading.transition".into(),
+            format!("must be ≥ 0, got {transition}"),
+        ));
+    }
+    validate_element("geometry.grading.element", fine)?;
+    let (rf, rc) = (
+        fine.mean_radius(domain.thickness()),
+        element.mean_radius(domain.thickness()),
+    );
+    if rf >= rc {
+        return Err((
+            "geometry.grading.element".into(),
+            format!("the band's mean radius ({rf:.4e} m) must be below the rest's ({rc:.4e} m): a band refines"),
+        ));
+    }
+    Ok(())
 }
 
 /// The time step's safety factor.

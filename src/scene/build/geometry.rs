@@ -10,7 +10,7 @@ use crate::geometry::{
 };
 use crate::math::sphere_volume;
 use crate::scene::parse::{LoadedScene, SceneError};
-use crate::scene::schema::{ElementSize, Geometry, GroupMotion, InitialField, LatticeRule, Region, Scene};
+use crate::scene::schema::{Geometry, GroupMotion, InitialField, LatticeRule, Region, Scene};
 use glam::DVec3;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -175,18 +175,16 @@ pub fn build_geometry(loaded: &LoadedScene, progress: &dyn Fn(f64)) -> Result<Ge
             solid_fraction,
             lattice,
             mirror,
+            grading,
         } => {
             let domain = domain.domain();
-            let mean_radius = match element {
-                ElementSize::MeanRadius(r) => *r,
-                ElementSize::ThroughThickness(n) => domain.thickness() / (2.0 * n),
-            };
             let params = PackingParams {
                 dispersion: *dispersion,
                 seed: *seed,
                 target_fraction: *solid_fraction,
                 mirror: mirror.as_ref().map(|m| m.mirror()),
-                ..PackingParams::new(mean_radius)
+                band: grading.as_ref().map(|g| g.band(domain.thickness())),
+                ..PackingParams::new(element.mean_radius(domain.thickness()))
             };
             let t = std::time::Instant::now();
             let p = pack(&domain, &params, progress);
