@@ -3,11 +3,14 @@
 //!
 //! `cargo run --release --no-default-features --example elastic_case -- CASE N [SAFETY] [wall]` with
 //! CASE one of `clamped`, `simple` (circular plates), `bar`, `sphere` (rigid caps),
-//! `platens` (sphere between platens); N elements through the thickness (across the bar);
+//! `platens` (sphere between platens), `graded` (the graded bar: N and SAFETY ignored but for
+//! SAFETY, its explicit runs' time step); N elements through the thickness (across the bar);
 //! SAFETY: damped relaxation (the bar: the explicit run) at that time-step safety factor
 //! instead of the static solver (`-` for the static solver); `wall`: the wall calibration.
 use shellcrack::scene::schema::CalibrationSpecimen;
-use shellcrack::studies::report::elastic::{Method, Support, bar_case, plate_case, sphere_case, sphere_platens_case};
+use shellcrack::studies::report::elastic::{
+    Method, Support, bar_case, graded_bar_case, plate_case, sphere_case, sphere_platens_case,
+};
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let case = args.first().map_or("clamped", String::as_str);
@@ -19,14 +22,16 @@ fn main() {
     } else {
         CalibrationSpecimen::Bulk
     };
+    let one = |r: shellcrack::error::Result<_>| r.map(|r| vec![r]);
     let r = match case {
-        "clamped" => plate_case(Support::Clamped, n, c, method, 1),
-        "simple" => plate_case(Support::SimplySupported, n, c, method, 1),
-        "bar" => bar_case(n, safety.unwrap_or(0.3), 1),
-        "sphere" => sphere_case(n, c, method, 1),
-        "platens" => sphere_platens_case(n, c, method, 1),
+        "clamped" => one(plate_case(Support::Clamped, n, c, method, 1)),
+        "simple" => one(plate_case(Support::SimplySupported, n, c, method, 1)),
+        "bar" => one(bar_case(n, safety.unwrap_or(0.3), 1)),
+        "sphere" => one(sphere_case(n, c, method, 1)),
+        "platens" => one(sphere_platens_case(n, c, method, 1)),
+        "graded" => graded_bar_case(safety.unwrap_or(0.3), 1),
         other => Err(shellcrack::Error::Input(format!(
-            "unknown case {other}: clamped, simple, bar, sphere or platens"
+            "unknown case {other}: clamped, simple, bar, sphere, platens or graded"
         ))),
     };
     match r {

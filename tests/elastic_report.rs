@@ -2,7 +2,7 @@
 //! validations (clamped circular plate at 1, 2 and 3 elements through, by the static solver
 //! and by damped relaxation at two time-step safety factors, and at 2 through with the wall
 //! calibration; a pulse in a bar at two safety factors; the Rt = 0.08 sphere between rigid
-//! caps, bulk and wall calibrations) and writes `elastic.md` (a table per case),
+//! caps, bulk and wall calibrations; the graded bar) and writes `elastic.md` (a table per case),
 //! `elastic.csv` (one row per run) and `elastic.png` (error against wall time).
 //!
 //! What the numbers must show:
@@ -69,8 +69,11 @@ fn quick_elastic_report_writes_its_outputs_and_converges() {
     }
     let csv = std::fs::read_to_string(out.join("elastic.csv")).unwrap();
     let rows = rows(&csv);
-    assert_eq!(rows.len(), 12, "{csv}");
-    for r in &rows {
+    assert_eq!(rows.len(), 17, "{csv}");
+    // The shares of energy back (nothing expected: their error is the share) apart, every row
+    // compares a positive DEM value with its positive reference.
+    let shares = ["uniform_bar_backscatter", "graded_bar_reflection"];
+    for r in rows.iter().filter(|r| !shares.contains(&r["case"].as_str())) {
         let (analytic, dem, error) = (num(r, "analytic"), num(r, "dem"), num(r, "error_1"));
         assert!(analytic > 0.0 && dem > 0.0 && num(r, "wall_time_s") > 0.0, "{r:?}");
         assert!((error - (dem - analytic) / analytic).abs() < 1e-5, "{r:?}");
@@ -139,6 +142,26 @@ fn quick_elastic_report_writes_its_outputs_and_converges() {
         (num(bars[0], "dem") - num(bars[1], "dem")).abs() < 5e-3 * num(bars[0], "dem"),
         "front speed depends on the time step: {bars:?}"
     );
+
+    // The graded bar (issue 30, lever 3): the calibration holds across the size change (its
+    // static modulus near the series of the uniform bars' own; 10 %: the 5.1 % measured is
+    // not yet explained), the pulse runs at each part's own rod speed (the issue's 5 % for
+    // wave speeds) and the size change reflects under 2 % of it (the issue's bound).
+    let one = |case: &str| -> Vec<&std::collections::HashMap<String, String>> {
+        rows.iter().filter(|r| r["case"] == case).collect()
+    };
+    let modulus = one("graded_bar_modulus");
+    assert_eq!(modulus.len(), 1);
+    assert!(num(modulus[0], "error_1").abs() < 0.10, "{modulus:?}");
+    let speeds = one("graded_bar_speed");
+    assert_eq!(speeds.len(), 2, "{speeds:?}");
+    for s in &speeds {
+        assert!(num(s, "error_1").abs() < 0.05, "{s:?}");
+    }
+    let (back, reflected) = (one("uniform_bar_backscatter"), one("graded_bar_reflection"));
+    assert!((0.0..0.2).contains(&num(back[0], "dem")), "{back:?}");
+    assert!((num(back[0], "dem") - num(back[0], "error_1")).abs() < 1e-5, "{back:?}");
+    assert!(num(reflected[0], "dem").abs() < 0.02, "{reflected:?}");
 
     let png = image::open(out.join("elastic.png")).unwrap().to_rgb8();
     assert_eq!(png.dimensions(), (1000, 700));

@@ -86,18 +86,18 @@ pub struct CaseResult {
 
 /// How a run was solved: its resolution, method, safety factor, steps (or force evaluations)
 /// and time step.
-struct Solved {
-    through: f64,
-    calibration: CalibrationSpecimen,
-    method: &'static str,
-    safety: Option<f64>,
-    steps: u64,
-    dt: Option<f64>,
+pub(super) struct Solved {
+    pub(super) through: f64,
+    pub(super) calibration: CalibrationSpecimen,
+    pub(super) method: &'static str,
+    pub(super) safety: Option<f64>,
+    pub(super) steps: u64,
+    pub(super) dt: Option<f64>,
 }
 
 impl CaseResult {
     /// A run's result: `values` = (analytic, DEM); the wall time counts from `t0`.
-    fn of(
+    pub(super) fn of(
         case: &str,
         quantity: &'static str,
         solved: Solved,
@@ -136,7 +136,7 @@ impl CaseResult {
 /// A validation scene with `overrides`, built, with the lattice's moduli (bulk: measured by
 /// tension tests of its beams on its packing recipe; wall: the wall calibration's) and the
 /// scene itself.
-fn build(scene: (&str, &str), overrides: &[String]) -> Result<(World, MaterialReport, Scene)> {
+pub(super) fn build(scene: (&str, &str), overrides: &[String]) -> Result<(World, MaterialReport, Scene)> {
     let loaded = parse_scene(scene.1, Path::new(scene.0), overrides)?;
     // The beams as the scene gives them, or as its calibration makes them; then the moduli of
     // the lattice at those beams by tension tests (not the calibration's interpolation).

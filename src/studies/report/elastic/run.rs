@@ -4,6 +4,7 @@
 use super::cases::{
     CaseResult, Method, SPHERE_SCENE, bar_case, plate_case, sphere_case, sphere_of, sphere_platens_case,
 };
+use super::graded::graded_bar_case;
 use super::references::Support;
 use super::references::{shell_dimensions, shell_shear_ratio};
 use crate::error::{Error, Result};
@@ -20,15 +21,17 @@ enum Plan {
     Bar(f64, f64),
     Sphere(f64, CalibrationSpecimen, Method),
     SpherePlatens(f64, CalibrationSpecimen, Method),
+    GradedBar(f64),
 }
 
 impl Plan {
-    fn run(self) -> Result<CaseResult> {
+    fn run(self) -> Result<Vec<CaseResult>> {
         match self {
-            Plan::Plate(s, n, c, m) => plate_case(s, n, c, m, 1),
-            Plan::Bar(n, safety) => bar_case(n, safety, 1),
-            Plan::Sphere(n, c, m) => sphere_case(n, c, m, 1),
-            Plan::SpherePlatens(n, c, m) => sphere_platens_case(n, c, m, 1),
+            Plan::Plate(s, n, c, m) => plate_case(s, n, c, m, 1).map(|r| vec![r]),
+            Plan::Bar(n, safety) => bar_case(n, safety, 1).map(|r| vec![r]),
+            Plan::Sphere(n, c, m) => sphere_case(n, c, m, 1).map(|r| vec![r]),
+            Plan::SpherePlatens(n, c, m) => sphere_platens_case(n, c, m, 1).map(|r| vec![r]),
+            Plan::GradedBar(safety) => graded_bar_case(safety, 1),
         }
     }
 
@@ -48,6 +51,7 @@ impl Plan {
             Plan::SpherePlatens(n, ca, me) => {
                 format!("sphere Rt 0.08 between platens, {n} through, {}, {}", c(ca), m(me))
             }
+            Plan::GradedBar(s) => format!("graded bar, 4 and 8 across, safety {s}"),
         }
     }
 }
@@ -88,6 +92,7 @@ fn plans(quick: bool) -> Vec<Plan> {
             p.push(Plan::Bar(n, s));
         }
     }
+    p.push(Plan::GradedBar(0.3));
     for &n in if quick { &[2.0][..] } else { &[1.0, 2.0, 3.0, 4.0][..] } {
         p.push(Plan::Sphere(n, Bulk, Static));
     }
@@ -125,16 +130,17 @@ pub fn report_elastic(dir: &Path, quick: bool, progress: &dyn Fn(&str)) -> Resul
     let (mut done, mut failed) = (Vec::new(), Vec::new());
     for (k, p) in plan.iter().enumerate() {
         match p.run() {
-            Ok(r) => {
+            Ok(rows) => {
+                let errors: Vec<String> = rows.iter().map(|r| format!("{:+.1} %", 100.0 * r.error)).collect();
                 progress(&format!(
-                    "[{}/{}] {}: error {:+.1} % in {:.1} s",
+                    "[{}/{}] {}: error {} in {:.1} s",
                     k + 1,
                     plan.len(),
                     p.label(),
-                    100.0 * r.error,
-                    r.wall_time_s
+                    errors.join(", "),
+                    rows.last().map_or(0.0, |r| r.wall_time_s)
                 ));
-                done.push(r);
+                done.extend(rows);
             }
             Err(reason) => {
                 progress(&format!("[{}/{}] {}: failed: {reason}", k + 1, plan.len(), p.label()));
@@ -193,6 +199,18 @@ fn reference_of(case: &str) -> &'static str {
         }
         "bar_pulse" => {
             "Bar 40 × 2 × 2 mm, one end set moving at 0.01 m/s; front speed between stations at L/4 and L/2 (half-step crossing of the mean axial velocity). Reference: `√(E/ρ)`."
+        }
+        "graded_bar_modulus" => {
+            "Bar 160 × 8 × 8 mm (`scenes/validation/bar_graded.ron`), 4 elements across below x = 78 mm, 8 beyond 80 mm, linear between: a static tension (strain 1e-4, sliding grips one coarse radius deep). Reference: the uniform bars of each size (the same scene without its band, and at the band's size) in series, `1/E = f/E_coarse + (1 − f)/E_fine` with their own static moduli (f: the coarse share of the length, to mid-transition). The calibration holds across the size change when the two agree."
+        }
+        "graded_bar_speed" => {
+            "The graded bar, a right-running Gaussian pulse (σ = 6 mm, from x = 40 mm; u = A g, v = −c₀ A g′ with c₀ the coarse bar's rod speed), timed by the centroid of the mean v_x² at two stations in each part (through = the part's elements across). Reference: `√(E/ρ)` with the own static modulus of the uniform bar of that size."
+        }
+        "uniform_bar_backscatter" => {
+            "The uniform coarse bar (the graded scene without its band), the same pulse: the kinetic and strain energy below 2σ short of where the size change would be, once a reflection from it would be back at x₀, over the pulse's energy (the lattice's own scattering and the pulse's start; nothing is expected). The error column is that share."
+        }
+        "graded_bar_reflection" => {
+            "The graded bar, the same pulse and measure: the energy back in the coarse part minus the uniform bar's (above), over the pulse's energy: the share reflected by the size change (issue 30's bound: under 2 %). The error column is that share."
         }
         "sphere_rt080_platens" => {
             "The same sphere between two rigid frictionless platens (penalty contact, k = 1e8 N/m), each placed touching it and moved 0.5 µm towards the centre; the platen force over the 1 µm approach. Same reference (Reissner); this one includes the local indentation under the contacts."
