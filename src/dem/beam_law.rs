@@ -65,6 +65,16 @@ impl BeamStiffness {
         }
     }
 
+    /// The same beam with its Young's modulus times `s` (ν kept: every stiffness scales).
+    pub fn stiffened(self, s: f64) -> Self {
+        Self {
+            k_axial: self.k_axial * s,
+            k_bend: self.k_bend * s,
+            k_torsion: self.k_torsion * s,
+            l0: self.l0,
+        }
+    }
+
     /// `E I` [N·m²]
     pub fn ei(&self) -> f64 {
         0.5 * self.k_bend * self.l0

@@ -2,7 +2,7 @@
 //! file, a packing with its beam rule), masses scaled to the material density, the initial
 //! velocity fields and the groups' motions; and what `shellcrack build` reports of it.
 
-use super::material::{MaterialReport, beam_material};
+use super::material::{MaterialReport, beam_material, wall_grading};
 use crate::dem::{BeamSet, ElementSet, Motion};
 use crate::geometry::{
     Arrangement, BeamRule, Domain, PackingParams, beam_pairs, largest_piece, neighbour_pairs, pack, regular_lattice,
@@ -257,7 +257,13 @@ pub fn build_lattice(loaded: &LoadedScene, progress: &dyn Fn(f64)) -> Result<Lat
     let scale = density_volume.map_or(1.0, |v| v / solid);
     let mut elements = ElementSet::from_spheres(&arr.centres, &arr.radii, s.material.density() * scale);
     let (mat, calibration) = beam_material(loaded)?;
-    let beams = BeamSet::from_pairs(&elements, pairs, &mat);
+    let mut beams = BeamSet::from_pairs(&elements, pairs, &mat);
+    if let Some(g) = wall_grading(loaded)? {
+        for b in 0..beams.len() {
+            let mid = 0.5 * (elements.position[beams.i[b] as usize] + elements.position[beams.j[b] as usize]);
+            beams.stiffness[b] = beams.stiffness[b].stiffened(g.scale(mid));
+        }
+    }
     apply_initial(&s.initial, &mut elements);
     for g in &s.groups {
         let motion = match g.motion {

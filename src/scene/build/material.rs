@@ -138,6 +138,88 @@ pub fn beam_material(loaded: &LoadedScene) -> Result<(BeamMaterial, Option<Mater
     }
 }
 
+/// The beams of a wall-calibrated graded packing (issue 30, levers 1 and 3 together): each
+/// part of the wall has its own wall calibration, the coarse elements' that of a wall `coarse`
+/// elements thick, the band's that of one `fine` thick, and a beam gets the E_μ of the
+/// elements through the wall where it lies (the size field at its midpoint), linear in that
+/// count between the two.
+#[derive(Clone, Debug, PartialEq)]
+pub struct WallGrading {
+    /// the band
+    pub band: crate::geometry::Band,
+    /// the coarse elements' mean radius [m]
+    pub coarse_radius: f64,
+    /// the wall's thickness [m]
+    pub thickness: f64,
+    /// elements through the wall outside the band and in it [-]
+    pub through: (f64, f64),
+    /// the band's E_μ over the coarse wall's [-]
+    pub ratio: f64,
+}
+
+impl WallGrading {
+    /// The factor on the coarse wall's E_μ for a beam whose midpoint is `x` [m].
+    pub fn scale(&self, x: glam::DVec3) -> f64 {
+        let n = self.thickness / (2.0 * self.band.mean_radius(x, self.coarse_radius));
+        let t = ((n - self.through.0) / (self.through.1 - self.through.0)).clamp(0.0, 1.0);
+        1.0 + t * (self.ratio - 1.0)
+    }
+}
+
+/// The wall grading of a scene whose `Calibrated(…, specimen: Wall)` material is on a graded
+/// packing (None for any other scene): the band's wall calibration, from the cache or made.
+pub fn wall_grading(loaded: &LoadedScene) -> Result<Option<WallGrading>, SceneError> {
+    let s = &loaded.scene;
+    let (
+        Specimen::Wall { through },
+        Material::Calibrated {
+            young,
+            poisson,
+            beam_poisson,
+            ..
+        },
+        Geometry::Packing {
+            domain,
+            element,
+            grading: Some(g),
+            ..
+        },
+    ) = (specimen_of(s), &s.material, &s.geometry)
+    else {
+        return Ok(None);
+    };
+    let thickness = domain.domain().thickness();
+    let band = g.band(thickness);
+    let fine = thickness / (2.0 * band.radius);
+    let recipe = packing_recipe(s, *beam_poisson).expect("validated: Calibrated needs a Packing");
+    let io = |source| SceneError::Io {
+        file: cache_dir(),
+        source,
+    };
+    let (table, _) = cached_table(&recipe, &|_, _| {}).map_err(io)?;
+    let bulk = invert(&table, *young, *poisson);
+    let wall = |n: f64| -> Result<f64, SceneError> {
+        let (row, _) = cached_wall_row(&recipe, n, bulk.radius_ratio, &|done, all| {
+            if done == 1 {
+                tracing::info!(
+                    target: "shellcrack::progress",
+                    "calibrating the band's wall: {all} plates {n} elements thick, in tension and bending (cached in {})",
+                    cache_dir().display()
+                );
+            }
+        })
+        .map_err(io)?;
+        Ok(calibrate_wall(&bulk, &row).beam_young)
+    };
+    Ok(Some(WallGrading {
+        band,
+        coarse_radius: element.mean_radius(thickness),
+        thickness,
+        through: (through, fine),
+        ratio: wall(fine)? / wall(through)?,
+    }))
+}
+
 /// Seeds of the tension tests that measure a `Beam` material's lattice moduli.
 const MEASURE_SEEDS: u64 = 2;
 
@@ -168,5 +250,34 @@ pub fn measured_material(recipe: &Recipe, m: &BeamMaterial, rho: f64) -> Materia
     MaterialReport {
         calibrated,
         wave_speeds: wave_speeds(young, poisson, rho),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use glam::DVec3;
+
+    #[test]
+    fn a_graded_walls_beams_by_hand() {
+        // A wall 2 m thick: 2 through outside (R̄ 0.5 m), 4 in the band (0.25 m), the band's
+        // E_μ 0.7 of the coarse wall's; linear in the count through between them.
+        let g = WallGrading {
+            band: crate::geometry::Band {
+                point: DVec3::ZERO,
+                normal: DVec3::X,
+                half_width: 1.0,
+                transition: 1.0,
+                radius: 0.25,
+            },
+            coarse_radius: 0.5,
+            thickness: 2.0,
+            through: (2.0, 4.0),
+            ratio: 0.7,
+        };
+        assert_eq!(g.scale(DVec3::new(0.5, 3.0, 0.0)), 0.7);
+        // At 1.5 m: R̄ = 0.375 m, 8/3 through, a third of the way from 2 to 4.
+        assert!((g.scale(DVec3::new(-1.5, 0.0, 0.0)) - 0.9).abs() < 1e-12);
+        assert_eq!(g.scale(DVec3::new(2.5, 0.0, 0.0)), 1.0);
     }
 }
