@@ -106,19 +106,7 @@ pub fn beam_material(loaded: &LoadedScene) -> Result<(BeamMaterial, Option<Mater
             let bulk = invert(&table, *young, *poisson);
             let c = match specimen_of(s) {
                 Specimen::Bulk => bulk.clone(),
-                Specimen::Wall { through } => {
-                    let (row, _) = cached_wall_row(&recipe, through, bulk.radius_ratio, &|done, all| {
-                        if done == 1 {
-                            tracing::info!(
-                                target: "shellcrack::progress",
-                                "calibrating the wall: {all} plates {through} elements thick, in tension and bending (cached in {})",
-                                cache_dir().display()
-                            );
-                        }
-                    })
-                    .map_err(io)?;
-                    calibrate_wall(&bulk, &row)
-                }
+                Specimen::Wall { through } => wall_calibration(&recipe, through, &bulk, "the wall")?,
             };
             // The material's wave speeds: the target E and the bulk's ν (a wall's own ν, at the
             // bulk's r_μ, is reported beside them).
@@ -198,26 +186,33 @@ pub fn wall_grading(loaded: &LoadedScene) -> Result<Option<WallGrading>, SceneEr
     };
     let (table, _) = cached_table(&recipe, &|_, _| {}).map_err(io)?;
     let bulk = invert(&table, *young, *poisson);
-    let wall = |n: f64| -> Result<f64, SceneError> {
-        let (row, _) = cached_wall_row(&recipe, n, bulk.radius_ratio, &|done, all| {
-            if done == 1 {
-                tracing::info!(
-                    target: "shellcrack::progress",
-                    "calibrating the band's wall: {all} plates {n} elements thick, in tension and bending (cached in {})",
-                    cache_dir().display()
-                );
-            }
-        })
-        .map_err(io)?;
-        Ok(calibrate_wall(&bulk, &row).beam_young)
-    };
+    let wall = |n: f64, what: &str| wall_calibration(&recipe, n, &bulk, what).map(|c| c.beam_young);
     Ok(Some(WallGrading {
         band,
         coarse_radius: element.mean_radius(thickness),
         thickness,
         through: (through, fine),
-        ratio: wall(fine)? / wall(through)?,
+        ratio: wall(fine, "the band's wall")? / wall(through, "the wall")?,
     }))
+}
+
+/// The wall calibration of `what` (for the progress line), `through` elements thick, on
+/// `recipe` at the bulk calibration's r_μ: from the cache or made.
+fn wall_calibration(recipe: &Recipe, through: f64, bulk: &Calibrated, what: &str) -> Result<Calibrated, SceneError> {
+    let (row, _) = cached_wall_row(recipe, through, bulk.radius_ratio, &|done, all| {
+        if done == 1 {
+            tracing::info!(
+                target: "shellcrack::progress",
+                "calibrating {what}: {all} plates {through} elements thick, in tension and bending (cached in {})",
+                cache_dir().display()
+            );
+        }
+    })
+    .map_err(|source| SceneError::Io {
+        file: cache_dir(),
+        source,
+    })?;
+    Ok(calibrate_wall(bulk, &row))
 }
 
 /// Seeds of the tension tests that measure a `Beam` material's lattice moduli.

@@ -223,6 +223,16 @@ pub fn graded_bar_case(safety: f64, seed: u64) -> Result<Vec<CaseResult>> {
     let row = |case: &str, quantity: &'static str, s: Solved, w: &World, values: (f64, f64)| {
         CaseResult::of(case, quantity, s, w, &mat, t0, values)
     };
+    // The pulse's speed in the part `across` elements across: (expected, measured) [m/s].
+    let speed_row = |across: f64, values: (f64, f64)| {
+        row(
+            "graded_bar_speed",
+            "pulse speed [m/s]",
+            solved(across, steps, "explicit", dt),
+            &graded,
+            values,
+        )
+    };
     let reflected = (g.back - u.back) / g.incident;
     let backscatter = u.back / u.incident;
     Ok(vec![
@@ -233,20 +243,8 @@ pub fn graded_bar_case(safety: f64, seed: u64) -> Result<Vec<CaseResult>> {
             &graded,
             (e_series, e_graded),
         ),
-        row(
-            "graded_bar_speed",
-            "pulse speed [m/s]",
-            solved(lay.across.0, steps, "explicit", dt),
-            &graded,
-            (c_coarse, speed(0, 1)),
-        ),
-        row(
-            "graded_bar_speed",
-            "pulse speed [m/s]",
-            solved(lay.across.1, steps, "explicit", dt),
-            &graded,
-            (c_fine, speed(2, 3)),
-        ),
+        speed_row(lay.across.0, (c_coarse, speed(0, 1))),
+        speed_row(lay.across.1, (c_fine, speed(2, 3))),
         // No energy expected back: the error columns hold the share itself.
         CaseResult {
             error: backscatter,
