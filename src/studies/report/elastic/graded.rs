@@ -171,7 +171,8 @@ pub fn graded_bar_case(safety: f64, seed: u64) -> Result<Vec<CaseResult>> {
     let lay = layout(&scene)?;
     let fine_element = format!("geometry.element=ThroughThickness({})", lay.across.1);
     let (coarse, ..) = build(GRADED_SCENE, &with(&["geometry.grading=None".into()]))?;
-    // The fine bar's modulus on a quarter of its length (it would be 45 000 elements long).
+    // The fine bar's modulus on a quarter of its length (its whole length would be about
+    // 68 000 elements).
     let short = format!(
         "geometry.domain=Box(size: ({}, {}, {}))",
         0.25 * lay.length,
