@@ -29,7 +29,12 @@ fn lighter(set: &[String]) -> Vec<String> {
 }
 
 fn viewer() -> App {
-    let (built, _) = load(Some(&root().join("scenes/crack_demo.ron")), &lighter(&[])).unwrap();
+    viewer_with(&[])
+}
+
+/// The viewer on the default scene with `set` and [`LIGHTER`].
+fn viewer_with(set: &[String]) -> App {
+    let (built, _) = load(Some(&root().join("scenes/crack_demo.ron")), &lighter(set)).unwrap();
     let mut app = headless_viewer(built, None);
     app.update();
     app
@@ -143,7 +148,10 @@ fn crack_commands() {
 
 #[test]
 fn a_finished_crack_run_adds_its_point_to_the_ratio_plot() {
-    let mut app = viewer();
+    // A third of the meridian at 0.6 c_R (30 µs): the point's quasi-static growth is then a
+    // third of the whole crack's (which took six minutes of the suite).
+    let mut app =
+        viewer_with(&["stages=[StaticSqueeze(advance: 0.1e-3, increments: 5), Crack(Duration(30e-6))]".into()]);
     to_crack_start(&mut app);
     send(&mut app, C::SetCrackSpeed(CrackSpeed::Fraction(0.6)));
     send(&mut app, C::StartCrack);

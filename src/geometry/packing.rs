@@ -11,6 +11,9 @@
 //! deterministic (the Jacobi step reads only the previous positions), reaches solid fractions
 //! of 0.55–0.62 in a few hundred iterations on tens of thousands of spheres, and its walls
 //! shape the packing directly (no cutting of a larger packing, which leaves open surfaces).
+//! A graded packing (`PackingParams::band`, `geometry::grading`) starts from centres placed
+//! with a density ∝ 1/R̄(x)³ and radii drawn about the size field where each lands; the
+//! relaxation is the same.
 
 use super::domain::Domain;
 use super::grading::Band;
@@ -303,9 +306,9 @@ fn packed(domain: &Domain, p: &PackingParams, x: DVec3) -> bool {
 /// domain (by [`DENSITY_SAMPLES`] points, seeded by the packing's seed, for a graded one).
 pub fn expected_count(domain: &Domain, p: &PackingParams) -> f64 {
     let share = if p.mirror.is_some() { 0.5 } else { 1.0 };
-    let Some(_) = p.band else {
+    if p.band.is_none() {
         return p.target_fraction * share * domain.volume() / mean_sphere_volume(p.mean_radius, p.dispersion);
-    };
+    }
     let (lo, hi) = domain.bounds();
     let mut sampler = ChaCha8Rng::seed_from_u64(p.seed ^ 0x9e37_79b9_7f4a_7c15);
     let (mut inside, mut per_volume) = (0usize, 0.0f64);

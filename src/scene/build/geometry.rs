@@ -258,7 +258,7 @@ pub fn build_lattice(loaded: &LoadedScene, progress: &dyn Fn(f64)) -> Result<Lat
     let mut elements = ElementSet::from_spheres(&arr.centres, &arr.radii, s.material.density() * scale);
     let (mat, calibration) = beam_material(loaded)?;
     let mut beams = BeamSet::from_pairs(&elements, pairs, &mat);
-    if let Some(g) = wall_grading(loaded)? {
+    if let Some(g) = wall_grading(loaded, &mat)? {
         for b in 0..beams.len() {
             let mid = 0.5 * (elements.position[beams.i[b] as usize] + elements.position[beams.j[b] as usize]);
             beams.stiffness[b] = beams.stiffness[b].stiffened(g.scale(mid));

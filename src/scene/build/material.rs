@@ -3,7 +3,7 @@
 //! packing recipe).
 
 use crate::dem::BeamMaterial;
-use crate::material::calibration::{Calibrated, Recipe, Specimen, cache_dir, cached_table, invert};
+use crate::material::calibration::{Calibrated, Recipe, Specimen, Table, cache_dir, cached_table, invert};
 use crate::material::wall::{cached_wall_row, calibrate_wall};
 use crate::material::{WaveSpeeds, wave_speeds};
 use crate::scene::parse::{LoadedScene, SceneError};
@@ -106,7 +106,9 @@ pub fn beam_material(loaded: &LoadedScene) -> Result<(BeamMaterial, Option<Mater
             let bulk = invert(&table, *young, *poisson);
             let c = match specimen_of(s) {
                 Specimen::Bulk => bulk.clone(),
-                Specimen::Wall { through } => wall_calibration(&recipe, through, &bulk, "the wall")?,
+                Specimen::Wall { through } => {
+                    calibrate_wall(&bulk, &wall_row(&recipe, through, bulk.radius_ratio, "the wall")?)
+                }
             };
             // The material's wave speeds: the target E and the bulk's ν (a wall's own ν, at the
             // bulk's r_μ, is reported beside them).
@@ -155,16 +157,14 @@ impl WallGrading {
 }
 
 /// The wall grading of a scene whose `Calibrated(…, specimen: Wall)` material is on a graded
-/// packing (None for any other scene): the band's wall calibration, from the cache or made.
-pub fn wall_grading(loaded: &LoadedScene) -> Result<Option<WallGrading>, SceneError> {
+/// packing (None for any other scene), given the coarse wall's beams `coarse` (its
+/// calibration): the band's wall calibration at the same r_μ, from the cache or made.
+pub fn wall_grading(loaded: &LoadedScene, coarse: &BeamMaterial) -> Result<Option<WallGrading>, SceneError> {
     let s = &loaded.scene;
     let (
         Specimen::Wall { through },
         Material::Calibrated {
-            young,
-            poisson,
-            beam_poisson,
-            ..
+            young, beam_poisson, ..
         },
         Geometry::Packing {
             domain,
@@ -180,26 +180,21 @@ pub fn wall_grading(loaded: &LoadedScene) -> Result<Option<WallGrading>, SceneEr
     let band = g.band(thickness);
     let fine = thickness / (2.0 * band.radius);
     let recipe = packing_recipe(s, *beam_poisson).expect("validated: Calibrated needs a Packing");
-    let io = |source| SceneError::Io {
-        file: cache_dir(),
-        source,
-    };
-    let (table, _) = cached_table(&recipe, &|_, _| {}).map_err(io)?;
-    let bulk = invert(&table, *young, *poisson);
-    let wall = |n: f64, what: &str| wall_calibration(&recipe, n, &bulk, what).map(|c| c.beam_young);
+    // As `calibrate_wall`: the band's E_μ gives its wall the target E.
+    let band_row = wall_row(&recipe, fine, coarse.radius_ratio, "the band's wall")?;
     Ok(Some(WallGrading {
         band,
         coarse_radius: element.mean_radius(thickness),
         thickness,
         through: (through, fine),
-        ratio: wall(fine, "the band's wall")? / wall(through, "the wall")?,
+        ratio: young / band_row.rows[0].young_ratio / coarse.young,
     }))
 }
 
-/// The wall calibration of `what` (for the progress line), `through` elements thick, on
-/// `recipe` at the bulk calibration's r_μ: from the cache or made.
-fn wall_calibration(recipe: &Recipe, through: f64, bulk: &Calibrated, what: &str) -> Result<Calibrated, SceneError> {
-    let (row, _) = cached_wall_row(recipe, through, bulk.radius_ratio, &|done, all| {
+/// The wall table of `what` (for the progress line), a wall `through` elements thick on
+/// `recipe` at radius ratio `r_mu`: from the cache or made.
+fn wall_row(recipe: &Recipe, through: f64, r_mu: f64, what: &str) -> Result<Table, SceneError> {
+    let (row, _) = cached_wall_row(recipe, through, r_mu, &|done, all| {
         if done == 1 {
             tracing::info!(
                 target: "shellcrack::progress",
@@ -212,7 +207,7 @@ fn wall_calibration(recipe: &Recipe, through: f64, bulk: &Calibrated, what: &str
         file: cache_dir(),
         source,
     })?;
-    Ok(calibrate_wall(bulk, &row))
+    Ok(row)
 }
 
 /// Seeds of the tension tests that measure a `Beam` material's lattice moduli.
