@@ -3,7 +3,7 @@
 
 use super::schema::{Geometry, Scene};
 use crate::geometry::PackingParams;
-use crate::geometry::packing::{expected_count, mean_sphere_volume};
+use crate::geometry::packing::expected_count;
 
 /// Elements the scene's geometry will make (exact for a lattice, expected for a packing);
 /// None for an element file (its size is checked as it is read).
@@ -27,19 +27,13 @@ pub fn estimated_elements(s: &Scene) -> Option<f64> {
             ..
         } => {
             let d = domain.domain();
-            let r = element.mean_radius(d.thickness());
-            Some(match grading {
-                None => (solid_fraction * d.volume() / mean_sphere_volume(r, *dispersion)).max(1.0),
-                Some(g) => {
-                    let params = PackingParams {
-                        dispersion: *dispersion,
-                        target_fraction: *solid_fraction,
-                        band: Some(g.band(d.thickness())),
-                        ..PackingParams::new(r)
-                    };
-                    expected_count(&d, &params)
-                }
-            })
+            let params = PackingParams {
+                dispersion: *dispersion,
+                target_fraction: *solid_fraction,
+                band: grading.as_ref().map(|g| g.band(d.thickness())),
+                ..PackingParams::new(element.mean_radius(d.thickness()))
+            };
+            Some(expected_count(&d, &params).max(1.0))
         }
         Geometry::ElementFile { .. } => None,
     }
