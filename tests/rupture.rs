@@ -134,7 +134,7 @@ fn beams_outside_the_rupture_region_never_break() {
 #[test]
 fn a_notched_plate_under_a_rising_k_field_holds_below_the_toughness_and_cracks_above_it() {
     // `report natural --quick`: a 20 × 20 × 1 mm K-field plate (2 through, a 10 mm notch,
-    // G_c = 32 J/m², beam strength 150 MPa), K raised from 0.9 K_Ic by factors of 1.25.
+    // G_c = 32 J/m², beam strength 100 MPa), K raised from 0.9 K_Ic by factors of 1.25.
     let out = tmp("rupture", "natural");
     let report = shellcrack::studies::report::natural::report_natural(
         &out,
@@ -160,6 +160,11 @@ fn a_notched_plate_under_a_rising_k_field_holds_below_the_toughness_and_cracks_a
     assert!(!last.settled || last.advance > 2e-3, "{last:?}");
     assert!(before.iter().all(|st| st.settled), "{steps:#?}");
     assert!(steps.windows(2).all(|w| w[1].rupture_energy >= w[0].rupture_energy));
+    // The lattice's own energy release rate at a K: the 2-through plate, bulk-calibrated, is
+    // softer in its plane than the field assumes (0.73 of K²/E′ on the 40 mm plate, README);
+    // where the crack started it released more than the G_c the law dissipates.
+    assert!((0.5..1.0).contains(&c.release_share), "share {}", c.release_share);
+    assert!(c.g_init_over_g_c() > 1.0 && c.g_init_over_g_c() > c.g_held_over_g_c());
     assert!(last.rupture_energy > 0.0 && last.broken > 0);
     // The report's files: the table, the numbers (one row per case), the plot.
     let csv = read(&out, "natural_kfield.csv");
@@ -171,6 +176,9 @@ fn a_notched_plate_under_a_rising_k_field_holds_below_the_toughness_and_cracks_a
             "strength_Pa",
             "K_init_Pa_sqrt_m",
             "K_expected_Pa_sqrt_m",
+            "release_share_1",
+            "G_init_over_G_c_1",
+            "beams_broken_1",
         ],
     );
     assert_eq!(csv.lines().count(), 2);

@@ -8,6 +8,7 @@
 
 use crate::dem::{CrackPath, Motion, World};
 use crate::fracture::KFieldLoad;
+use glam::DVec3;
 
 /// How the K ramp goes.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -26,8 +27,6 @@ pub struct InitiationSettings {
     pub run_out: f64,
     /// rounds of solve-and-damage at one K before it counts as running [-]
     pub max_rounds: usize,
-    /// the half-width of the band about the crack plane whose breaks locate the tip [m]
-    pub band: f64,
 }
 
 /// One K of the ramp.
@@ -54,28 +53,50 @@ pub struct Initiation {
     pub steps: Vec<InitiationStep>,
     /// the first K at which the damage did not settle [Pa·√m] (None: it settled up to `k_last`)
     pub k_init: Option<f64>,
+    /// where the beams broke through by the end, each from the notch's tip: along the crack's
+    /// direction, then off its plane [m]
+    pub breaks: Vec<(f64, f64)>,
 }
 
 /// The tip's advance from the notch of length `a0` [m] along the crack path of `world`: the
-/// farthest break within `band` [m] of the crack plane, measured along the path's direction
-/// (0 before any).
-pub fn tip_advance(world: &World, a0: f64, band: f64) -> f64 {
+/// farthest break of the crack grown from the notch's tip (the breaks joined to the tip by a
+/// chain of breaks each within three mean element diameters of the next,
+/// [`connected_advance`]), measured along the path's direction (0 before any). A beam that
+/// breaks ahead of the crack, apart from it, is damage, not the tip; a crack that kinks off
+/// the notch's plane is still the crack (on the 20 mm plate it climbs 2 mm off it).
+pub fn tip_advance(world: &World, a0: f64) -> f64 {
     let (Some(c), Some(r)) = (&world.crack, &world.rupture) else {
         return 0.0;
     };
-    let CrackPath::Plane {
-        start,
-        normal,
-        direction,
-    } = c.path
-    else {
+    let CrackPath::Plane { start, direction, .. } = c.path else {
         return 0.0;
     };
-    r.breaks
-        .iter()
-        .filter(|b| (b.at - start).dot(normal).abs() <= band)
-        .map(|b| (b.at - start).dot(direction) - a0)
-        .fold(0.0, f64::max)
+    let e = &world.elements;
+    let link = LINK_DIAMETERS * 2.0 * e.radius.iter().sum::<f64>() / e.len().max(1) as f64;
+    let at: Vec<DVec3> = r.breaks.iter().map(|b| b.at).collect();
+    connected_advance(&at, start + a0 * direction, direction, link)
+}
+
+/// The link length of [`tip_advance`]'s crack, in mean element diameters [-].
+const LINK_DIAMETERS: f64 = 3.0;
+
+/// How far the crack grown from `tip` [m] reaches beyond it along `direction` (unit) [m]:
+/// the breaks at `at` [m] within `link` [m] of the tip or of a break already joined, joined
+/// in any order; 0 where none is.
+pub fn connected_advance(at: &[DVec3], tip: DVec3, direction: DVec3, link: f64) -> f64 {
+    let mut joined = vec![false; at.len()];
+    let mut frontier = vec![tip];
+    let mut far = 0.0f64;
+    while let Some(p) = frontier.pop() {
+        for (k, &x) in at.iter().enumerate() {
+            if !joined[k] && (x - p).length() <= link {
+                joined[k] = true;
+                far = far.max((x - tip).dot(direction));
+                frontier.push(x);
+            }
+        }
+    }
+    far
 }
 
 /// Puts the held elements of `world` at `field` (its K) around the tip at crack length `a`
@@ -127,7 +148,7 @@ pub fn kfield_initiation(
                 settled = true;
                 break;
             }
-            let advance = tip_advance(&w, a0, s.band);
+            let advance = tip_advance(&w, a0);
             if advance > s.run_out {
                 break;
             }
@@ -142,7 +163,7 @@ pub fn kfield_initiation(
         let step = InitiationStep {
             k,
             broken: w.rupture.as_ref().map_or(0, |r| r.broken()),
-            advance: tip_advance(&w, a0, s.band),
+            advance: tip_advance(&w, a0),
             rounds,
             settled,
             rupture_energy: w.ledger.rupture(),
@@ -150,11 +171,78 @@ pub fn kfield_initiation(
         progress(&step);
         steps.push(step);
         if !settled {
-            return Ok(Initiation { steps, k_init: Some(k) });
+            return Ok(Initiation {
+                steps,
+                k_init: Some(k),
+                breaks: breaks_from_tip(&w, a0),
+            });
         }
         k *= s.k_ratio;
     }
-    Ok(Initiation { steps, k_init: None })
+    Ok(Initiation {
+        steps,
+        k_init: None,
+        breaks: breaks_from_tip(&w, a0),
+    })
+}
+
+/// Where the beams of `world` broke through, from the tip of its notch of length `a0` [m]:
+/// (along the crack's direction, off its plane) [m]; none without a plane crack path and a
+/// rupture law.
+fn breaks_from_tip(world: &World, a0: f64) -> Vec<(f64, f64)> {
+    let (Some(c), Some(r)) = (&world.crack, &world.rupture) else {
+        return Vec::new();
+    };
+    let CrackPath::Plane {
+        start,
+        normal,
+        direction,
+    } = c.path
+    else {
+        return Vec::new();
+    };
+    let tip = start + a0 * direction;
+    r.breaks
+        .iter()
+        .map(|b| ((b.at - tip).dot(direction), (b.at - tip).dot(normal)))
+        .collect()
+}
+
+/// The lattice's own static energy release rate under the field `field` (its K) with the
+/// tip at `a0` [m], as a share of the continuum's `K²/E′` (`e_prime` [Pa]) [-]: the
+/// notched plate `start` (at rest, a rupture law on, which static solves hold) put at the
+/// field, and its crack grown quasi-statically by `growth` [m] in `increments` steps, the
+/// frame following the tip; −ΔΠ over the area grown. A lattice stiffer than the continuum
+/// the field was computed for releases more at the same K (about its stiffness over the
+/// continuum's), so the crack starts where this share times (K/K_Ic)² is 1, if the lattice
+/// dissipates G_c. Fails where a static solve is refused.
+pub fn release_share(
+    start: &World,
+    field: &KFieldLoad,
+    a0: f64,
+    growth: f64,
+    increments: u32,
+    tolerance: f64,
+    e_prime: f64,
+) -> Result<f64, String> {
+    let mut w = start.clone();
+    let rest = KFieldLoad { k: 0.0, ..*field };
+    place(&mut w, field, a0, Some(&rest));
+    if let Some(why) = w.solve_static(tolerance, 1_000_000).refused {
+        return Err(format!("the plate at K = {:e} Pa·√m: {why}", field.k));
+    }
+    let lengths = crate::fracture::growth_lengths(a0, a0 + growth, increments, &[]);
+    let points = crate::fracture::quasi_static_growth(
+        &w,
+        &lengths,
+        tolerance,
+        &crate::fracture::GrowthLoading::FollowTip(*field),
+        &|_, _| {},
+    )
+    .map_err(|i| i.to_string())?;
+    let (first, last) = (points.first().ok_or("no growth")?, points.last().ok_or("no growth")?);
+    let released: f64 = points[1..].iter().map(|p| p.release).sum();
+    Ok(released / (last.area - first.area) / (field.k * field.k / e_prime))
 }
 
 /// The toughness the lattice is given, `K_Ic = √(E′ G_c)` [Pa·√m], with `E′ = E` in plane
@@ -172,6 +260,22 @@ pub fn expected_toughness(young: f64, poisson: f64, fracture_energy: f64, plane_
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_tip_is_the_farthest_break_joined_to_the_notch() {
+        // Breaks every 0.2 mm from the notch's tip to 1 mm on, and two beyond a gap: one 3 mm
+        // on (damage ahead, not joined at a 0.5 mm link) and one 0.4 mm behind the last of the
+        // chain's (joined). The crack reaches 1 mm; with a 3 mm link it reaches the far one.
+        let tip = DVec3::new(20e-3, 20e-3, 0.0);
+        let x = DVec3::X;
+        let mut at: Vec<DVec3> = (1..=5).map(|k| tip + x * (k as f64 * 0.2e-3)).collect();
+        at.push(tip + x * 4e-3);
+        at.push(tip + x * 0.6e-3 + DVec3::Y * 0.4e-3);
+        assert!((connected_advance(&at, tip, x, 0.5e-3) - 1e-3).abs() < 1e-12);
+        assert!((connected_advance(&at, tip, x, 3e-3) - 4e-3).abs() < 1e-12);
+        assert_eq!(connected_advance(&at[5..6], tip, x, 0.5e-3), 0.0);
+        assert_eq!(connected_advance(&[], tip, x, 0.5e-3), 0.0);
+    }
 
     #[test]
     fn toughness_by_hand() {

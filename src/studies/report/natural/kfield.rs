@@ -6,20 +6,22 @@
 use crate::error::{Error, Result};
 use crate::fracture::GrowthLoading;
 use crate::scene::{build_scene, parse_scene};
-use crate::studies::natural::kfield::{Initiation, InitiationSettings, expected_toughness, kfield_initiation};
+use crate::studies::natural::kfield::{
+    Initiation, InitiationSettings, expected_toughness, kfield_initiation, release_share,
+};
 use crate::studies::report::plot::{Frame, Series, Style, TAB10, plot_png};
 use std::path::Path;
 use std::time::Instant;
 
 /// The quick version's plate: 20 × 20 × 1 mm, 2 through, a 10 mm notch.
-const QUICK_PLATE: &str = r#"(version: 1,
+pub const QUICK_PLATE: &str = r#"(version: 1,
     name: "kfield_rupture_quick",
     material: Calibrated(young: 4.5e9, poisson: 0.25, density: 2150.0),
     geometry: Packing(domain: Plate(size: (20e-3, 20e-3), thickness: 1e-3), element: ThroughThickness(2.0), seed: 1, lattice: Delaunay(gap: 0.2)),
     groups: [(region: All, motion: Planar(Z)), (region: Not(Box(min: (1e-3, 1e-3, -1.0), max: (19e-3, 19e-3, 1.0))), motion: Fixed)],
     crack: Some((path: Plane(start: (0.0, 10e-3, 0.0), normal: (0.0, 1.0, 0.0), direction: (1.0, 0.0, 0.0)),
                  speed: Fraction(0.3), initial_length: 10e-3, release_length: Some(0.0), rayleigh: ThreeD)),
-    rupture: Some((strength: 150e6, fracture_energy: 32.0)),
+    rupture: Some((strength: 100e6, fracture_energy: 32.0)),
     stages: [KField(k: 1.0)])"#;
 
 /// One case of the K-field initiation check.
@@ -35,6 +37,11 @@ pub struct KFieldCase {
     pub strength: f64,
     /// √(E′ G_c), plane strain [Pa·√m]
     pub k_expected: f64,
+    /// the lattice's static energy release rate at a K over the continuum's K²/E′ [-]
+    /// (`studies::natural::kfield::release_share`): where it is not 1 the lattice is stiffer
+    /// or softer than the field assumes, and its crack, if it dissipates G_c, starts at
+    /// K_Ic / √share
+    pub release_share: f64,
     /// the ramp and where the crack started
     pub initiation: Initiation,
     /// wall time [s]
@@ -45,6 +52,25 @@ impl KFieldCase {
     /// The K at which the crack started [Pa·√m] (NaN: not by the ramp's end).
     pub fn k_init(&self) -> f64 {
         self.initiation.k_init.unwrap_or(f64::NAN)
+    }
+
+    /// The lattice's energy release rate where the crack started, over G_c [-]:
+    /// `share · (K_init/K_Ic)²` (NaN: it did not start).
+    pub fn g_init_over_g_c(&self) -> f64 {
+        self.release_share * (self.k_init() / self.k_expected).powi(2)
+    }
+
+    /// The same at the last K the plate held [-] (NaN: none): the crack started between the
+    /// two.
+    pub fn g_held_over_g_c(&self) -> f64 {
+        let held = self.initiation.steps.iter().rev().find(|s| s.settled);
+        held.map_or(f64::NAN, |s| self.release_share * (s.k / self.k_expected).powi(2))
+    }
+
+    /// The beams broken through by the end of the ramp, joined to the notch or not [-]: many
+    /// with no K_init is a plate that broke away from its notch.
+    pub fn broken(&self) -> usize {
+        self.initiation.steps.last().map_or(0, |s| s.broken)
     }
 
     /// The first K at which a beam broke through [Pa·√m] (NaN: none did).
@@ -58,16 +84,20 @@ impl KFieldCase {
 }
 
 /// The full report's plate: `scenes/plate_kfield_rupture.ron` (40 × 40 × 1 mm, a 20 mm notch).
-const PLATE: &str = include_str!("../../../../scenes/plate_kfield_rupture.ron");
+pub const PLATE: &str = include_str!("../../../../scenes/plate_kfield_rupture.ron");
 
 /// The cases: (the plate's scene text, elements through, G_c [J/m²], σ_t [Pa]).
 fn cases(quick: bool) -> Vec<(&'static str, f64, f64, f64)> {
     if quick {
-        return vec![(QUICK_PLATE, 2.0, 32.0, 150e6)];
+        return vec![(QUICK_PLATE, 2.0, 32.0, 100e6)];
     }
     let mut v = Vec::new();
     for through in [2.0, 3.0] {
-        for (g_c, strength) in [(32.0, 150e6), (32.0, 100e6), (64.0, 150e6), (64.0, 100e6)] {
+        // At 2 through and G_c = 32 J/m², beams of 150 MPa would hold up to 1.12 times their
+        // share of G_c at their strength in pure tension (the snap-back border: nearly brittle
+        // beams, a trapped crack); at 100 and 50 MPa at most 0.50 and 0.12 (a softening over
+        // μ = w/U_t ≥ 2 and 8).
+        for (g_c, strength) in [(32.0, 50e6), (32.0, 100e6), (64.0, 50e6), (64.0, 100e6)] {
             v.push((PLATE, through, g_c, strength));
         }
     }
@@ -84,26 +114,31 @@ fn settings(k_ic: f64, quick: bool) -> InitiationSettings {
         settled: 1e-3,
         run_out: if quick { 2e-3 } else { 3e-3 },
         max_rounds: if quick { 100 } else { 300 },
-        band: if quick { 1.5e-3 } else { 2e-3 },
     }
 }
 
-/// Runs one case.
-fn run_case(
+/// How far the crack grows for [`release_share`] [m]: some thirty path beams at 2 through.
+const SHARE_GROWTH: f64 = 4e-3;
+
+/// Runs one case on the plate `text` (`QUICK_PLATE` or `PLATE`), `extra` further scene
+/// overrides (`FIELD=VALUE`, as `--set`), `quick` the quick report's ramp.
+pub fn run_case(
     text: &str,
     through: f64,
     g_c: f64,
     strength: f64,
+    extra: &[String],
     quick: bool,
     progress: &dyn Fn(&str),
 ) -> Result<KFieldCase> {
     let t = Instant::now();
-    let overrides = vec![
+    let mut overrides = vec![
         format!("geometry.element=ThroughThickness({through:?})"),
         format!("rupture.fracture_energy={g_c:?}"),
         format!("rupture.strength={strength:?}"),
         "stages=[KField(k: 1.0)]".to_string(),
     ];
+    overrides.extend_from_slice(extra);
     let loaded = parse_scene(text, Path::new("plate_kfield_rupture.ron"), &overrides)?;
     let built = build_scene(&loaded)?;
     let Some(GrowthLoading::FollowTip(field)) = built.fracture.as_ref().map(|f| &f.loading) else {
@@ -112,6 +147,12 @@ fn run_case(
     let m = &built.calibration.as_ref().expect("a calibrated plate").calibrated;
     let k_ic = expected_toughness(m.young, m.poisson, g_c, true);
     let a0 = built.world.crack.as_ref().map_or(0.0, |c| c.initial_length);
+    let e_prime = m.young / (1.0 - m.poisson * m.poisson);
+    let at_k_ic = crate::fracture::KFieldLoad { k: k_ic, ..*field };
+    let share = release_share(&built.world, &at_k_ic, a0, SHARE_GROWTH, 4, 1e-6, e_prime).map_err(Error::Other)?;
+    progress(&format!(
+        "{through} through: the lattice releases {share:.3} K²/E′ as its crack grows"
+    ));
     let label = format!("{through} through, G_c = {g_c} J/m², σ_t = {:.0} MPa", strength * 1e-6);
     let initiation = kfield_initiation(&built.world, field, a0, &settings(k_ic, quick), &mut |s| {
         progress(&format!(
@@ -130,6 +171,7 @@ fn run_case(
         fracture_energy: g_c,
         strength,
         k_expected: k_ic,
+        release_share: share,
         initiation,
         wall_time_s: t.elapsed().as_secs_f64(),
     })
@@ -141,7 +183,7 @@ fn run_case(
 pub(super) fn run_cases(dir: &Path, quick: bool, progress: &dyn Fn(&str)) -> Result<Vec<KFieldCase>> {
     let mut done = Vec::new();
     for (text, through, g_c, strength) in cases(quick) {
-        done.push(run_case(text, through, g_c, strength, quick, progress)?);
+        done.push(run_case(text, through, g_c, strength, &[], quick, progress)?);
         let csv = dir.join("natural_kfield.csv");
         crate::output::write_atomic(&csv, &kfield_csv(&done)).map_err(Error::write(&csv))?;
         plot_kfield(&dir.join("natural_kfield.png"), &done)?;
@@ -160,6 +202,10 @@ fn kfield_csv(cases: &[KFieldCase]) -> String {
         "K_expected_Pa_sqrt_m",
         "K_init_over_expected_1",
         "K_first_break_Pa_sqrt_m",
+        "release_share_1",
+        "G_held_over_G_c_1",
+        "G_init_over_G_c_1",
+        "beams_broken_1",
         "wall_time_s",
     ];
     let rows = cases.iter().map(|c| {
@@ -172,6 +218,10 @@ fn kfield_csv(cases: &[KFieldCase]) -> String {
             format!("{:.6e}", c.k_expected),
             format!("{:.4}", c.k_init() / c.k_expected),
             format!("{:.6e}", c.k_first_break()),
+            format!("{:.4}", c.release_share),
+            format!("{:.4}", c.g_held_over_g_c()),
+            format!("{:.4}", c.g_init_over_g_c()),
+            c.broken().to_string(),
             format!("{:.1}", c.wall_time_s),
         ]
     });
@@ -232,15 +282,22 @@ pub(super) fn section(cases: &[KFieldCase]) -> String {
          A notched K-field plate (plane strain) with a rupture law, K_I raised quasi-statically: \
          at each K the body is solved statically, the damage its stresses call for taken, and \
          solved again until no factor drops by more than 1e-3; the frame follows the tip. The \
-         crack starts at the first K at which the damage does not settle or the tip runs out. \
+         crack starts at the first K at which the damage does not settle or the tip runs out (the \
+         tip: the farthest break, along the notch, of those joined to it by breaks within three \
+         element diameters of each other, wherever the crack kinks). \
          Against K_Ic = √(E′ G_c), E′ = E/(1 − ν²) with the lattice's E and ν; σ_t is the \
-         beams' strength (see the strength section for what it means for the body).\n\n\
-         | through | elements | G_c [J/m²] | σ_t [MPa] | K_Ic [Pa·√m] | first break / K_Ic | K_init / K_Ic | wall [s] |\n\
-         |---|---|---|---|---|---|---|---|\n"
+         beams' strength (see the strength section for what it means for the body). The share \
+         is the lattice's own energy release rate at a K over the continuum's K²/E′ (its crack \
+         grown 4 mm quasi-statically, no law acting): a lattice stiffer than the field assumes \
+         releases more, and G/G_c = share · (K/K_Ic)² is the start in the lattice's own terms, \
+         between the last K held and K_init. Broken: the beams broken through by the end, joined \
+         to the notch or not (many with no K_init: the plate broke away from its notch).\n\n\
+         | through | elements | G_c [J/m²] | σ_t [MPa] | K_Ic [Pa·√m] | first break / K_Ic | K_init / K_Ic | share | G/G_c held → at K_init | broken | wall [s] |\n\
+         |---|---|---|---|---|---|---|---|---|---|---|\n"
         .to_string();
     for c in cases {
         s += &format!(
-            "| {} | {} | {} | {:.0} | {:.4e} | {:.3} | {:.3} | {:.0} |\n",
+            "| {} | {} | {} | {:.0} | {:.4e} | {:.3} | {:.3} | {:.3} | {:.2} → {:.2} | {} | {:.0} |\n",
             c.through,
             c.elements,
             c.fracture_energy,
@@ -248,6 +305,10 @@ pub(super) fn section(cases: &[KFieldCase]) -> String {
             c.k_expected,
             c.k_first_break() / c.k_expected,
             c.k_init() / c.k_expected,
+            c.release_share,
+            c.g_held_over_g_c(),
+            c.g_init_over_g_c(),
+            c.broken(),
             c.wall_time_s
         );
     }
