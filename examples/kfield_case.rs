@@ -6,7 +6,7 @@
 //! fracture energy [J/m²], STRENGTH the beams' strength [Pa]; `quick`: the quick report's
 //! 20 mm plate and coarse ramp instead of `scenes/plate_kfield_rupture.ron`; further
 //! arguments are scene overrides as `--set` takes them (e.g. `material.specimen=Wall`).
-use shellcrack::studies::report::natural::{KFIELD_PLATE, KFIELD_QUICK_PLATE, kfield_case};
+use shellcrack::studies::report::natural::{KFIELD_PLATE, KFIELD_QUICK_PLATE, kfield_case, kfield_overrides};
 
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -58,12 +58,7 @@ fn main() {
 /// The crack-band area per beam the law assumes (`a_b = 2V/ΣL_b`) against the one a flat
 /// crack along the notch's plane has: its area over the beams crossing it, away from the frame.
 fn flat_crack_area(plate: &str, through: f64, g_c: f64, strength: f64, extra: &[String]) {
-    let mut overrides = vec![
-        format!("geometry.element=ThroughThickness({through:?})"),
-        format!("rupture.fracture_energy={g_c:?}"),
-        format!("rupture.strength={strength:?}"),
-    ];
-    overrides.extend_from_slice(extra);
+    let overrides = kfield_overrides(through, g_c, strength, extra);
     let loaded =
         shellcrack::scene::parse_scene(plate, std::path::Path::new("plate.ron"), &overrides).expect("the plate");
     let built = shellcrack::scene::build_scene(&loaded).expect("the plate");

@@ -65,16 +65,45 @@ pub struct Initiation {
 /// breaks ahead of the crack, apart from it, is damage, not the tip; a crack that kinks off
 /// the notch's plane is still the crack (on the 20 mm plate it climbs 2 mm off it).
 pub fn tip_advance(world: &World, a0: f64) -> f64 {
-    let (Some(c), Some(r)) = (&world.crack, &world.rupture) else {
-        return 0.0;
-    };
-    let CrackPath::Plane { start, direction, .. } = c.path else {
+    let Some((notch, breaks)) = notch_and_breaks(world, a0) else {
         return 0.0;
     };
     let e = &world.elements;
     let link = LINK_DIAMETERS * 2.0 * e.radius.iter().sum::<f64>() / e.len().max(1) as f64;
-    let at: Vec<DVec3> = r.breaks.iter().map(|b| b.at).collect();
-    connected_advance(&at, start + a0 * direction, direction, link)
+    let at: Vec<DVec3> = breaks.iter().map(|b| b.at).collect();
+    connected_advance(&at, notch.tip, notch.direction, link)
+}
+
+/// The notch's tip [m] and its plane's direction and normal (unit) in `world`, whose notch
+/// is `a0` [m] long.
+struct Notch {
+    tip: DVec3,
+    direction: DVec3,
+    normal: DVec3,
+}
+
+/// The notch of `world` (its crack's plane path, `a0` [m] released) and the breaks of its
+/// rupture law; None without a plane crack path or a rupture law.
+fn notch_and_breaks(world: &World, a0: f64) -> Option<(Notch, &[crate::dem::Break])> {
+    let (Some(c), Some(r)) = (&world.crack, &world.rupture) else {
+        return None;
+    };
+    let CrackPath::Plane {
+        start,
+        normal,
+        direction,
+    } = c.path
+    else {
+        return None;
+    };
+    Some((
+        Notch {
+            tip: start + a0 * direction,
+            direction,
+            normal,
+        },
+        &r.breaks,
+    ))
 }
 
 /// The link length of [`tip_advance`]'s crack, in mean element diameters [-].
@@ -190,21 +219,12 @@ pub fn kfield_initiation(
 /// (along the crack's direction, off its plane) [m]; none without a plane crack path and a
 /// rupture law.
 fn breaks_from_tip(world: &World, a0: f64) -> Vec<(f64, f64)> {
-    let (Some(c), Some(r)) = (&world.crack, &world.rupture) else {
+    let Some((n, breaks)) = notch_and_breaks(world, a0) else {
         return Vec::new();
     };
-    let CrackPath::Plane {
-        start,
-        normal,
-        direction,
-    } = c.path
-    else {
-        return Vec::new();
-    };
-    let tip = start + a0 * direction;
-    r.breaks
+    breaks
         .iter()
-        .map(|b| ((b.at - tip).dot(direction), (b.at - tip).dot(normal)))
+        .map(|b| ((b.at - n.tip).dot(n.direction), (b.at - n.tip).dot(n.normal)))
         .collect()
 }
 

@@ -57,14 +57,19 @@ impl KFieldCase {
     /// The lattice's energy release rate where the crack started, over G_c [-]:
     /// `share · (K_init/K_Ic)²` (NaN: it did not start).
     pub fn g_init_over_g_c(&self) -> f64 {
-        self.release_share * (self.k_init() / self.k_expected).powi(2)
+        self.g_over_g_c(self.k_init())
+    }
+
+    /// The lattice's energy release rate at `k` [Pa·√m] over G_c [-]: `share · (k/K_Ic)²`.
+    fn g_over_g_c(&self, k: f64) -> f64 {
+        self.release_share * (k / self.k_expected).powi(2)
     }
 
     /// The same at the last K the plate held [-] (NaN: none): the crack started between the
     /// two.
     pub fn g_held_over_g_c(&self) -> f64 {
         let held = self.initiation.steps.iter().rev().find(|s| s.settled);
-        held.map_or(f64::NAN, |s| self.release_share * (s.k / self.k_expected).powi(2))
+        held.map_or(f64::NAN, |s| self.g_over_g_c(s.k))
     }
 
     /// The beams broken through by the end of the ramp, joined to the notch or not [-]: many
@@ -117,6 +122,18 @@ fn settings(k_ic: f64, quick: bool) -> InitiationSettings {
     }
 }
 
+/// The scene overrides (`FIELD=VALUE`, as `--set`) that make a plate a case: `through`
+/// elements through, the law's `g_c` [J/m²] and `strength` [Pa], then `extra`.
+pub fn case_overrides(through: f64, g_c: f64, strength: f64, extra: &[String]) -> Vec<String> {
+    let mut v = vec![
+        format!("geometry.element=ThroughThickness({through:?})"),
+        format!("rupture.fracture_energy={g_c:?}"),
+        format!("rupture.strength={strength:?}"),
+    ];
+    v.extend_from_slice(extra);
+    v
+}
+
 /// How far the crack grows for [`release_share`] [m]: some thirty path beams at 2 through.
 const SHARE_GROWTH: f64 = 4e-3;
 
@@ -132,13 +149,8 @@ pub fn run_case(
     progress: &dyn Fn(&str),
 ) -> Result<KFieldCase> {
     let t = Instant::now();
-    let mut overrides = vec![
-        format!("geometry.element=ThroughThickness({through:?})"),
-        format!("rupture.fracture_energy={g_c:?}"),
-        format!("rupture.strength={strength:?}"),
-        "stages=[KField(k: 1.0)]".to_string(),
-    ];
-    overrides.extend_from_slice(extra);
+    let mut overrides = case_overrides(through, g_c, strength, extra);
+    overrides.push("stages=[KField(k: 1.0)]".to_string());
     let loaded = parse_scene(text, Path::new("plate_kfield_rupture.ron"), &overrides)?;
     let built = build_scene(&loaded)?;
     let Some(GrowthLoading::FollowTip(field)) = built.fracture.as_ref().map(|f| &f.loading) else {

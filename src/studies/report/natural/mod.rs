@@ -9,7 +9,10 @@ mod speed;
 mod sphere;
 mod strength;
 
-pub use kfield::{KFieldCase, PLATE as KFIELD_PLATE, QUICK_PLATE as KFIELD_QUICK_PLATE, run_case as kfield_case};
+pub use kfield::{
+    KFieldCase, PLATE as KFIELD_PLATE, QUICK_PLATE as KFIELD_QUICK_PLATE, case_overrides as kfield_overrides,
+    run_case as kfield_case,
+};
 pub use speed::SpeedCase;
 pub use sphere::{SphereCase, SphereSeries, series as sphere_series};
 pub use strength::StrengthCase;
